@@ -1,0 +1,1 @@
+//! The `model!` proc-macro (to be written; see issue 2).

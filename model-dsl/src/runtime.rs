@@ -1,0 +1,139 @@
+//! The runtime face of a derived model.
+//!
+//! Both the code that the `codegen` proc-macro emits and the expression
+//! interpreter implement [`Model`], so everything downstream (planner,
+//! simulator, tests) is generic over it and the two can be checked against
+//! each other.
+//!
+//! Conventions (the seed report's, see `DESIGN.md`):
+//! * `q` are the generalised coordinates of the pinned (stance-foot) model,
+//!   in the order the model file declares them; `dq` their time derivatives.
+//! * Equations of motion: `D(q) q̈ + h(q, q̇) = B u`.
+//! * Time is whatever the model file writes (biped2 is nondimensional, the
+//!   seed's eq (5)).
+//! * Planar: x horizontal, z vertical (up), origin at the stance foot.
+//!
+//! Every method is generic over `D: DualNum<Primitive = f64> + Copy`, so
+//! num-dual gives exact derivatives of the very code that runs.
+
+use num_dual::DualNum;
+
+/// Scalars every model function accepts: `f64` and all num-dual types.
+pub trait Scalar: DualNum<Primitive = f64> + Copy {}
+impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
+
+/// What the impact map returns for a pre-impact state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Impact<D> {
+    /// Coordinates just after impact, already relabelled (new stance leg).
+    pub q_plus: Vec<D>,
+    /// Velocities just after impact, relabelled.
+    pub dq_plus: Vec<D>,
+    /// Impulse on the landing foot from the ground, `[tangential (x), normal (z)]`.
+    /// The impact model is valid only if the normal impulse is positive and
+    /// `|tangential| <= mu * normal`.
+    pub impulse: [D; 2],
+    /// Velocity `[x, z]` of the trailing (old stance) foot just after impact.
+    /// The model assumes it leaves the ground freely: `z`-velocity >= 0.
+    pub trailing_foot_velocity: [D; 2],
+}
+
+/// The states, accelerations and input recovered from the flat output and
+/// its derivatives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlatPoint<D> {
+    /// Generalised coordinates.
+    pub q: Vec<D>,
+    /// Generalised velocities.
+    pub dq: Vec<D>,
+    /// Generalised accelerations.
+    pub ddq: Vec<D>,
+    /// Actuator inputs (length = number of actuated coordinates).
+    pub u: Vec<D>,
+}
+
+/// A derived planar walking model with a pinned stance foot.
+pub trait Model {
+    /// Model name as written in the model file.
+    fn name(&self) -> &str;
+    /// Names of the generalised coordinates, in order.
+    fn coordinates(&self) -> Vec<String>;
+    /// Names of the inputs, in order.
+    fn inputs(&self) -> Vec<String>;
+    /// Current values of the free parameters (name, value).
+    fn parameters(&self) -> Vec<(String, f64)>;
+    /// Set a free parameter by name.
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), crate::runtime::ModelError>;
+
+    /// Number of generalised coordinates.
+    fn dof(&self) -> usize {
+        self.coordinates().len()
+    }
+
+    /// Mass matrix `D(q)`, row-major `n × n`.
+    fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D>;
+    /// Velocity and gravity terms `h(q, q̇)` with `D q̈ + h = B u`.
+    fn bias<D: Scalar>(&self, q: &[D], dq: &[D]) -> Vec<D>;
+    /// Input map `B`, row-major `n × n_u` (constant for the models here).
+    fn input_map(&self) -> Vec<f64>;
+    /// Kinetic energy.
+    fn kinetic_energy<D: Scalar>(&self, q: &[D], dq: &[D]) -> D;
+    /// Potential energy.
+    fn potential_energy<D: Scalar>(&self, q: &[D]) -> D;
+
+    /// Position `[x, z]` of the contact point (swing foot) relative to the stance foot.
+    fn swing_foot<D: Scalar>(&self, q: &[D]) -> [D; 2];
+    /// Ground reaction `[tangential (x), normal (z)]` on the stance foot,
+    /// given the full motion `(q, q̇, q̈)`.
+    fn ground_reaction<D: Scalar>(&self, q: &[D], dq: &[D], ddq: &[D]) -> [D; 2];
+    /// Impact map at a pre-impact state (on the switching surface).
+    fn impact<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<Impact<D>, ModelError>;
+
+    /// Whether the model declares a flat output that passed the flatness check.
+    fn is_flat(&self) -> bool;
+    /// The flat output `y(q)`.
+    fn flat_output<D: Scalar>(&self, q: &[D]) -> Result<D, ModelError>;
+    /// `(q, q̇) ↦ [y, ẏ, ÿ, y⁽³⁾]`.
+    fn flat_derivatives<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<[D; 4], ModelError>;
+    /// `[y, ẏ, ÿ, y⁽³⁾, y⁽⁴⁾] ↦ (q, q̇, q̈, u)`. Values outside the inverse's
+    /// domain (for biped2, `|ÿ| ≥ 1`) give NaN, not an error, so that an
+    /// optimiser can back off.
+    fn flat_inverse<D: Scalar>(&self, y: &[D; 5]) -> Result<FlatPoint<D>, ModelError>;
+}
+
+/// Errors a model evaluation can report.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// The model has no (valid) flat output.
+    #[error("model `{model}` has no flat output: {reason}")]
+    NotFlat {
+        /// Model name.
+        model: String,
+        /// Why the flatness check failed.
+        reason: String,
+    },
+    /// A parameter name that the model does not declare.
+    #[error("model `{model}` has no free parameter `{name}`")]
+    UnknownParameter {
+        /// Model name.
+        model: String,
+        /// The name asked for.
+        name: String,
+    },
+    /// A linear system in the derivation (mass matrix, impact KKT) is singular here.
+    #[error("singular {what} at this state")]
+    Singular {
+        /// Which system.
+        what: String,
+    },
+    /// Slices of the wrong length.
+    #[error("expected {expected} values for {what}, got {got}")]
+    Arity {
+        /// Which argument.
+        what: String,
+        /// Expected length.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+}

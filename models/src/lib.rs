@@ -1,0 +1,1 @@
+//! The model files in this folder, compiled by the `codegen` proc-macro.

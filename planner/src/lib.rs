@@ -1,0 +1,1 @@
+//! Gait planning by differential flatness (issue 4).

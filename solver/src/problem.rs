@@ -1,0 +1,47 @@
+//! How a user states a nonlinear program.
+//!
+//! ```text
+//! minimise f(x)  subject to  g_L <= g(x) <= g_U,   x_L <= x <= x_U
+//! ```
+//! Equalities have `g_L == g_U`; infinite bounds are `f64::INFINITY` /
+//! `f64::NEG_INFINITY`.
+//!
+//! Two ways in:
+//! * [`Problem`]: write `f` and `g` once, generically over num-dual scalars;
+//!   [`AutoDiff`] turns it into an [`Nlp`] with exact gradient, Jacobian and
+//!   Hessian of the Lagrangian.
+//! * [`Nlp`]: supply your own derivatives.
+
+use num_dual::DualNum;
+
+/// A failed evaluation (the solver backs off, as IPOPT does on NaN/Inf).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("evaluation failed: {0}")]
+pub struct EvalError(pub String);
+
+/// An NLP stated once, generic over the scalar type.
+pub trait Problem {
+    /// Number of variables.
+    fn n_vars(&self) -> usize;
+    /// Number of constraints `g`.
+    fn n_cons(&self) -> usize;
+    /// `(x_L, x_U)`.
+    fn var_bounds(&self) -> (Vec<f64>, Vec<f64>);
+    /// `(g_L, g_U)`.
+    fn con_bounds(&self) -> (Vec<f64>, Vec<f64>);
+    /// Starting point.
+    fn initial_point(&self) -> Vec<f64>;
+    /// Objective `f(x)`.
+    fn objective<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D]) -> Result<D, EvalError>;
+    /// Constraints `g(x)`, written into `g` (length `n_cons`).
+    fn constraints<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        x: &[D],
+        g: &mut [D],
+    ) -> Result<(), EvalError>;
+    /// Optional sparsity of the constraint Jacobian as `(row, col)` pairs;
+    /// `None` means dense.
+    fn jacobian_structure(&self) -> Option<Vec<(usize, usize)>> {
+        None
+    }
+}

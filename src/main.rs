@@ -1,0 +1,6 @@
+//! The `flatwalk` command line.
+
+fn main() {
+    eprintln!("flatwalk: nothing here yet");
+    std::process::exit(2);
+}

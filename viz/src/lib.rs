@@ -1,0 +1,1 @@
+//! Figures and animations (see issue 4, outputs).
