@@ -1,0 +1,157 @@
+//! Typed solver settings.
+
+use std::time::Duration;
+
+/// How the barrier parameter `mu` is driven to zero.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MuStrategy {
+    /// Fiacco–McCormick: keep `mu` until the barrier problem is solved to
+    /// `kappa_eps * mu`, then `mu <- max(tol/10, min(kappa_mu mu, mu^theta_mu))`.
+    Monotone,
+    /// Choose `mu` every iteration from the average complementarity (LOQO's
+    /// centrality rule), falling back to monotone mode when the KKT error stops
+    /// decreasing (as IPOPT's globalisation does).
+    Adaptive,
+}
+
+/// Which Hessian of the Lagrangian the KKT system uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum HessianApprox {
+    /// `Nlp::eval_hess_lag` (exact from num-dual with [`crate::AutoDiff`]).
+    Exact,
+    /// Limited-memory BFGS of the Lagrangian with `memory` pairs
+    /// (`eval_hess_lag` is never called).
+    LimitedMemory {
+        /// Number of stored `(s, y)` pairs.
+        memory: usize,
+    },
+}
+
+/// Solver settings; defaults follow IPOPT's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// Scaled KKT error tolerance for `Solved`.
+    pub tol: f64,
+    /// Absolute tolerance on the (unscaled) constraint violation.
+    pub constr_viol_tol: f64,
+    /// Absolute tolerance on the (unscaled) dual infeasibility.
+    pub dual_inf_tol: f64,
+    /// Absolute tolerance on the (unscaled) complementarity.
+    pub compl_inf_tol: f64,
+    /// KKT error tolerance for `SolvedToAcceptableLevel`.
+    pub acceptable_tol: f64,
+    /// Consecutive acceptable iterations needed to stop there.
+    pub acceptable_iter: usize,
+    /// Iteration limit (restoration iterations included).
+    pub max_iter: usize,
+    /// Wall-clock limit.
+    pub max_wall_time: Duration,
+    /// Barrier update rule.
+    pub mu_strategy: MuStrategy,
+    /// Initial barrier parameter.
+    pub mu_init: f64,
+    /// Exact Hessian or L-BFGS.
+    pub hessian: HessianApprox,
+    /// Relative relaxation of all inequality bounds (IPOPT's `bound_relax_factor`).
+    pub bound_relax_factor: f64,
+    /// Gradient-based scaling: rows/objective with larger gradients are scaled
+    /// down to this infinity norm at the start point (`0` disables scaling).
+    pub scaling_max_gradient: f64,
+    /// Push of the start point into the interior (absolute, `kappa_1`).
+    pub bound_push: f64,
+    /// Push of the start point into the interior (relative to the bound gap, `kappa_2`).
+    pub bound_frac: f64,
+    /// Push used for a warm start (usually much smaller than `bound_push`).
+    pub warm_start_bound_push: f64,
+    /// `max |x|` above which the iterates are declared diverging.
+    pub diverging_iterates_tol: f64,
+    /// Record the per-iteration log in [`crate::Solution::log`].
+    pub log: bool,
+    /// Print the log IPOPT-style on stdout while solving.
+    pub print: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            tol: 1e-8,
+            constr_viol_tol: 1e-4,
+            dual_inf_tol: 1.0,
+            compl_inf_tol: 1e-4,
+            acceptable_tol: 1e-6,
+            acceptable_iter: 15,
+            max_iter: 3000,
+            max_wall_time: Duration::from_secs(1_000_000),
+            mu_strategy: MuStrategy::Monotone,
+            mu_init: 0.1,
+            hessian: HessianApprox::Exact,
+            bound_relax_factor: 1e-8,
+            scaling_max_gradient: 100.0,
+            bound_push: 1e-2,
+            bound_frac: 1e-2,
+            warm_start_bound_push: 1e-9,
+            diverging_iterates_tol: 1e20,
+            log: true,
+            print: false,
+        }
+    }
+}
+
+/// An invalid setting.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("invalid option `{field}`: {reason}")]
+pub struct OptionsError {
+    /// Name of the offending field.
+    pub field: &'static str,
+    /// What is wrong with it.
+    pub reason: String,
+}
+
+impl Options {
+    /// Check every field; the solver calls this first.
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        let pos = |field: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(OptionsError {
+                    field,
+                    reason: format!("must be finite and > 0, got {v}"),
+                })
+            }
+        };
+        pos("tol", self.tol)?;
+        pos("constr_viol_tol", self.constr_viol_tol)?;
+        pos("dual_inf_tol", self.dual_inf_tol)?;
+        pos("compl_inf_tol", self.compl_inf_tol)?;
+        pos("acceptable_tol", self.acceptable_tol)?;
+        pos("mu_init", self.mu_init)?;
+        pos("bound_push", self.bound_push)?;
+        pos("warm_start_bound_push", self.warm_start_bound_push)?;
+        pos("diverging_iterates_tol", self.diverging_iterates_tol)?;
+        if !(self.bound_frac > 0.0 && self.bound_frac <= 0.5) {
+            return Err(OptionsError {
+                field: "bound_frac",
+                reason: format!("must be in (0, 0.5], got {}", self.bound_frac),
+            });
+        }
+        for (field, v) in [
+            ("bound_relax_factor", self.bound_relax_factor),
+            ("scaling_max_gradient", self.scaling_max_gradient),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(OptionsError {
+                    field,
+                    reason: format!("must be finite and >= 0, got {v}"),
+                });
+            }
+        }
+        if let HessianApprox::LimitedMemory { memory: 0 } = self.hessian {
+            return Err(OptionsError {
+                field: "hessian",
+                reason: "L-BFGS memory must be >= 1".into(),
+            });
+        }
+        Ok(())
+    }
+}
