@@ -1,0 +1,380 @@
+//! Stick-figure walking animation as an animated GIF with a fixed small palette.
+
+use std::path::Path;
+
+use crate::error::{VizError, invalid};
+use crate::io::atomic_write;
+use crate::raster::rasterise;
+use crate::scene::{Anchor, Color, Scene, Shape};
+use crate::ticks::{format_tick, nice_step};
+
+/// One instant of the biped in world coordinates (x forward, z up, ground at z = 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StickFrame {
+    /// Time in seconds.
+    pub t: f64,
+    /// Stance foot (x, z).
+    pub stance_foot: [f64; 2],
+    /// Hip (x, z).
+    pub hip: [f64; 2],
+    /// Swing foot (x, z).
+    pub swing_foot: [f64; 2],
+}
+
+/// How the view window is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Camera {
+    /// One fixed window containing every frame.
+    FitAll,
+    /// The window follows the hip horizontally; `width` is the visible width in metres
+    /// (`0.0` = automatic: as wide as the height fit allows).
+    FollowHip {
+        /// Visible width in metres, or 0 for automatic.
+        width: f64,
+    },
+}
+
+/// Settings of [`animate_gif`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnimationOptions {
+    /// Image width in pixels (16..=2048).
+    pub width: u32,
+    /// Image height in pixels (16..=2048).
+    pub height: u32,
+    /// Frames per second of the GIF (1..=50).
+    pub fps: u32,
+    /// Playback speed: 1 is real time, 0.5 is slow motion. Used when `resample` is set.
+    pub speed: f64,
+    /// Resample the input by time (`t`) at `fps / speed`, holding the latest input frame;
+    /// otherwise every input frame becomes one GIF frame.
+    pub resample: bool,
+    /// View window.
+    pub camera: Camera,
+    /// Caption drawn at the top (may be empty).
+    pub title: String,
+    /// Upper bound on the number of GIF frames (an error beyond it, never silent truncation).
+    pub max_frames: usize,
+}
+
+impl Default for AnimationOptions {
+    fn default() -> Self {
+        Self {
+            width: 480,
+            height: 300,
+            fps: 25,
+            speed: 1.0,
+            resample: true,
+            camera: Camera::FollowHip { width: 0.0 },
+            title: String::new(),
+            max_frames: 1500,
+        }
+    }
+}
+
+impl AnimationOptions {
+    /// Checks ranges of all settings.
+    pub fn validate(&self) -> Result<(), VizError> {
+        if !(16..=2048).contains(&self.width) || !(16..=2048).contains(&self.height) {
+            return Err(invalid(format!(
+                "GIF size {}x{} out of 16..=2048",
+                self.width, self.height
+            )));
+        }
+        if !(1..=50).contains(&self.fps) {
+            return Err(invalid(format!("fps {} out of 1..=50", self.fps)));
+        }
+        if !(self.speed.is_finite() && self.speed > 0.0) {
+            return Err(invalid(format!(
+                "speed must be positive, got {}",
+                self.speed
+            )));
+        }
+        if let Camera::FollowHip { width } = self.camera
+            && !(width.is_finite() && width >= 0.0)
+        {
+            return Err(invalid(format!("camera width must be >= 0, got {width}")));
+        }
+        if self.max_frames == 0 {
+            return Err(invalid("max_frames must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+const GROUND: Color = Color(228, 224, 214);
+const STANCE: Color = Color(31, 90, 180);
+const SWING: Color = Color(210, 60, 40);
+const INK: Color = Color(40, 40, 40);
+
+/// The fixed GIF palette: base colours and tints towards white and the ground colour
+/// (so anti-aliased edges map to something close), padded to 32 entries.
+fn palette() -> Vec<Color> {
+    let mix = |a: Color, b: Color, t: f32| {
+        let m = |x: u8, y: u8| (f32::from(x) * (1.0 - t) + f32::from(y) * t).round() as u8;
+        Color(m(a.0, b.0), m(a.1, b.1), m(a.2, b.2))
+    };
+    let mut p = vec![Color::WHITE, Color::BLACK, GROUND];
+    for c in [STANCE, SWING, INK] {
+        p.push(c);
+        for t in [0.3, 0.6, 0.85] {
+            p.push(mix(c, Color::WHITE, t));
+        }
+        p.push(mix(c, GROUND, 0.5));
+    }
+    p.push(mix(INK, GROUND, 0.8));
+    p.resize(32, Color::BLACK);
+    p
+}
+
+/// Input frame indices shown in the GIF, in order.
+fn schedule(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec<usize>, VizError> {
+    let idx: Vec<usize> = if opts.resample && frames.len() > 1 {
+        let (t0, t1) = (frames[0].t, frames[frames.len() - 1].t);
+        let dt = opts.speed / f64::from(opts.fps);
+        let n = ((t1 - t0) / dt + 1e-9).floor() as usize + 1;
+        if n > opts.max_frames {
+            return Err(invalid(format!(
+                "{n} GIF frames needed for {:.3} s at {} fps (max_frames = {})",
+                t1 - t0,
+                opts.fps,
+                opts.max_frames
+            )));
+        }
+        (0..n)
+            .map(|k| {
+                let t = t0 + k as f64 * dt;
+                frames
+                    .partition_point(|f| f.t <= t + 1e-12)
+                    .saturating_sub(1)
+            })
+            .collect()
+    } else {
+        (0..frames.len()).collect()
+    };
+    if idx.len() > opts.max_frames {
+        return Err(invalid(format!(
+            "{} frames exceed max_frames = {}",
+            idx.len(),
+            opts.max_frames
+        )));
+    }
+    Ok(idx)
+}
+
+fn check_frames(frames: &[StickFrame]) -> Result<(), VizError> {
+    if frames.is_empty() {
+        return Err(invalid("no frames to animate"));
+    }
+    for (i, f) in frames.iter().enumerate() {
+        let vals = [
+            f.t,
+            f.stance_foot[0],
+            f.stance_foot[1],
+            f.hip[0],
+            f.hip[1],
+            f.swing_foot[0],
+            f.swing_foot[1],
+        ];
+        if vals.iter().any(|v| !v.is_finite()) {
+            return Err(invalid(format!("frame {i} has a non-finite value: {f:?}")));
+        }
+        if i > 0 && f.t < frames[i - 1].t {
+            return Err(invalid(format!(
+                "frame times decrease at frame {i} ({} < {})",
+                f.t,
+                frames[i - 1].t
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// World window: vertical range, pixel scale and per-frame horizontal centre.
+struct View {
+    z_lo: f64,
+    scale: f64,
+    fixed_cx: Option<f64>,
+}
+
+fn view(frames: &[StickFrame], opts: &AnimationOptions) -> View {
+    let pts = || {
+        frames
+            .iter()
+            .flat_map(|f| [f.stance_foot, f.hip, f.swing_foot])
+    };
+    let leg = frames
+        .iter()
+        .flat_map(|f| {
+            [f.stance_foot, f.swing_foot].map(|p| (p[0] - f.hip[0]).hypot(p[1] - f.hip[1]))
+        })
+        .fold(0.0, f64::max);
+    let leg = if leg > 1e-9 { leg } else { 1.0 };
+    let z_hi = pts().map(|p| p[1]).fold(0.0, f64::max) + 0.35 * leg;
+    let z_lo = pts().map(|p| p[1]).fold(0.0, f64::min) - 0.3 * leg;
+    let (w, h) = (f64::from(opts.width), f64::from(opts.height));
+    let fit_h = h / (z_hi - z_lo);
+    match opts.camera {
+        Camera::FitAll => {
+            let x_lo = pts().map(|p| p[0]).fold(f64::INFINITY, f64::min) - 0.3 * leg;
+            let x_hi = pts().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max) + 0.3 * leg;
+            let scale = fit_h.min(w / (x_hi - x_lo));
+            View {
+                z_lo,
+                scale,
+                fixed_cx: Some(0.5 * (x_lo + x_hi)),
+            }
+        }
+        Camera::FollowHip { width } => {
+            let scale = if width > 0.0 {
+                fit_h.min(w / width)
+            } else {
+                fit_h
+            };
+            View {
+                z_lo,
+                scale,
+                fixed_cx: None,
+            }
+        }
+    }
+}
+
+/// The scene of one frame.
+fn frame_scene(f: &StickFrame, v: &View, opts: &AnimationOptions) -> Scene {
+    let (w, h) = (opts.width as f32, opts.height as f32);
+    let cx = v.fixed_cx.unwrap_or(f.hip[0]);
+    let px = |x: f64| (f64::from(opts.width) / 2.0 + (x - cx) * v.scale) as f32;
+    let pz = |z: f64| (f64::from(opts.height) - (z - v.z_lo) * v.scale) as f32;
+    let p = |q: [f64; 2]| (px(q[0]), pz(q[1]));
+    let fs = (h / 22.0).clamp(7.0, 24.0);
+    let mut s = Scene::new(opts.width, opts.height);
+    // Ground with tick marks every nice step, labelled.
+    let g = pz(0.0);
+    s.shapes.push(Shape::Rect {
+        x: 0.0,
+        y: g,
+        w,
+        h: (h - g).max(0.0),
+        fill: Some(GROUND),
+        stroke: None,
+    });
+    s.line(vec![(0.0, g), (w, g)], INK, (fs / 8.0).max(1.0), false);
+    let visible = f64::from(opts.width) / v.scale;
+    let step = nice_step(visible, 6);
+    let x_left = cx - visible / 2.0;
+    let k0 = (x_left / step).floor() as i64;
+    for k in k0..=k0 + (visible / step).ceil() as i64 + 1 {
+        let x = k as f64 * step;
+        let gx = px(x);
+        s.line(
+            vec![(gx, g), (gx, g + fs * 0.5)],
+            INK,
+            (fs / 10.0).max(0.8),
+            false,
+        );
+        let label = format_tick(x, step, 1.0f64.max(x.abs()));
+        s.text(gx, g + fs * 1.6, fs * 0.8, Anchor::Middle, &label, INK);
+    }
+    // Legs (swing first, so the stance leg is on top), feet and hip.
+    let lw = (0.03 * v.scale as f32).clamp(2.0, fs * 0.6);
+    s.line(vec![p(f.hip), p(f.swing_foot)], SWING, lw, false);
+    s.line(vec![p(f.hip), p(f.stance_foot)], STANCE, lw, false);
+    for (q, c) in [(f.swing_foot, SWING), (f.stance_foot, STANCE)] {
+        let (x, y) = p(q);
+        s.shapes.push(Shape::Circle {
+            cx: x,
+            cy: y,
+            r: lw * 0.9,
+            fill: c,
+        });
+    }
+    let (hx, hy) = p(f.hip);
+    s.shapes.push(Shape::Circle {
+        cx: hx,
+        cy: hy,
+        r: lw * 1.8,
+        fill: INK,
+    });
+    // Captions.
+    s.text(
+        fs * 0.6,
+        fs * 1.4,
+        fs,
+        Anchor::Start,
+        &format!("t = {:.2} s", f.t),
+        INK,
+    );
+    s.text(w / 2.0, fs * 1.4, fs, Anchor::Middle, &opts.title, INK);
+    s.text(
+        w - fs * 0.6,
+        fs * 1.4,
+        fs * 0.85,
+        Anchor::End,
+        "stance",
+        STANCE,
+    );
+    s.text(
+        w - fs * 0.6,
+        fs * 2.6,
+        fs * 0.85,
+        Anchor::End,
+        "swing",
+        SWING,
+    );
+    s
+}
+
+/// Encodes the frames as a looping animated GIF (see [`AnimationOptions`]).
+pub fn animate_gif(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec<u8>, VizError> {
+    opts.validate()?;
+    check_frames(frames)?;
+    let order = schedule(frames, opts)?;
+    let v = view(frames, opts);
+    let pal = palette();
+    let flat: Vec<u8> = pal.iter().flat_map(|c| [c.0, c.1, c.2]).collect();
+    let (w16, h16) = (opts.width as u16, opts.height as u16);
+    let enc_err = |e: ::gif::EncodingError| VizError::Encode(e.to_string());
+    let mut out = Vec::new();
+    {
+        let mut enc = ::gif::Encoder::new(&mut out, w16, h16, &flat).map_err(enc_err)?;
+        enc.set_repeat(::gif::Repeat::Infinite).map_err(enc_err)?;
+        let delay = (100.0 / f64::from(opts.fps)).round() as u16;
+        let mut cache = std::collections::HashMap::new();
+        for &i in &order {
+            let pm = rasterise(&frame_scene(&frames[i], &v, opts))?;
+            let idx: Vec<u8> = pm
+                .data()
+                .chunks_exact(4)
+                .map(|px| {
+                    *cache
+                        .entry([px[0], px[1], px[2]])
+                        .or_insert_with(|| nearest(&pal, px))
+                })
+                .collect();
+            let mut frame = ::gif::Frame::from_indexed_pixels(w16, h16, idx, None);
+            frame.delay = delay;
+            enc.write_frame(&frame).map_err(enc_err)?;
+        }
+    }
+    Ok(out)
+}
+
+/// Index of the palette colour nearest to an RGB(A) pixel.
+fn nearest(pal: &[Color], px: &[u8]) -> u8 {
+    let d = |c: &Color| {
+        let e = |a: u8, b: u8| (i32::from(a) - i32::from(b)).pow(2);
+        e(c.0, px[0]) + e(c.1, px[1]) + e(c.2, px[2])
+    };
+    (0..pal.len()).min_by_key(|&i| d(&pal[i])).unwrap_or(0) as u8
+}
+
+/// [`animate_gif`] written atomically to `path`.
+pub fn write_gif(
+    path: &Path,
+    frames: &[StickFrame],
+    opts: &AnimationOptions,
+) -> Result<(), VizError> {
+    let bytes = animate_gif(frames, opts)?;
+    atomic_write(path, &bytes)?;
+    Ok(())
+}
