@@ -1,0 +1,27 @@
+//! The symbolic engine: expressions in a hash-consed arena, canonical
+//! simplification, differentiation, solving for one variable, common
+//! subexpression elimination ([`Tape`]) and printers (text, LaTeX, Rust).
+//!
+//! ```
+//! use model_dsl::expr::{Arena, parse_expr};
+//! let mut a = Arena::new();
+//! let e = parse_expr("cos(q1 + q2)", &mut a).unwrap();
+//! let d = a.diff(e, "q1");
+//! assert_eq!(a.to_text(d), "-sin(q1 + q2)");
+//! ```
+
+mod arena;
+mod diff;
+mod node;
+mod parse;
+mod print;
+mod simplify;
+mod solve;
+mod tape;
+
+pub use arena::Arena;
+pub use diff::{DiffRule, FUNC_RULES};
+pub use node::{FloatBits, Func, Id, Node, Rational, parse_decimal, rat_from_f64, rat_to_f64};
+pub use parse::{ParseError, parse_expr, parse_expr_at};
+pub use print::{PrintMode, PrintOptions, Printed};
+pub use tape::{EvalError, Op, Tape};

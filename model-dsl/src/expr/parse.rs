@@ -1,0 +1,363 @@
+//! Parser of the model language's infix expressions.
+//!
+//! Grammar (usual precedence, `^` right-associative, binds tighter than
+//! unary minus, so `-x^2 = -(x^2)` and `2^-1` is allowed):
+//! ```text
+//! expr  := term (("+" | "-") term)*
+//! term  := unary (("*" | "/") unary)*
+//! unary := ("-" | "+") unary | power
+//! power := atom ("^" unary)?
+//! atom  := NUMBER | IDENT | FUNC "(" expr ")" | "(" expr ")"
+//! ```
+//! Numbers (`2`, `0.07`, `1e-3`) are exact rationals. Functions: `sin cos
+//! tan asin acos atan sqrt exp ln`; `pi` is π. Whitespace is free; a newline
+//! ends the expression at parenthesis depth 0 unless an operand is still
+//! expected (so a line may end with `+`). `#` and `//` start a comment to
+//! the end of the line, which (at depth 0, after an operand) also ends the
+//! expression.
+
+use super::arena::Arena;
+use super::node::{Func, Id, parse_decimal};
+
+/// A syntax error at a byte span of the source.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{message} (at byte {offset})")]
+pub struct ParseError {
+    /// Byte offset of the offending token.
+    pub offset: usize,
+    /// Its length in bytes (0 at end of input).
+    pub len: usize,
+    /// What went wrong, e.g. "expected expression, found `)`".
+    pub message: String,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Tok {
+    Num(String),
+    Ident(String),
+    Op(u8),
+    LParen,
+    RParen,
+    Comma,
+    /// A newline or a comment at depth 0 (may end the expression).
+    Break,
+    /// Anything that cannot appear in an expression (`;`, `]`, `}`, `=`, …).
+    Other(char),
+    Eof,
+}
+
+struct Parser<'a> {
+    src: &'a str,
+    pos: usize,
+    depth: usize,
+}
+
+/// Parse a whole string as one expression.
+pub fn parse_expr(src: &str, arena: &mut Arena) -> Result<Id, ParseError> {
+    let (id, end) = parse_expr_at(src, 0, arena)?;
+    let mut p = Parser {
+        src,
+        pos: end,
+        depth: 0,
+    };
+    loop {
+        let (tok, off, len) = p.peek();
+        match tok {
+            Tok::Eof => return Ok(id),
+            Tok::Break => p.pos = off + len,
+            t => {
+                return Err(err(
+                    off,
+                    len,
+                    format!(
+                        "expected operator or end of input, found {}",
+                        show(&t, src, off, len)
+                    ),
+                ));
+            }
+        }
+    }
+}
+
+/// Parse one expression starting at byte `start` of `src`; stop (without
+/// consuming) at the first token that cannot continue it: `;` `,` `]` `}`
+/// an unmatched `)`, a newline or comment at depth 0, or end of input.
+/// Returns the id and the byte offset just after the last consumed token.
+pub fn parse_expr_at(
+    src: &str,
+    start: usize,
+    arena: &mut Arena,
+) -> Result<(Id, usize), ParseError> {
+    if start > src.len() || !src.is_char_boundary(start) {
+        return Err(err(
+            start.min(src.len()),
+            0,
+            "start offset is not inside the source".into(),
+        ));
+    }
+    let mut p = Parser {
+        src,
+        pos: start,
+        depth: 0,
+    };
+    let id = p.expr(arena)?;
+    Ok((id, p.pos))
+}
+
+fn err(offset: usize, len: usize, message: String) -> ParseError {
+    ParseError {
+        offset,
+        len,
+        message,
+    }
+}
+
+fn show(t: &Tok, src: &str, off: usize, len: usize) -> String {
+    match t {
+        Tok::Eof => "end of input".into(),
+        Tok::Break if src[off..].starts_with(['\n', '\r']) => "end of line".into(),
+        Tok::Break => "a comment".into(),
+        _ => format!("`{}`", &src[off..off + len]),
+    }
+}
+
+impl Parser<'_> {
+    /// Next token (offset, length) without consuming it. Skips blanks, and
+    /// inside parentheses also newlines and comments.
+    fn peek(&self) -> (Tok, usize, usize) {
+        let b = self.src.as_bytes();
+        let mut i = self.pos;
+        loop {
+            while i < b.len() && matches!(b[i], b' ' | b'\t') {
+                i += 1;
+            }
+            if i >= b.len() {
+                return (Tok::Eof, b.len(), 0);
+            }
+            let comment = b[i] == b'#' || (b[i] == b'/' && b.get(i + 1) == Some(&b'/'));
+            let newline = b[i] == b'\n' || b[i] == b'\r';
+            if comment || newline {
+                if self.depth == 0 {
+                    return (Tok::Break, i, 1);
+                }
+                if comment {
+                    while i < b.len() && b[i] != b'\n' {
+                        i += 1;
+                    }
+                } else {
+                    i += 1;
+                }
+                continue;
+            }
+            break;
+        }
+        let c = b[i];
+        if c.is_ascii_digit() || (c == b'.' && b.get(i + 1).is_some_and(|d| d.is_ascii_digit())) {
+            let mut j = i;
+            while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
+                j += 1;
+            }
+            if j < b.len() && (b[j] == b'e' || b[j] == b'E') {
+                let mut k = j + 1;
+                if k < b.len() && (b[k] == b'+' || b[k] == b'-') {
+                    k += 1;
+                }
+                if k < b.len() && b[k].is_ascii_digit() {
+                    while k < b.len() && b[k].is_ascii_digit() {
+                        k += 1;
+                    }
+                    j = k;
+                }
+            }
+            return (Tok::Num(self.src[i..j].to_string()), i, j - i);
+        }
+        if c.is_ascii_alphabetic() || c == b'_' {
+            let mut j = i;
+            while j < b.len() && (b[j].is_ascii_alphanumeric() || b[j] == b'_') {
+                j += 1;
+            }
+            return (Tok::Ident(self.src[i..j].to_string()), i, j - i);
+        }
+        match c {
+            b'+' | b'-' | b'*' | b'/' | b'^' => (Tok::Op(c), i, 1),
+            b'(' => (Tok::LParen, i, 1),
+            b')' => (Tok::RParen, i, 1),
+            b',' => (Tok::Comma, i, 1),
+            _ => {
+                let ch = self.src[i..].chars().next().unwrap_or('?');
+                (Tok::Other(ch), i, ch.len_utf8())
+            }
+        }
+    }
+
+    /// Peek for an operand: at depth 0, line breaks and comments are skipped.
+    fn peek_operand(&mut self) -> (Tok, usize, usize) {
+        loop {
+            let (t, off, len) = self.peek();
+            if t != Tok::Break {
+                return (t, off, len);
+            }
+            let b = self.src.as_bytes();
+            let mut i = off;
+            if b[i] == b'\n' || b[i] == b'\r' {
+                i += 1;
+            } else {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            self.pos = i;
+        }
+    }
+
+    fn expr(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
+        let mut lhs = self.term(a)?;
+        loop {
+            match self.peek() {
+                (Tok::Op(b'+'), off, _) => {
+                    self.pos = off + 1;
+                    let r = self.term(a)?;
+                    lhs = a.add(lhs, r);
+                }
+                (Tok::Op(b'-'), off, _) => {
+                    self.pos = off + 1;
+                    let r = self.term(a)?;
+                    lhs = a.sub(lhs, r);
+                }
+                _ => return Ok(lhs),
+            }
+        }
+    }
+
+    fn term(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
+        let mut lhs = self.unary(a)?;
+        loop {
+            match self.peek() {
+                (Tok::Op(b'*'), off, _) => {
+                    self.pos = off + 1;
+                    let r = self.unary(a)?;
+                    lhs = a.mul(lhs, r);
+                }
+                (Tok::Op(b'/'), off, _) => {
+                    self.pos = off + 1;
+                    let r = self.unary(a)?;
+                    lhs = a.div(lhs, r);
+                }
+                _ => return Ok(lhs),
+            }
+        }
+    }
+
+    fn unary(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
+        match self.peek_operand() {
+            (Tok::Op(b'-'), off, _) => {
+                self.pos = off + 1;
+                let x = self.unary(a)?;
+                Ok(a.neg(x))
+            }
+            (Tok::Op(b'+'), off, _) => {
+                self.pos = off + 1;
+                self.unary(a)
+            }
+            _ => self.power(a),
+        }
+    }
+
+    fn power(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
+        let base = self.atom(a)?;
+        if let (Tok::Op(b'^'), off, _) = self.peek() {
+            self.pos = off + 1;
+            let e = self.unary(a)?;
+            return Ok(a.pow(base, e));
+        }
+        Ok(base)
+    }
+
+    fn atom(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
+        let (tok, off, len) = self.peek_operand();
+        match tok {
+            Tok::Num(s) => {
+                let r = parse_decimal(&s)
+                    .ok_or_else(|| err(off, len, format!("invalid number `{s}`")))?;
+                self.pos = off + len;
+                Ok(a.rat(r))
+            }
+            Tok::Ident(name) => {
+                self.pos = off + len;
+                if let (Tok::LParen, lp, _) = self.peek() {
+                    let f = Func::from_name(&name).ok_or_else(|| {
+                        err(off, len, format!("unknown function `{name}` (known: sin, cos, tan, asin, acos, atan, sqrt, exp, ln)"))
+                    })?;
+                    self.pos = lp + 1;
+                    self.depth += 1;
+                    let arg = self.expr(a)?;
+                    let mut extra = 0;
+                    let mut extra_off = 0;
+                    while let (Tok::Comma, c, _) = self.peek() {
+                        if extra == 0 {
+                            extra_off = c;
+                        }
+                        self.pos = c + 1;
+                        self.expr(a)?;
+                        extra += 1;
+                    }
+                    if extra > 0 {
+                        self.depth -= 1;
+                        return Err(err(
+                            extra_off,
+                            1,
+                            format!("`{name}` takes 1 argument, found {}", extra + 1),
+                        ));
+                    }
+                    self.close(off)?;
+                    return Ok(a.func(f, arg));
+                }
+                if Func::from_name(&name).is_some() {
+                    let (t, o, l) = self.peek();
+                    return Err(err(
+                        o,
+                        l,
+                        format!(
+                            "expected `(` after function `{name}`, found {}",
+                            show(&t, self.src, o, l)
+                        ),
+                    ));
+                }
+                Ok(a.sym(&name))
+            }
+            Tok::LParen => {
+                self.pos = off + 1;
+                self.depth += 1;
+                let x = self.expr(a)?;
+                self.close(off)?;
+                Ok(x)
+            }
+            t => Err(err(
+                off,
+                len,
+                format!(
+                    "expected expression, found {}",
+                    show(&t, self.src, off, len)
+                ),
+            )),
+        }
+    }
+
+    fn close(&mut self, open: usize) -> Result<(), ParseError> {
+        let (t, off, len) = self.peek();
+        if t == Tok::RParen {
+            self.pos = off + 1;
+            self.depth -= 1;
+            Ok(())
+        } else {
+            Err(err(
+                off,
+                len,
+                format!(
+                    "expected `)` to close the `(` at byte {open}, found {}",
+                    show(&t, self.src, off, len)
+                ),
+            ))
+        }
+    }
+}
