@@ -1,0 +1,125 @@
+//! The derivations (a plain library, no macros): Euler–Lagrange dynamics, the impact map,
+//! contact quantities and the flat inverse, all as expressions in one [`Arena`].
+//!
+//! ```
+//! let d = model_dsl::derive::Derivation::from_source("biped2", model_dsl::BIPED2_SOURCE).unwrap();
+//! assert_eq!(d.text(d.dynamics.mass[1]), "eps");
+//! ```
+
+pub mod calc;
+pub mod contact;
+pub mod euler_lagrange;
+pub mod flat;
+pub mod impact;
+
+pub use contact::Contact;
+pub use euler_lagrange::Dynamics;
+pub use flat::FlatMap;
+pub use impact::ImpactMap;
+
+use crate::expr::{Arena, Id, PrintMode, PrintOptions};
+use crate::model::{Diagnostic, Mechanism, load};
+
+/// Everything derived from one model file.
+#[derive(Clone, Debug)]
+pub struct Derivation {
+    /// The arena holding every expression below.
+    pub arena: Arena,
+    /// The validated model.
+    pub mechanism: Mechanism,
+    /// Swing-phase dynamics.
+    pub dynamics: Dynamics,
+    /// Impact map.
+    pub impact: ImpactMap,
+    /// Contact quantities.
+    pub contact: Contact,
+    /// The flat inverse, or why the declared output is not flat.
+    pub flat: Result<FlatMap, String>,
+}
+
+impl Derivation {
+    /// Parse, validate and derive a model from its source; `file` names it in diagnostics.
+    pub fn from_source(file: &str, src: &str) -> Result<Self, Diagnostic> {
+        let mut arena = Arena::new();
+        let mechanism = load(file, src, &mut arena)?;
+        let dynamics = euler_lagrange::euler_lagrange(&mut arena, &mechanism)?;
+        let impact = impact::impact(&mut arena, &mechanism, &dynamics.mass)?;
+        let contact = contact::contact(&mut arena, &mechanism);
+        let flat = flat::flat(&mut arena, &mechanism, &dynamics);
+        Ok(Derivation {
+            arena,
+            mechanism,
+            dynamics,
+            impact,
+            contact,
+            flat,
+        })
+    }
+
+    /// Read a model file and derive it.
+    pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Self, Diagnostic> {
+        let path = path.as_ref();
+        let name = path.display().to_string();
+        let src = std::fs::read_to_string(path)
+            .map_err(|e| Diagnostic::whole_file(&name, format!("cannot read model file: {e}")))?;
+        Self::from_source(&name, &src)
+    }
+
+    /// `e` in the model language's infix syntax.
+    pub fn text(&self, e: Id) -> String {
+        self.arena.display(e, PrintOptions::default()).to_string()
+    }
+
+    /// `e` in LaTeX.
+    pub fn latex(&self, e: Id) -> String {
+        let mut o = PrintOptions::mode(PrintMode::Latex);
+        if let Ok(f) = &self.flat {
+            o.derivative_bases = vec![f.names[0].clone()];
+        }
+        self.arena.display(e, o).to_string()
+    }
+
+    /// The diagnostic for a failed flatness check, pointing at the `flat` statement.
+    pub fn flat_error(&self) -> Option<Diagnostic> {
+        let reason = self.flat.as_ref().err()?;
+        let span = self
+            .mechanism
+            .flat
+            .as_ref()
+            .map(|f| f.2)
+            .unwrap_or_default();
+        Some(
+            self.mechanism
+                .diag(span, format!("the declared output is not flat: {reason}")),
+        )
+    }
+}
+
+/// A symbol environment over `f64`: parameter defaults, `pi`, and the given `q`, `q̇`, `q̈`.
+pub fn env_f64<'a>(
+    m: &'a Mechanism,
+    q: &'a [f64],
+    dq: &'a [f64],
+    ddq: &'a [f64],
+) -> impl Fn(&str) -> Option<f64> + 'a {
+    move |s: &str| {
+        if s == crate::model::PI_NAME {
+            return Some(std::f64::consts::PI);
+        }
+        if let Some((_, v)) = m.params.iter().find(|(n, _)| n == s) {
+            return Some(*v);
+        }
+        for (i, c) in m.coords.iter().enumerate() {
+            if s == c {
+                return q.get(i).copied();
+            }
+            if s.strip_prefix('d') == Some(c.as_str()) {
+                return dq.get(i).copied();
+            }
+            if s.strip_prefix("dd") == Some(c.as_str()) {
+                return ddq.get(i).copied();
+            }
+        }
+        None
+    }
+}

@@ -1,0 +1,272 @@
+//! The interpreter: a derived model evaluated from CSE'd tapes of its expressions,
+//! implementing [`Model`] exactly like the code the `codegen` proc-macro emits.
+
+use crate::derive::Derivation;
+use crate::derive::calc::{acc, vel};
+use crate::expr::{Id, Tape};
+use crate::model::Diagnostic;
+use crate::numeric::{check_len, impact_from_parts};
+use crate::runtime::{FlatPoint, Impact, Model, ModelError, Scalar};
+
+/// Where a tape input's value comes from.
+#[derive(Clone, Copy, Debug)]
+enum Slot {
+    Q(usize),
+    Dq(usize),
+    Ddq(usize),
+    Param(usize),
+    Flat(usize),
+}
+
+/// A tape plus the source of each of its inputs.
+#[derive(Clone, Debug)]
+struct Compiled {
+    tape: Tape,
+    slots: Vec<Slot>,
+}
+
+impl Compiled {
+    fn new(d: &Derivation, roots: &[Id]) -> Compiled {
+        let tape = Tape::new(&d.arena, roots);
+        let m = &d.mechanism;
+        let flat_names = d.flat.as_ref().map(|f| f.names.clone()).ok();
+        let slots = tape
+            .inputs()
+            .iter()
+            .map(|s| {
+                if let Some(i) = m.coords.iter().position(|c| c == s) {
+                    Slot::Q(i)
+                } else if let Some(i) = m.coords.iter().position(|c| vel(c) == *s) {
+                    Slot::Dq(i)
+                } else if let Some(i) = m.coords.iter().position(|c| acc(c) == *s) {
+                    Slot::Ddq(i)
+                } else if let Some(i) = m.params.iter().position(|(p, _)| p == s) {
+                    Slot::Param(i)
+                } else if let Some(i) = flat_names
+                    .as_ref()
+                    .and_then(|f| f.iter().position(|n| n == s))
+                {
+                    Slot::Flat(i)
+                } else {
+                    // Validation admits no other symbol; `pi` is a tape constant.
+                    unreachable!("unbound symbol `{s}` in a validated model")
+                }
+            })
+            .collect();
+        Compiled { tape, slots }
+    }
+
+    fn eval<D: Scalar>(
+        &self,
+        params: &[(String, f64)],
+        q: &[D],
+        dq: &[D],
+        ddq: &[D],
+        flat: &[D],
+    ) -> Vec<D> {
+        let inputs: Vec<D> = self
+            .slots
+            .iter()
+            .map(|s| match *s {
+                Slot::Q(i) => q[i],
+                Slot::Dq(i) => dq[i],
+                Slot::Ddq(i) => ddq[i],
+                Slot::Param(i) => D::from(params[i].1),
+                Slot::Flat(i) => flat[i],
+            })
+            .collect();
+        // Arity is right by construction.
+        self.tape.eval(&inputs).unwrap_or_default()
+    }
+}
+
+/// Flat-inverse tapes, when the model is flat.
+#[derive(Clone, Debug)]
+struct FlatTapes {
+    output: Compiled,
+    derivatives: Compiled,
+    inverse: Compiled,
+}
+
+/// A model derived at run time from a model file and evaluated by interpretation.
+#[derive(Clone, Debug)]
+pub struct Interpreted {
+    derivation: Derivation,
+    params: Vec<(String, f64)>,
+    mass: Compiled,
+    bias: Compiled,
+    kinetic: Compiled,
+    potential: Compiled,
+    swing_foot: Compiled,
+    ground_reaction: Compiled,
+    impact: Compiled,
+    flat: Result<FlatTapes, String>,
+}
+
+impl Interpreted {
+    /// Derive a model from source text; `name` is the file name used in errors
+    /// (`name:line:col: message`).
+    pub fn from_source(name: &str, src: &str) -> Result<Self, Diagnostic> {
+        Ok(Self::from_derivation(Derivation::from_source(name, src)?))
+    }
+
+    /// Read and derive a model file.
+    pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Self, Diagnostic> {
+        Ok(Self::from_derivation(Derivation::from_file(path)?))
+    }
+
+    /// Build the tapes of a derivation.
+    pub fn from_derivation(d: Derivation) -> Self {
+        let dy = &d.dynamics;
+        let im = &d.impact;
+        let mut impact_roots = im.ext_mass.clone();
+        impact_roots.extend(&im.contact_jacobian);
+        impact_roots.extend(&im.relabel);
+        impact_roots.extend(&im.relabel_jacobian);
+        let flat = d.flat.as_ref().map_err(Clone::clone).map(|f| {
+            let mut inv = f.q.clone();
+            inv.extend(&f.dq);
+            inv.extend(&f.ddq);
+            inv.extend(&f.u);
+            FlatTapes {
+                output: Compiled::new(&d, &[f.output]),
+                derivatives: Compiled::new(&d, &f.derivatives),
+                inverse: Compiled::new(&d, &inv),
+            }
+        });
+        Interpreted {
+            params: d.mechanism.params.clone(),
+            mass: Compiled::new(&d, &dy.mass),
+            bias: Compiled::new(&d, &dy.bias),
+            kinetic: Compiled::new(&d, &[dy.kinetic]),
+            potential: Compiled::new(&d, &[dy.potential]),
+            swing_foot: Compiled::new(&d, &d.contact.swing_foot),
+            ground_reaction: Compiled::new(&d, &d.contact.ground_reaction),
+            impact: Compiled::new(&d, &impact_roots),
+            flat,
+            derivation: d,
+        }
+    }
+
+    /// The symbolic derivation behind this model.
+    pub fn derivation(&self) -> &Derivation {
+        &self.derivation
+    }
+
+    fn n(&self) -> usize {
+        self.derivation.mechanism.coords.len()
+    }
+
+    fn not_flat(&self, reason: &str) -> ModelError {
+        ModelError::NotFlat {
+            model: self.name().to_string(),
+            reason: reason.to_string(),
+        }
+    }
+}
+
+fn assert_len<T>(what: &str, v: &[T], n: usize) {
+    assert!(v.len() == n, "{what}: expected {n} values, got {}", v.len());
+}
+
+impl Model for Interpreted {
+    fn name(&self) -> &str {
+        &self.derivation.mechanism.name
+    }
+    fn coordinates(&self) -> Vec<String> {
+        self.derivation.mechanism.coords.clone()
+    }
+    fn inputs(&self) -> Vec<String> {
+        self.derivation
+            .mechanism
+            .inputs
+            .iter()
+            .map(|(n, _)| n.clone())
+            .collect()
+    }
+    fn parameters(&self) -> Vec<(String, f64)> {
+        self.params.clone()
+    }
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), ModelError> {
+        match self.params.iter_mut().find(|(n, _)| n == name) {
+            Some(p) => {
+                p.1 = value;
+                Ok(())
+            }
+            None => Err(ModelError::UnknownParameter {
+                model: self.name().to_string(),
+                name: name.to_string(),
+            }),
+        }
+    }
+    fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D> {
+        assert_len("q", q, self.n());
+        self.mass.eval(&self.params, q, &[], &[], &[])
+    }
+    fn bias<D: Scalar>(&self, q: &[D], dq: &[D]) -> Vec<D> {
+        assert_len("q", q, self.n());
+        assert_len("dq", dq, self.n());
+        self.bias.eval(&self.params, q, dq, &[], &[])
+    }
+    fn input_map(&self) -> Vec<f64> {
+        self.derivation.dynamics.input_map.clone()
+    }
+    fn kinetic_energy<D: Scalar>(&self, q: &[D], dq: &[D]) -> D {
+        assert_len("q", q, self.n());
+        assert_len("dq", dq, self.n());
+        self.kinetic.eval(&self.params, q, dq, &[], &[])[0]
+    }
+    fn potential_energy<D: Scalar>(&self, q: &[D]) -> D {
+        assert_len("q", q, self.n());
+        self.potential.eval(&self.params, q, &[], &[], &[])[0]
+    }
+    fn swing_foot<D: Scalar>(&self, q: &[D]) -> [D; 2] {
+        assert_len("q", q, self.n());
+        let v = self.swing_foot.eval(&self.params, q, &[], &[], &[]);
+        [v[0], v[1]]
+    }
+    fn ground_reaction<D: Scalar>(&self, q: &[D], dq: &[D], ddq: &[D]) -> [D; 2] {
+        assert_len("q", q, self.n());
+        assert_len("dq", dq, self.n());
+        assert_len("ddq", ddq, self.n());
+        let v = self.ground_reaction.eval(&self.params, q, dq, ddq, &[]);
+        [v[0], v[1]]
+    }
+    fn impact<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<Impact<D>, ModelError> {
+        let n = self.n();
+        check_len("q", q, n)?;
+        check_len("dq", dq, n)?;
+        let v = self.impact.eval(&self.params, q, &[], &[], &[]);
+        let ne = n + 2;
+        let (de, rest) = v.split_at(ne * ne);
+        let (jac, rest) = rest.split_at(2 * n);
+        let (qp, rj) = rest.split_at(n);
+        impact_from_parts(n, de, jac, qp.to_vec(), rj, dq)
+    }
+    fn is_flat(&self) -> bool {
+        self.flat.is_ok()
+    }
+    fn flat_output<D: Scalar>(&self, q: &[D]) -> Result<D, ModelError> {
+        let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;
+        check_len("q", q, self.n())?;
+        Ok(f.output.eval(&self.params, q, &[], &[], &[])[0])
+    }
+    fn flat_derivatives<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<[D; 4], ModelError> {
+        let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;
+        check_len("q", q, self.n())?;
+        check_len("dq", dq, self.n())?;
+        let v = f.derivatives.eval(&self.params, q, dq, &[], &[]);
+        Ok([v[0], v[1], v[2], v[3]])
+    }
+    fn flat_inverse<D: Scalar>(&self, y: &[D; 5]) -> Result<FlatPoint<D>, ModelError> {
+        let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;
+        let n = self.n();
+        let v = f.inverse.eval(&self.params, &[], &[], &[], y);
+        Ok(FlatPoint {
+            q: v[..n].to_vec(),
+            dq: v[n..2 * n].to_vec(),
+            ddq: v[2 * n..3 * n].to_vec(),
+            u: v[3 * n..].to_vec(),
+        })
+    }
+}

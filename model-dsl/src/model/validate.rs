@@ -1,0 +1,440 @@
+//! Validation: resolve names, check arities and kinds, substitute `let`s, and produce a
+//! [`Mechanism`] — the typed model the derivations work on.
+
+use super::ast::*;
+use super::diag::{Diagnostic, Span};
+use crate::expr::{Arena, Id};
+use std::collections::HashMap;
+
+/// The built-in constant π, written `pi` in model files.
+pub const PI_NAME: &str = "pi";
+
+/// A body with every expression resolved (relative to the base point, `let`s substituted).
+#[derive(Clone, Debug)]
+pub struct ResolvedBody {
+    /// Body name.
+    pub name: String,
+    /// Mass (parameters only).
+    pub mass: Id,
+    /// Centre of mass `[x, z]` relative to the base point.
+    pub com: [Id; 2],
+    /// Moment of inertia about the centre of mass (parameters only).
+    pub inertia: Id,
+    /// Absolute orientation angle.
+    pub angle: Id,
+}
+
+/// A validated model: names resolved, `let`s substituted, ready for the derivations.
+#[derive(Clone, Debug)]
+pub struct Mechanism {
+    /// File name (for diagnostics).
+    pub file: String,
+    /// Source text (for diagnostics).
+    pub src: String,
+    /// Model name.
+    pub name: String,
+    /// Generalised coordinates, in order.
+    pub coords: Vec<String>,
+    /// Where the coordinates were declared.
+    pub coords_span: Span,
+    /// Free parameters with their default values.
+    pub params: Vec<(String, f64)>,
+    /// Gravity along −z (parameters only; 0 if not declared).
+    pub gravity: Id,
+    /// Named points, relative to the base point.
+    pub points: Vec<(String, [Id; 2])>,
+    /// Bodies.
+    pub bodies: Vec<ResolvedBody>,
+    /// Inputs: name and the index of the coordinate each acts on.
+    pub inputs: Vec<(String, usize)>,
+    /// The contact point (swing foot): its name and position.
+    pub contact: (String, [Id; 2]),
+    /// Where `contact` was declared.
+    pub contact_span: Span,
+    /// Coordinates after impact (relabelled), one per coordinate, in terms of those before.
+    pub relabel: Vec<Id>,
+    /// Where `relabel` was declared.
+    pub relabel_span: Span,
+    /// Declared flat output: name, definition, where.
+    pub flat: Option<(String, Id, Span)>,
+}
+
+impl Mechanism {
+    /// A diagnostic at `span` of this model's source.
+    pub fn diag(&self, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic::at(&self.file, &self.src, span, message)
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Coordinate,
+    Param,
+    Let,
+    Point,
+    Body,
+    Input,
+    Flat,
+    Reserved,
+}
+
+/// Validate a parsed model file. `src` must be the source it was parsed from.
+pub fn validate(
+    file: &str,
+    src: &str,
+    m: &ModelFile,
+    arena: &mut Arena,
+) -> Result<Mechanism, Diagnostic> {
+    let v = Validator { file, src };
+    v.run(m, arena)
+}
+
+struct Validator<'a> {
+    file: &'a str,
+    src: &'a str,
+}
+
+impl Validator<'_> {
+    fn err(&self, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic::at(self.file, self.src, span, message)
+    }
+
+    /// Check that `e` uses only names of the allowed kinds.
+    fn check_names(
+        &self,
+        arena: &Arena,
+        e: &Expr,
+        names: &HashMap<String, Kind>,
+        allowed: &[Kind],
+        context: &str,
+    ) -> Result<(), Diagnostic> {
+        for s in arena.free_symbols(e.id) {
+            match names.get(&s) {
+                Some(Kind::Reserved) if s == PI_NAME => {}
+                Some(k) if allowed.contains(k) => {}
+                Some(k) => {
+                    let what = match k {
+                        Kind::Coordinate => "a coordinate",
+                        Kind::Param => "a parameter",
+                        Kind::Let => "a derived parameter",
+                        Kind::Point => "a point (points go in `com = ...`, not in expressions)",
+                        Kind::Body => "a body",
+                        Kind::Input => "an input",
+                        Kind::Flat => "the flat output",
+                        Kind::Reserved => {
+                            "a reserved name (velocities and accelerations are derived)"
+                        }
+                    };
+                    return Err(self.err(
+                        self.locate(e.span, &s),
+                        format!("`{s}` is {what}, not allowed in {context}"),
+                    ));
+                }
+                None => {
+                    return Err(self.err(
+                        self.locate(e.span, &s),
+                        format!("unknown name `{s}` in {context}"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The span of identifier `name` inside `span` (or `span` itself).
+    fn locate(&self, span: Span, name: &str) -> Span {
+        let text = &self.src[span.start.min(self.src.len())..span.end.min(self.src.len())];
+        let bytes = text.as_bytes();
+        let is_id = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
+        let mut i = 0;
+        while let Some(off) = text[i..].find(name) {
+            let s = i + off;
+            let e = s + name.len();
+            let before_ok = s == 0 || !is_id(bytes[s - 1]);
+            let after_ok = e >= bytes.len() || !is_id(bytes[e]);
+            if before_ok && after_ok {
+                return Span::new(span.start + s, span.start + e);
+            }
+            i = s + 1;
+        }
+        span
+    }
+
+    fn declare(
+        &self,
+        names: &mut HashMap<String, Kind>,
+        n: &Name,
+        k: Kind,
+    ) -> Result<(), Diagnostic> {
+        if let Some(old) = names.get(&n.text) {
+            let msg = if *old == Kind::Reserved {
+                format!("`{}` is a reserved name", n.text)
+            } else {
+                format!("`{}` is declared twice", n.text)
+            };
+            return Err(self.err(n.span, msg));
+        }
+        names.insert(n.text.clone(), k);
+        Ok(())
+    }
+
+    fn run(&self, m: &ModelFile, arena: &mut Arena) -> Result<Mechanism, Diagnostic> {
+        use Kind::*;
+        let name = m
+            .name
+            .as_ref()
+            .ok_or_else(|| self.err(Span::new(0, 0), "missing `model NAME` statement"))?;
+        if m.coordinates.is_empty() {
+            return Err(self.err(Span::new(0, 0), "missing `coordinates` statement"));
+        }
+        let mut names: HashMap<String, Kind> = HashMap::new();
+        names.insert(PI_NAME.into(), Reserved);
+        names.insert("origin".into(), Reserved);
+        for c in &m.coordinates {
+            self.declare(&mut names, c, Coordinate)?;
+        }
+        for c in &m.coordinates {
+            for r in [format!("d{}", c.text), format!("dd{}", c.text)] {
+                if names.contains_key(&r) {
+                    return Err(self.err(
+                        c.span,
+                        format!("`{r}` (a derivative of `{}`) is already declared", c.text),
+                    ));
+                }
+                names.insert(r, Reserved);
+            }
+        }
+        let consts = [Param, Let];
+        let mut params = Vec::new();
+        for p in &m.params {
+            self.check_names(
+                arena,
+                &p.default,
+                &names,
+                &[],
+                "a parameter's default value (numbers only)",
+            )?;
+            self.declare(&mut names, &p.name, Param)?;
+            let v = eval_const(arena, p.default.id).ok_or_else(|| {
+                self.err(
+                    p.default.span,
+                    "a parameter's default must be a finite number",
+                )
+            })?;
+            params.push((p.name.text.clone(), v));
+        }
+        // `let`s: substitute earlier ones so each value is in parameters only.
+        let mut lets: Vec<(String, Id)> = Vec::new();
+        for l in &m.lets {
+            self.check_names(arena, &l.value, &names, &consts, "a derived parameter")?;
+            self.declare(&mut names, &l.name, Let)?;
+            let v = subst_all(arena, l.value.id, &lets);
+            lets.push((l.name.text.clone(), v));
+        }
+        let mut expand = |arena: &mut Arena,
+                          e: &Expr,
+                          allowed: &[Kind],
+                          ctx: &str,
+                          names: &HashMap<String, Kind>|
+         -> Result<Id, Diagnostic> {
+            self.check_names(arena, e, names, allowed, ctx)?;
+            let id = subst_all(arena, e.id, &lets);
+            Ok(arena.simplify(id))
+        };
+        let gravity = match &m.gravity {
+            Some(g) => expand(arena, g, &consts, "gravity", &names)?,
+            None => arena.int(0),
+        };
+        let geo = [Coordinate, Param, Let];
+        let mut points: Vec<(String, [Id; 2])> = Vec::new();
+        for p in &m.points {
+            let pos = self.vec(arena, &p.position, &points, &names, &mut expand)?;
+            self.declare(&mut names, &p.name, Point)?;
+            points.push((p.name.text.clone(), pos));
+        }
+        let mut bodies = Vec::new();
+        for b in &m.bodies {
+            self.declare(&mut names, &b.name, Body)?;
+            let mass = expand(arena, &b.mass, &consts, "a mass", &names)?;
+            let com = self.vec(arena, &b.com, &points, &names, &mut expand)?;
+            let inertia = match &b.inertia {
+                Some(i) => expand(arena, i, &consts, "an inertia", &names)?,
+                None => arena.int(0),
+            };
+            let angle = match &b.angle {
+                Some(a) => expand(arena, a, &geo, "an angle", &names)?,
+                None => arena.int(0),
+            };
+            bodies.push(ResolvedBody {
+                name: b.name.text.clone(),
+                mass,
+                com,
+                inertia,
+                angle,
+            });
+        }
+        if bodies.is_empty() {
+            return Err(self.err(m.coordinates_span, "the model has no `body`"));
+        }
+        let mut inputs = Vec::new();
+        for i in &m.inputs {
+            self.declare(&mut names, &i.name, Input)?;
+            let idx = m
+                .coordinates
+                .iter()
+                .position(|c| c.text == i.coordinate.text)
+                .ok_or_else(|| {
+                    self.err(
+                        i.coordinate.span,
+                        format!("unknown coordinate `{}` in `input`", i.coordinate.text),
+                    )
+                })?;
+            if inputs.iter().any(|(_, j)| *j == idx) {
+                return Err(self.err(
+                    i.coordinate.span,
+                    format!("coordinate `{}` already has an input", i.coordinate.text),
+                ));
+            }
+            inputs.push((i.name.text.clone(), idx));
+        }
+        let contact_name = m.contact.as_ref().ok_or_else(|| {
+            self.err(
+                m.coordinates_span,
+                "missing `contact POINT` (the swing foot)",
+            )
+        })?;
+        let contact = points
+            .iter()
+            .find(|(n, _)| *n == contact_name.text)
+            .map(|(n, p)| (n.clone(), *p))
+            .ok_or_else(|| {
+                self.err(
+                    contact_name.span,
+                    format!("unknown point `{}` in `contact`", contact_name.text),
+                )
+            })?;
+        let rl = m.relabel.as_ref().ok_or_else(|| {
+            self.err(
+                m.coordinates_span,
+                "missing `relabel` (coordinates after impact)",
+            )
+        })?;
+        let mut relabel: Vec<Option<Id>> = vec![None; m.coordinates.len()];
+        for (c, e) in &rl.maps {
+            let idx = m
+                .coordinates
+                .iter()
+                .position(|k| k.text == c.text)
+                .ok_or_else(|| {
+                    self.err(
+                        c.span,
+                        format!("unknown coordinate `{}` in `relabel`", c.text),
+                    )
+                })?;
+            if relabel[idx].is_some() {
+                return Err(self.err(c.span, format!("`{}` relabelled twice", c.text)));
+            }
+            relabel[idx] = Some(expand(arena, e, &geo, "a relabelling", &names)?);
+        }
+        let relabel = relabel
+            .into_iter()
+            .zip(&m.coordinates)
+            .map(|(r, c)| {
+                r.ok_or_else(|| self.err(rl.span, format!("`relabel` does not give `{}`", c.text)))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let flat = match &m.flat {
+            Some(f) => {
+                self.declare(&mut names, &f.name, Flat)?;
+                let id = expand(arena, &f.value, &geo, "the flat output", &names)?;
+                Some((f.name.text.clone(), id, f.value.span))
+            }
+            None => None,
+        };
+        Ok(Mechanism {
+            file: self.file.to_string(),
+            src: self.src.to_string(),
+            name: name.text.clone(),
+            coords: m.coordinates.iter().map(|c| c.text.clone()).collect(),
+            coords_span: m.coordinates_span,
+            params,
+            gravity,
+            points,
+            bodies,
+            inputs,
+            contact,
+            contact_span: contact_name.span,
+            relabel,
+            relabel_span: rl.span,
+            flat,
+        })
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn vec(
+        &self,
+        arena: &mut Arena,
+        v: &VecExpr,
+        points: &[(String, [Id; 2])],
+        names: &HashMap<String, Kind>,
+        expand: &mut dyn FnMut(
+            &mut Arena,
+            &Expr,
+            &[Kind],
+            &str,
+            &HashMap<String, Kind>,
+        ) -> Result<Id, Diagnostic>,
+    ) -> Result<[Id; 2], Diagnostic> {
+        let geo = [Kind::Coordinate, Kind::Param, Kind::Let];
+        let mut acc = [arena.int(0), arena.int(0)];
+        for (neg, t) in &v.terms {
+            let p = match t {
+                VecTerm::Literal(x, z) => [
+                    expand(arena, x, &geo, "a point's x", names)?,
+                    expand(arena, z, &geo, "a point's z", names)?,
+                ],
+                VecTerm::Point(n) if n.text == "origin" => [arena.int(0), arena.int(0)],
+                VecTerm::Point(n) => match points.iter().find(|(k, _)| *k == n.text) {
+                    Some((_, p)) => *p,
+                    None => {
+                        let msg = match names.get(&n.text) {
+                            Some(_) => format!("`{}` is not a point", n.text),
+                            None => format!("unknown point `{}`", n.text),
+                        };
+                        return Err(self.err(n.span, msg));
+                    }
+                },
+            };
+            for k in 0..2 {
+                acc[k] = if *neg {
+                    arena.sub(acc[k], p[k])
+                } else {
+                    arena.add(acc[k], p[k])
+                };
+            }
+        }
+        Ok([arena.simplify(acc[0]), arena.simplify(acc[1])])
+    }
+}
+
+/// Substitute `(name, value)` pairs into `e`.
+fn subst_all(arena: &mut Arena, mut e: Id, lets: &[(String, Id)]) -> Id {
+    for (n, v) in lets.iter().rev() {
+        e = arena.subst(e, n, *v);
+    }
+    e
+}
+
+/// Evaluate a constant expression (π allowed).
+pub fn eval_const(arena: &Arena, e: Id) -> Option<f64> {
+    let v: f64 = arena
+        .eval(e, &|s: &str| {
+            if s == PI_NAME {
+                Some(std::f64::consts::PI)
+            } else {
+                None
+            }
+        })
+        .ok()?;
+    v.is_finite().then_some(v)
+}
