@@ -78,7 +78,10 @@ fn extents(plot: &Plot) -> ((f64, f64), (f64, f64)) {
     plot.hlines.iter().for_each(|(v, _)| grow(&mut yr, *v));
     plot.vlines.iter().for_each(|(v, _)| grow(&mut xr, *v));
     let fix = |r: (f64, f64)| if r.0 <= r.1 { r } else { (0.0, 1.0) };
-    (fix(xr), fix(yr))
+    // x tight (time axes end where the data ends), y with a 5 % margin.
+    let (y0, y1) = fix(yr);
+    let pad = 0.05 * (y1 - y0);
+    (fix(xr), (y0 - pad, y1 + pad))
 }
 
 /// Maps data coordinates into the plot area.
@@ -178,32 +181,47 @@ fn panel(scene: &mut Scene, plot: &Plot, cell: Rect, fs: f32) {
     // Reference lines (dashed) with labels.
     let lw = (fs / 8.0).max(1.0);
     let small = fs * 0.85;
+    let crowd = |x: f32, y: f32, w: f32, h: f32| {
+        let inside = |&(a, b): &(f64, f64)| {
+            let (px, py) = (m.x(a), m.y(b));
+            px >= x && px <= x + w && py >= y && py <= y + h
+        };
+        plot.series
+            .iter()
+            .flat_map(|s| finite_runs(&s.x, &s.y))
+            .flatten()
+            .filter(inside)
+            .count()
+    };
     for (v, label) in &plot.hlines {
         if v.is_finite() {
             let py = m.y(*v);
             scene.line(vec![(a_l, py), (a_r, py)], Color::REF, lw, true);
-            scene.text(
-                a_r - fs * 0.3,
-                py - fs * 0.35,
-                small,
-                Anchor::End,
-                label,
-                Color::REF,
-            );
+            // At the right end unless the data is denser there than at the left end.
+            let tw = text_width(label, small);
+            let at_left = crowd(a_l, py - small * 1.2, tw + fs, small * 1.2)
+                < crowd(a_r - tw - fs, py - small * 1.2, tw + fs, small * 1.2);
+            let (x, anchor) = if at_left {
+                (a_l + fs * 0.3, Anchor::Start)
+            } else {
+                (a_r - fs * 0.3, Anchor::End)
+            };
+            scene.text(x, py - fs * 0.35, small, anchor, label, Color::REF);
         }
     }
     for (v, label) in &plot.vlines {
         if v.is_finite() {
             let px = m.x(*v);
             scene.line(vec![(px, a_t), (px, a_b)], Color::REF, lw, true);
-            scene.text(
-                px + fs * 0.3,
-                a_t + small * 1.1,
-                small,
-                Anchor::Start,
-                label,
-                Color::REF,
-            );
+            let tw = text_width(label, small);
+            let at_bottom = crowd(px, a_b - small * 1.6, tw + fs, small * 1.6)
+                < crowd(px, a_t, tw + fs, small * 1.6);
+            let y = if at_bottom {
+                a_b - small * 0.5
+            } else {
+                a_t + small * 1.1
+            };
+            scene.text(px + fs * 0.3, y, small, Anchor::Start, label, Color::REF);
         }
     }
 
@@ -276,12 +294,12 @@ fn panel(scene: &mut Scene, plot: &Plot, cell: Rect, fs: f32) {
         });
     }
     if plot.series.len() > 1 {
-        legend(scene, plot, area, fs, lw);
+        legend(scene, plot, &m, fs, lw);
     }
 }
 
-/// A boxed legend in the top-right corner of the plot area.
-fn legend(scene: &mut Scene, plot: &Plot, area: Rect, fs: f32, lw: f32) {
+/// A boxed legend in the corner of the plot area that hides the fewest data points.
+fn legend(scene: &mut Scene, plot: &Plot, m: &Map, fs: f32, lw: f32) {
     let size = fs * 0.9;
     let row = size * 1.4;
     let swatch = fs * 1.8;
@@ -292,8 +310,26 @@ fn legend(scene: &mut Scene, plot: &Plot, area: Rect, fs: f32, lw: f32) {
         .fold(0.0, f32::max);
     let w = swatch + text_w + fs * 1.2;
     let h = row * plot.series.len() as f32 + fs * 0.4;
-    let x = area.x + area.w - w - fs * 0.4;
-    let y = area.y + fs * 0.4;
+    let area = m.area;
+    let (left, right) = (area.x + fs * 0.4, area.x + area.w - w - fs * 0.4);
+    let (top, bottom) = (area.y + fs * 0.4, area.y + area.h - h - fs * 0.4);
+    let hidden = |x: f32, y: f32| {
+        let inside = |&(a, b): &(f64, f64)| {
+            let (px, py) = (m.x(a), m.y(b));
+            px >= x && px <= x + w && py >= y && py <= y + h
+        };
+        plot.series
+            .iter()
+            .flat_map(|s| finite_runs(&s.x, &s.y))
+            .flatten()
+            .filter(inside)
+            .count()
+    };
+    let corners = [(right, top), (left, top), (right, bottom), (left, bottom)];
+    let (x, y) = corners
+        .into_iter()
+        .min_by_key(|&(x, y)| hidden(x, y))
+        .unwrap_or((right, top));
     scene.shapes.push(Shape::Rect {
         x,
         y,
