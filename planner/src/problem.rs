@@ -1,0 +1,357 @@
+//! The gait NLP of one stage, stated once generically over num-dual scalars
+//! (`solver::Problem`).
+//!
+//! Grids are uniform in normalised time `s = t/T`: `grid + 1` points for
+//! (40), (38), (36), the objective; (37) on the interior points; the swing
+//! constraint (41 as meant) on a grid of its own that moves with `s_r`:
+//! `s = s_r σ` (backward part) and `s = s_r + (1 − s_r) σ` (forward part),
+//! so that `t_r` enters smoothly.
+
+use crate::gait::{self, Gait};
+use crate::settings::{Objective, PlanSettings};
+use crate::stage::Stage;
+use model_dsl::runtime::{Model, Scalar};
+use num_dual::DualNum;
+use solver::{EvalError, Problem};
+use std::f64::consts::PI;
+
+/// What a constraint row is (for reports and the "active or satisfied" tests).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Row {
+    /// `t_m / T` inside `[0.15, 0.85]`.
+    MidFraction,
+    /// (40) at a grid point.
+    YddBound,
+    /// Fixed step length (`q1⁻ = value`).
+    StepLength,
+    /// Fixed average speed `L/T`.
+    Speed,
+    /// (38) `q̇1 ≤ 0` at a grid point.
+    StanceRate,
+    /// (41) backward part `φ̇ ≤ 0`.
+    SwingBack,
+    /// (41) forward part `φ̇ ≥ 0`.
+    SwingForward,
+    /// (36) `N ≥ 0`.
+    Normal,
+    /// (37) `h ≥ 0`.
+    Height,
+    /// Pin `q_m1 = 0` (implies (39)).
+    PinQ1,
+    /// Pin `q_m2 = π`.
+    PinQ2,
+    /// `2 q̇1 + q̇2 ≥ margin` at `t_m`.
+    Pass,
+    /// Normal impulse at impact ≥ 0.
+    ImpactNormal,
+    /// Trailing foot vertical velocity after impact ≥ 0.
+    LiftOff,
+    /// `|F_T| ≤ μ N` (two rows per point, impact included).
+    Friction,
+}
+
+/// The NLP of one stage.
+pub struct GaitProblem<'a, M: Model> {
+    model: &'a M,
+    settings: &'a PlanSettings,
+    stage: Stage,
+    x0: Vec<f64>,
+    guess: Vec<f64>,
+    rows: Vec<(Row, f64, f64)>,
+}
+
+/// Simpson weights for `n` (even) intervals on `[0, 1]`.
+pub fn simpson(n: usize) -> Vec<f64> {
+    (0..=n)
+        .map(|j| {
+            let w = if j == 0 || j == n {
+                1.0
+            } else if j % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            w / (3.0 * n as f64)
+        })
+        .collect()
+}
+
+/// Step length `L = 2 |sin q1⁻|` (distance between the feet at impact).
+pub fn step_length<D: Scalar>(q1_minus: D) -> D {
+    (q1_minus.sin() * 2.0).abs()
+}
+
+impl<'a, M: Model> GaitProblem<'a, M> {
+    /// The problem of `stage` starting at `x0`; `guess` is the report's
+    /// guess (the feasibility stage's proximity target).
+    pub fn new(
+        model: &'a M,
+        settings: &'a PlanSettings,
+        stage: Stage,
+        x0: Vec<f64>,
+        guess: Vec<f64>,
+    ) -> Result<Self, EvalError> {
+        let mut p = Self {
+            model,
+            settings,
+            stage,
+            x0,
+            guess,
+            rows: Vec::new(),
+        };
+        let mut rows = Vec::new();
+        let mut sink = Sink {
+            values: Vec::new(),
+            rows: Some(&mut rows),
+        };
+        // A dry run records the rows; values (possibly NaN) are discarded.
+        let x0 = p.x0.clone();
+        p.emit(&x0, &mut sink)?;
+        p.rows = rows;
+        Ok(p)
+    }
+
+    /// The rows, in order.
+    pub fn rows(&self) -> &[(Row, f64, f64)] {
+        &self.rows
+    }
+
+    fn n_terms(&self) -> usize {
+        self.settings.fourier_terms
+    }
+
+    fn decode<D: Scalar>(&self, x: &[D]) -> Result<Gait<D>, EvalError> {
+        gait::decode(self.model, x, self.n_terms()).map_err(|e| EvalError(e.to_string()))
+    }
+
+    fn grid(&self) -> usize {
+        self.settings.grid
+    }
+
+    fn emit<D: Scalar>(&self, x: &[D], out: &mut Sink<'_, D>) -> Result<(), EvalError> {
+        let st = self.settings;
+        let gait = self.decode(x)?;
+        let tr = &gait.trajectory;
+        let n = self.grid();
+        let lim = 1.0 - st.ydd_margin;
+        out.push(
+            Row::MidFraction,
+            x[gait::T_MID] / x[gait::PERIOD],
+            0.15,
+            0.85,
+        );
+        let points: Vec<[D; 5]> = (0..=n)
+            .map(|j| tr.eval(D::from(j as f64 / n as f64)))
+            .collect();
+        for y in &points {
+            out.push(Row::YddBound, y[2], -lim, lim);
+        }
+        if self.stage == Stage::Feasibility {
+            return Ok(());
+        }
+        if let Some(q) = st.q1_minus_fixed {
+            out.push(Row::StepLength, x[gait::Q1_MINUS], q, q);
+        }
+        if let Some(v) = st.speed {
+            out.push(
+                Row::Speed,
+                step_length(x[gait::Q1_MINUS]) / x[gait::PERIOD],
+                v,
+                v,
+            );
+        }
+        let inv: Vec<_> = points
+            .iter()
+            .map(|y| self.model.flat_inverse(y))
+            .collect::<Result<_, _>>()
+            .map_err(|e| EvalError(e.to_string()))?;
+        if self.stage.forward_stance() {
+            for p in &inv {
+                out.push(Row::StanceRate, p.dq[0], f64::NEG_INFINITY, 0.0);
+            }
+        }
+        if self.stage.swing() {
+            let s_r = x[gait::S_REV];
+            let nb = (n / 3).max(4);
+            for j in 1..=nb {
+                let s = s_r * (j as f64 / nb as f64);
+                let p = self
+                    .model
+                    .flat_inverse(&tr.eval(s))
+                    .map_err(|e| EvalError(e.to_string()))?;
+                out.push(Row::SwingBack, p.dq[0] + p.dq[1], f64::NEG_INFINITY, 0.0);
+            }
+            for j in 0..=n {
+                let s = s_r + (-s_r + 1.0) * (j as f64 / n as f64);
+                let p = self
+                    .model
+                    .flat_inverse(&tr.eval(s))
+                    .map_err(|e| EvalError(e.to_string()))?;
+                out.push(Row::SwingForward, p.dq[0] + p.dq[1], 0.0, f64::INFINITY);
+            }
+        }
+        if self.stage.contact() {
+            for (j, p) in inv.iter().enumerate() {
+                let f = self.model.ground_reaction(&p.q, &p.dq, &p.ddq);
+                out.push(Row::Normal, f[1], 0.0, f64::INFINITY);
+                if let Some(mu) = st.friction {
+                    out.push(Row::Friction, f[0] - f[1] * mu, f64::NEG_INFINITY, 0.0);
+                    out.push(Row::Friction, -f[0] - f[1] * mu, f64::NEG_INFINITY, 0.0);
+                }
+                if j > 0 && j < n {
+                    out.push(
+                        Row::Height,
+                        self.model.swing_foot(&p.q)[1],
+                        0.0,
+                        f64::INFINITY,
+                    );
+                }
+            }
+            out.push(Row::PinQ1, x[gait::Q1_MID], 0.0, 0.0);
+            out.push(Row::PinQ2, x[gait::Q2_MID], PI, PI);
+            out.push(
+                Row::Pass,
+                x[gait::DQ1_MID] * 2.0 + x[gait::DQ2_MID],
+                st.pass_margin,
+                f64::INFINITY,
+            );
+            let imp = &gait.impact;
+            out.push(Row::ImpactNormal, imp.impulse[1], 0.0, f64::INFINITY);
+            out.push(
+                Row::LiftOff,
+                imp.trailing_foot_velocity[1],
+                0.0,
+                f64::INFINITY,
+            );
+            if let Some(mu) = st.friction {
+                out.push(
+                    Row::Friction,
+                    imp.impulse[0] - imp.impulse[1] * mu,
+                    f64::NEG_INFINITY,
+                    0.0,
+                );
+                out.push(
+                    Row::Friction,
+                    -imp.impulse[0] - imp.impulse[1] * mu,
+                    f64::NEG_INFINITY,
+                    0.0,
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// `∫u² dt` (or the configured objective) on the optimiser's grid.
+    fn cost<D: Scalar>(&self, x: &[D]) -> Result<D, EvalError> {
+        let gait = self.decode(x)?;
+        let n = self.grid();
+        let w = simpson(n);
+        let mut acc = D::from(0.0);
+        for (j, wj) in w.iter().enumerate() {
+            let y = gait.trajectory.eval(D::from(j as f64 / n as f64));
+            let p = self
+                .model
+                .flat_inverse(&y)
+                .map_err(|e| EvalError(e.to_string()))?;
+            let u2 = p.u[0] * p.u[0];
+            acc += match self.settings.objective {
+                Objective::SampleSum => u2,
+                _ => u2 * *wj,
+            };
+        }
+        Ok(match self.settings.objective {
+            Objective::SampleSum => acc,
+            Objective::Energy => acc * x[gait::PERIOD],
+            Objective::CostOfTransport => acc * x[gait::PERIOD] / step_length(x[gait::Q1_MINUS]),
+        })
+    }
+}
+
+struct Sink<'r, D> {
+    values: Vec<D>,
+    rows: Option<&'r mut Vec<(Row, f64, f64)>>,
+}
+
+impl<D: Copy> Sink<'_, D> {
+    fn push(&mut self, row: Row, v: D, lo: f64, hi: f64) {
+        self.values.push(v);
+        if let Some(r) = self.rows.as_mut() {
+            r.push((row, lo, hi));
+        }
+    }
+}
+
+impl<M: Model> Problem for GaitProblem<'_, M> {
+    fn n_vars(&self) -> usize {
+        gait::n_vars(self.n_terms())
+    }
+    fn n_cons(&self) -> usize {
+        self.rows.len()
+    }
+    fn var_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        let st = self.settings;
+        let n = self.n_vars();
+        let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n]);
+        lo[gait::PERIOD] = st.period_min;
+        hi[gait::PERIOD] = st.period_max;
+        lo[gait::T_MID] = 0.05;
+        hi[gait::T_MID] = st.period_max;
+        lo[gait::Q1_MINUS] = st.q1_minus_min;
+        hi[gait::Q1_MINUS] = st.q1_minus_max;
+        lo[gait::Q1_MID] = -PI / 2.0;
+        hi[gait::Q1_MID] = PI / 2.0;
+        lo[gait::S_REV] = 0.02;
+        hi[gait::S_REV] = 0.98;
+        (lo, hi)
+    }
+    fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (
+            self.rows.iter().map(|r| r.1).collect(),
+            self.rows.iter().map(|r| r.2).collect(),
+        )
+    }
+    fn initial_point(&self) -> Vec<f64> {
+        self.x0.clone()
+    }
+    fn objective<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D]) -> Result<D, EvalError> {
+        // s_r only matters with the swing constraint: keep it put elsewhere.
+        let d = x[gait::S_REV] - self.x0[gait::S_REV];
+        let reg = if self.stage.swing() {
+            D::from(0.0)
+        } else {
+            d * d * 1e-6
+        };
+        if self.stage.has_objective() {
+            return Ok(self.cost(x)? + reg);
+        }
+        // Feasibility: stay close to the guess (the Fourier part to zero).
+        let mut acc = reg;
+        for (i, (&xi, &gi)) in x.iter().zip(&self.guess).enumerate() {
+            if i != gait::S_REV {
+                let d = xi - gi;
+                acc += d * d * 1e-2;
+            }
+        }
+        Ok(acc)
+    }
+    fn constraints<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        x: &[D],
+        g: &mut [D],
+    ) -> Result<(), EvalError> {
+        let mut sink = Sink {
+            values: Vec::with_capacity(g.len()),
+            rows: None,
+        };
+        self.emit(x, &mut sink)?;
+        if sink.values.len() != g.len() {
+            return Err(EvalError(format!(
+                "{} constraint rows, expected {}",
+                sink.values.len(),
+                g.len()
+            )));
+        }
+        g.copy_from_slice(&sink.values);
+        Ok(())
+    }
+}

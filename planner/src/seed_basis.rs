@@ -1,0 +1,220 @@
+//! The seed report's trajectory family (its eqs 31, 32), on normalised time
+//! `s = t/T`:
+//!
+//! ```text
+//! y(t) = y₁(s) + w(s) F(s),   w(s) = (s (s − s_m) (s − 1) / c)⁴,   c = 1/(12√3)
+//! F(s) = Σ_{k<n_c} a_k cos(2πks) + Σ_{1≤k≤n_s} b_k sin(2πks)
+//! ```
+//! `y₁` is the degree-11 polynomial through `y, ẏ, ÿ, y⁽³⁾` at `s = 0`,
+//! `s_m = t_m/T` and `1`, built in Newton form on confluent divided
+//! differences (an exact Hermite interpolant, no Vandermonde matrix).
+//! The report's multiplier `t⁴(t−t_m)⁴(t−T)⁴` is `T¹² c⁴ w(s)`, about 1e-5:
+//! `w` is scaled to a maximum of 1 at `s_m = 1/2`, so the coefficients here are
+//! the report's times `T¹² c⁴` (the same family, well scaled).
+
+use crate::jet::Jet;
+use model_dsl::runtime::Scalar;
+use std::f64::consts::PI;
+
+/// `1/(12√3)`: the maximum of `|s (s − ½)(s − 1)|` on `[0, 1]`.
+pub const MULTIPLIER_SCALE: f64 = 0.048_112_522_432_468_82;
+
+/// `y … y⁽³⁾` (time derivatives) at one node.
+pub type NodeData<D> = [D; 4];
+
+/// One member of the seed family, ready to evaluate.
+#[derive(Clone, Debug)]
+pub struct SeedTrajectory<D> {
+    period: D,
+    s_m: D,
+    nodes: [D; 12],
+    newton: [D; 12],
+    cos: Vec<D>,
+    sin: Vec<D>,
+}
+
+impl<D: Scalar> SeedTrajectory<D> {
+    /// Build from the period `T`, mid time `t_m`, the node data at `0`, `t_m`,
+    /// `T`, and the Fourier coefficients (`cos` for `k = 0..`, `sin` for `k = 1..`).
+    pub fn new(
+        period: D,
+        t_m: D,
+        start: NodeData<D>,
+        mid: NodeData<D>,
+        end: NodeData<D>,
+        cos: Vec<D>,
+        sin: Vec<D>,
+    ) -> Self {
+        let s_m = t_m / period;
+        let zero = D::from(0.0);
+        let one = D::from(1.0);
+        let at = [zero, s_m, one];
+        // s-derivatives: d^k y/ds^k = T^k y^(k).
+        let data: [[D; 4]; 3] = [start, mid, end].map(|d| {
+            let mut tk = one;
+            std::array::from_fn(|k| {
+                let v = d[k] * tk;
+                tk *= period;
+                v
+            })
+        });
+        let nodes: [D; 12] = std::array::from_fn(|i| at[i / 4]);
+        let mut c: [D; 12] = std::array::from_fn(|i| data[i / 4][0]);
+        let fact = [1.0, 1.0, 2.0, 6.0];
+        for j in 1..12 {
+            for i in (j..12).rev() {
+                if i / 4 == (i - j) / 4 {
+                    c[i] = data[i / 4][j] * (1.0 / fact[j]);
+                } else {
+                    c[i] = (c[i] - c[i - 1]) / (nodes[i] - nodes[i - j]);
+                }
+            }
+        }
+        Self {
+            period,
+            s_m,
+            nodes,
+            newton: c,
+            cos,
+            sin,
+        }
+    }
+
+    /// Step period `T`.
+    pub fn period(&self) -> D {
+        self.period
+    }
+
+    /// Normalised mid time `s_m = t_m / T`.
+    pub fn s_mid(&self) -> D {
+        self.s_m
+    }
+
+    /// The polynomial part `y₁` as a jet in `s`.
+    fn polynomial(&self, s: D) -> Jet<D> {
+        let x = Jet::variable(s);
+        let mut p = Jet::constant(self.newton[11]);
+        for i in (0..11).rev() {
+            let shift = x.add(&Jet::constant(-self.nodes[i]));
+            p = p.mul(&shift).add(&Jet::constant(self.newton[i]));
+        }
+        p
+    }
+
+    /// The scaled multiplier `w(s)` as a jet.
+    fn multiplier(&self, s: D) -> Jet<D> {
+        let x = Jet::variable(s);
+        let cubic = x
+            .mul(&x.add(&Jet::constant(-self.s_m)))
+            .mul(&x.add(&Jet::constant(D::from(-1.0))))
+            .scale(D::from(1.0 / MULTIPLIER_SCALE));
+        let sq = cubic.mul(&cubic);
+        sq.mul(&sq)
+    }
+
+    /// The Fourier series `F(s)` as a jet.
+    fn fourier(&self, s: D) -> Jet<D> {
+        let mut f = Jet::constant(D::from(0.0));
+        for (k, &a) in self.cos.iter().enumerate() {
+            let w = 2.0 * PI * k as f64;
+            let (sn, cs) = (s * w).sin_cos();
+            f = f.add(
+                &Jet::from_derivatives([cs, -sn * w, -cs * w * w, sn * w.powi(3), cs * w.powi(4)])
+                    .scale(a),
+            );
+        }
+        for (j, &b) in self.sin.iter().enumerate() {
+            let w = 2.0 * PI * (j + 1) as f64;
+            let (sn, cs) = (s * w).sin_cos();
+            f = f.add(
+                &Jet::from_derivatives([sn, cs * w, -sn * w * w, -cs * w.powi(3), sn * w.powi(4)])
+                    .scale(b),
+            );
+        }
+        f
+    }
+
+    /// `[y, ẏ, ÿ, y⁽³⁾, y⁽⁴⁾]` (time derivatives) at normalised time `s`.
+    pub fn eval(&self, s: D) -> [D; 5] {
+        let y = self
+            .polynomial(s)
+            .add(&self.multiplier(s).mul(&self.fourier(s)));
+        self.to_time(y)
+    }
+
+    /// Same, of the polynomial `y₁` alone.
+    pub fn eval_polynomial(&self, s: D) -> [D; 5] {
+        self.to_time(self.polynomial(s))
+    }
+
+    fn to_time(&self, jet: Jet<D>) -> [D; 5] {
+        let d = jet.derivatives();
+        let inv = self.period.recip();
+        let mut f = D::from(1.0);
+        std::array::from_fn(|k| {
+            let v = d[k] * f;
+            f *= inv;
+            v
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> SeedTrajectory<f64> {
+        SeedTrajectory::new(
+            2.0,
+            0.8,
+            [0.1, -0.3, 0.2, 0.05],
+            [0.2, -0.2, -0.1, 0.3],
+            [-0.15, 0.4, -0.3, -0.2],
+            vec![0.3, -0.2, 0.1],
+            vec![0.05, 0.4],
+        )
+    }
+
+    #[test]
+    fn interpolates_node_data_whatever_the_fourier_part() {
+        let tr = sample();
+        for (s, want) in [
+            (0.0, [0.1, -0.3, 0.2, 0.05]),
+            (0.4, [0.2, -0.2, -0.1, 0.3]),
+            (1.0, [-0.15, 0.4, -0.3, -0.2]),
+        ] {
+            let got = tr.eval(s);
+            for k in 0..4 {
+                assert!(
+                    (got[k] - want[k]).abs() < 1e-10,
+                    "s={s} k={k}: {} vs {}",
+                    got[k],
+                    want[k]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let tr = sample();
+        let (s, h) = (0.63, 1e-5);
+        let (a, b, c) = (tr.eval(s - h), tr.eval(s), tr.eval(s + h));
+        for k in 0..4 {
+            // d/dt = (1/T) d/ds
+            let fd = (c[k] - a[k]) / (2.0 * h * 2.0);
+            assert!(
+                (fd - b[k + 1]).abs() < 1e-5 * (1.0 + b[k + 1].abs()),
+                "k={k}: {fd} vs {}",
+                b[k + 1]
+            );
+        }
+    }
+
+    #[test]
+    fn multiplier_is_scaled_to_one() {
+        let tr = SeedTrajectory::new(1.0, 0.5, [0.0; 4], [0.0; 4], [0.0; 4], vec![1.0], vec![]);
+        let s = 0.5 - 0.5 / 3f64.sqrt();
+        assert!((tr.eval(s)[0] - 1.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,251 @@
+//! Typed planner settings (TOML via serde, unknown keys rejected).
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// What the optimiser minimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// `∫₀ᵀ u² dt` (Simpson on the optimiser's grid).
+    Energy,
+    /// The report's `uᵀu` over the grid samples.
+    SampleSum,
+    /// `∫₀ᵀ u² dt / L`, `L` the step length (per distance walked).
+    CostOfTransport,
+}
+
+/// The report's initial guess (its eqs 28, 29; states as `(q1, q̇1, q2, q̇2)`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Guess {
+    /// Step period `T`.
+    pub period: f64,
+    /// Mid time `t_m`.
+    pub t_mid: f64,
+    /// Pre-impact state `q⁻`.
+    pub q_minus: [f64; 4],
+    /// Mid state `q_m`.
+    pub q_mid: [f64; 4],
+}
+
+impl Default for Guess {
+    fn default() -> Self {
+        Self {
+            period: 2.0,
+            t_mid: 1.0,
+            q_minus: [-PI / 9.0, -0.4, 11.0 * PI / 9.0, 0.2],
+            q_mid: [-PI / 36.0, -0.12, 17.0 * PI / 18.0, 0.15],
+        }
+    }
+}
+
+/// All settings of a plan.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlanSettings {
+    /// Model parameter ε.
+    pub eps: f64,
+    /// Number of Fourier terms (report: 10, then 14).
+    pub fourier_terms: usize,
+    /// Initial guess.
+    pub guess: Guess,
+    /// (34): `T ≤ period_max`.
+    pub period_max: f64,
+    /// Lower bound on `T` (keeps the step away from zero).
+    pub period_min: f64,
+    /// (35): `q1_minus_min ≤ q1⁻ ≤ q1_minus_max`.
+    pub q1_minus_min: f64,
+    /// See `q1_minus_min`.
+    pub q1_minus_max: f64,
+    /// Fix the step length by fixing `q1⁻` in the stages after the first
+    /// (step length `L = 2 |sin q1⁻|`); `None` leaves it free.
+    pub q1_minus_fixed: Option<f64>,
+    /// Fix the average speed `L/T` in the stages after the first; `None` leaves it free.
+    pub speed: Option<f64>,
+    /// (40): `|ÿ| ≤ 1 − ydd_margin` (the flat inverse is singular at 1).
+    pub ydd_margin: f64,
+    /// (39): `|q_m1| ≤ q1_mid_max`.
+    pub q1_mid_max: f64,
+    /// Objective of stages 1 and later.
+    pub objective: Objective,
+    /// Grid intervals of the optimiser (even; points = intervals + 1).
+    pub grid: usize,
+    /// Verification grid = `verify_factor × grid` intervals (≥ 10).
+    pub verify_factor: usize,
+    /// Friction coefficient imposed in the final stage (ground and impact); `None`: only reported.
+    pub friction: Option<f64>,
+    /// Solver iteration limit per stage.
+    pub max_iter: usize,
+    /// Solver tolerance.
+    pub tol: f64,
+    /// Verification tolerance on inequality constraints (absolute).
+    pub verify_tol: f64,
+    /// Margin of `2 q̇1 + q̇2 ≥ margin` at `t_m` (h'' > 0 as the feet pass).
+    pub pass_margin: f64,
+}
+
+impl Default for PlanSettings {
+    fn default() -> Self {
+        Self {
+            eps: 0.07,
+            fourier_terms: 14,
+            guess: Guess::default(),
+            period_max: 3.0,
+            period_min: 0.5,
+            q1_minus_min: -PI / 4.0,
+            q1_minus_max: 0.0,
+            q1_minus_fixed: Some(-0.2),
+            speed: None,
+            ydd_margin: 0.02,
+            q1_mid_max: 0.08,
+            objective: Objective::Energy,
+            grid: 60,
+            verify_factor: 20,
+            friction: None,
+            max_iter: 500,
+            tol: 1e-8,
+            verify_tol: 1e-6,
+            pass_margin: 0.02,
+        }
+    }
+}
+
+/// A setting that cannot work, with the reason.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SettingsError {
+    /// The TOML text does not parse or has an unknown key.
+    #[error("bad config: {0}")]
+    Parse(String),
+    /// A value out of its meaningful range.
+    #[error("bad setting `{name}`: {reason}")]
+    Invalid {
+        /// Setting name.
+        name: &'static str,
+        /// Why.
+        reason: String,
+    },
+}
+
+fn invalid(name: &'static str, reason: impl Into<String>) -> SettingsError {
+    SettingsError::Invalid {
+        name,
+        reason: reason.into(),
+    }
+}
+
+impl PlanSettings {
+    /// Parse TOML (every key optional, unknown keys rejected) and validate.
+    pub fn from_toml(text: &str) -> Result<Self, SettingsError> {
+        let s: Self = toml::from_str(text).map_err(|e| SettingsError::Parse(e.to_string()))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Check every value; the first problem found is returned.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let g = &self.guess;
+        if !(self.eps > 0.0 && self.eps < 0.5) {
+            return Err(invalid("eps", "must lie in (0, 0.5)"));
+        }
+        if self.fourier_terms > 60 {
+            return Err(invalid("fourier_terms", "at most 60"));
+        }
+        if !(self.period_min > 0.0) || !(self.period_max >= self.period_min) {
+            return Err(invalid(
+                "period_max",
+                format!(
+                    "need 0 < period_min ≤ period_max, got {} and {}",
+                    self.period_min, self.period_max
+                ),
+            ));
+        }
+        if !(g.period > 0.0) {
+            return Err(invalid(
+                "guess.period",
+                format!("T must be > 0, got {}", g.period),
+            ));
+        }
+        if !(g.t_mid > 0.0 && g.t_mid < g.period) {
+            return Err(invalid("guess.t_mid", "need 0 < t_mid < period"));
+        }
+        if !(self.q1_minus_min < self.q1_minus_max)
+            || self.q1_minus_min < -PI / 2.0
+            || self.q1_minus_max > PI / 2.0
+        {
+            return Err(invalid(
+                "q1_minus_min",
+                "need -π/2 ≤ q1_minus_min < q1_minus_max ≤ π/2",
+            ));
+        }
+        if let Some(q) = self.q1_minus_fixed {
+            if !(q >= self.q1_minus_min && q <= self.q1_minus_max) || q == 0.0 {
+                return Err(invalid(
+                    "q1_minus_fixed",
+                    format!("{q} is outside [q1_minus_min, q1_minus_max] or zero (no step)"),
+                ));
+            }
+        }
+        if let Some(v) = self.speed {
+            if !(v > 0.0) {
+                return Err(invalid("speed", "must be > 0"));
+            }
+        }
+        if !(self.ydd_margin > 0.0 && self.ydd_margin < 1.0) {
+            return Err(invalid("ydd_margin", "must lie in (0, 1)"));
+        }
+        if !(self.q1_mid_max > 0.0) {
+            return Err(invalid("q1_mid_max", "must be > 0"));
+        }
+        if self.grid < 8 || self.grid % 2 != 0 || self.grid > 2000 {
+            return Err(invalid("grid", "must be even, 8 ≤ grid ≤ 2000"));
+        }
+        if self.verify_factor < 10 {
+            return Err(invalid(
+                "verify_factor",
+                "must be ≥ 10 (the issue's verification grid)",
+            ));
+        }
+        if let Some(mu) = self.friction {
+            if !(mu > 0.0) {
+                return Err(invalid("friction", "must be > 0"));
+            }
+        }
+        if self.max_iter == 0
+            || !(self.tol > 0.0)
+            || !(self.verify_tol > 0.0)
+            || !(self.pass_margin >= 0.0)
+        {
+            return Err(invalid(
+                "max_iter",
+                "max_iter, tol, verify_tol must be positive, pass_margin ≥ 0",
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid_and_round_trips() {
+        let s = PlanSettings::default();
+        s.validate().unwrap();
+        let text = toml::to_string(&s).unwrap();
+        assert_eq!(PlanSettings::from_toml(&text).unwrap(), s);
+    }
+
+    #[test]
+    fn bad_configs_are_clear_errors() {
+        let e = PlanSettings::from_toml("nonsense_key = 3").unwrap_err();
+        assert!(e.to_string().contains("nonsense_key"), "{e}");
+        let e = PlanSettings::from_toml("[guess]\nperiod = -1.0").unwrap_err();
+        assert!(e.to_string().contains("guess.period"), "{e}");
+        let e = PlanSettings::from_toml("period_min = 2.0\nperiod_max = 1.0").unwrap_err();
+        assert!(e.to_string().contains("period_max"), "{e}");
+        let e = PlanSettings::from_toml("q1_minus_min = 0.3\nq1_minus_max = 0.1").unwrap_err();
+        assert!(e.to_string().contains("q1_minus_min"), "{e}");
+    }
+}

@@ -1,0 +1,241 @@
+//! Verification by forward simulation: integrate the nonlinear dynamics
+//! `D q̈ + h = B u(t)` with the planned input from the planned post-impact
+//! state (adaptive Dormand–Prince 5(4)), stop at the switching surface
+//! (swing foot reaching the ground ahead of the stance foot, located by
+//! bisection), and compare with the plan. The tangential touch at `t_m`
+//! (the feet passing, `h = 0` with `h'' ≥ 0`) is not an impact: an event
+//! needs the swing foot at least `1e-2` ahead of the stance foot.
+
+use crate::gait::Gait;
+use model_dsl::runtime::{Model, ModelError};
+
+/// Integrator settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimOptions {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Give up after this multiple of the planned period.
+    pub max_time_factor: f64,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_time_factor: 1.5,
+        }
+    }
+}
+
+/// What the simulation found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimResult {
+    /// Accepted steps `(t, [q1, q2, q̇1, q̇2])`.
+    pub path: Vec<(f64, [f64; 4])>,
+    /// Time of the impact event (`None`: no impact before the time limit).
+    pub impact_time: Option<f64>,
+    /// Max over accepted steps of `|state − planned state|∞` (up to `min(t_impact, T)`).
+    pub max_deviation: f64,
+    /// `|t_impact − T|`.
+    pub period_error: f64,
+    /// `|impact(simulated pre-impact state) − planned post-impact state|∞`.
+    pub periodicity_error: f64,
+}
+
+fn rhs<M: Model>(model: &M, z: &[f64; 4], u: f64) -> [f64; 4] {
+    let q = [z[0], z[1]];
+    let dq = [z[2], z[3]];
+    let d = model.mass_matrix(&q);
+    let b = model.bias(&q, &dq);
+    let bm = model.input_map();
+    let r = [bm[0] * u - b[0], bm[1] * u - b[1]];
+    let det = d[0] * d[3] - d[1] * d[2];
+    [
+        z[2],
+        z[3],
+        (d[3] * r[0] - d[1] * r[1]) / det,
+        (d[0] * r[1] - d[2] * r[0]) / det,
+    ]
+}
+
+fn axpy(z: &[f64; 4], h: f64, ks: &[(&[f64; 4], f64)]) -> [f64; 4] {
+    std::array::from_fn(|i| z[i] + h * ks.iter().map(|(k, c)| k[i] * c).sum::<f64>())
+}
+
+/// One Dormand–Prince step: 5th-order solution and error estimate.
+fn dp_step(
+    f: &dyn Fn(f64, &[f64; 4]) -> [f64; 4],
+    t: f64,
+    z: &[f64; 4],
+    h: f64,
+) -> ([f64; 4], f64) {
+    let k1 = f(t, z);
+    let k2 = f(t + h / 5.0, &axpy(z, h, &[(&k1, 0.2)]));
+    let k3 = f(
+        t + 0.3 * h,
+        &axpy(z, h, &[(&k1, 3.0 / 40.0), (&k2, 9.0 / 40.0)]),
+    );
+    let k4 = f(
+        t + 0.8 * h,
+        &axpy(
+            z,
+            h,
+            &[(&k1, 44.0 / 45.0), (&k2, -56.0 / 15.0), (&k3, 32.0 / 9.0)],
+        ),
+    );
+    let k5 = f(
+        t + 8.0 / 9.0 * h,
+        &axpy(
+            z,
+            h,
+            &[
+                (&k1, 19372.0 / 6561.0),
+                (&k2, -25360.0 / 2187.0),
+                (&k3, 64448.0 / 6561.0),
+                (&k4, -212.0 / 729.0),
+            ],
+        ),
+    );
+    let k6 = f(
+        t + h,
+        &axpy(
+            z,
+            h,
+            &[
+                (&k1, 9017.0 / 3168.0),
+                (&k2, -355.0 / 33.0),
+                (&k3, 46732.0 / 5247.0),
+                (&k4, 49.0 / 176.0),
+                (&k5, -5103.0 / 18656.0),
+            ],
+        ),
+    );
+    let z5 = axpy(
+        z,
+        h,
+        &[
+            (&k1, 35.0 / 384.0),
+            (&k3, 500.0 / 1113.0),
+            (&k4, 125.0 / 192.0),
+            (&k5, -2187.0 / 6784.0),
+            (&k6, 11.0 / 84.0),
+        ],
+    );
+    let k7 = f(t + h, &z5);
+    let z4 = axpy(
+        z,
+        h,
+        &[
+            (&k1, 5179.0 / 57600.0),
+            (&k3, 7571.0 / 16695.0),
+            (&k4, 393.0 / 640.0),
+            (&k5, -92097.0 / 339200.0),
+            (&k6, 187.0 / 2100.0),
+            (&k7, 1.0 / 40.0),
+        ],
+    );
+    let err = (0..4).map(|i| (z5[i] - z4[i]).abs()).fold(0.0, f64::max);
+    (z5, err)
+}
+
+/// Simulate one step of the planned gait `g` on `model`.
+pub fn simulate<M: Model>(
+    model: &M,
+    g: &Gait<f64>,
+    opts: &SimOptions,
+) -> Result<SimResult, ModelError> {
+    let tr = &g.trajectory;
+    let period = tr.period();
+    let plan = |t: f64| -> Result<([f64; 4], f64), ModelError> {
+        let p = model.flat_inverse(&tr.eval(t.min(period) / period))?;
+        Ok(([p.q[0], p.q[1], p.dq[0], p.dq[1]], p.u[0]))
+    };
+    let input = |t: f64| plan(t).map(|p| p.1).unwrap_or(f64::NAN);
+    let f = |t: f64, z: &[f64; 4]| rhs(model, z, input(t));
+    let event = |z: &[f64; 4]| {
+        let foot = model.swing_foot(&[z[0], z[1]]);
+        (foot[1], foot[0])
+    };
+    let z0 = [
+        g.impact.q_plus[0],
+        g.impact.q_plus[1],
+        g.impact.dq_plus[0],
+        g.impact.dq_plus[1],
+    ];
+    let mut path = vec![(0.0, z0)];
+    let (mut t, mut z, mut h) = (0.0, z0, period / 200.0);
+    let t_end = opts.max_time_factor * period;
+    let mut max_dev: f64 = 0.0;
+    let mut impact_time = None;
+    let mut pre = z0;
+    while t < t_end {
+        h = h.min(period / 50.0);
+        let (zn, err) = dp_step(&f, t, &z, h);
+        let scale = opts.atol
+            + opts.rtol
+                * z.iter()
+                    .chain(zn.iter())
+                    .fold(0.0f64, |a, v| a.max(v.abs()));
+        if !err.is_finite() || zn.iter().any(|v| !v.is_finite()) {
+            h *= 0.25;
+            if h < 1e-12 {
+                break;
+            }
+            continue;
+        }
+        if err > scale {
+            h *= (0.9 * (scale / err).powf(0.2)).max(0.2);
+            continue;
+        }
+        let (e0, _) = event(&z);
+        let (e1, x1) = event(&zn);
+        if e0 > 0.0 && e1 <= 0.0 && x1 < -1e-2 {
+            // Bisect on the step length from (t, z).
+            let (mut lo, mut hi) = (0.0, h);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                let (zm, _) = dp_step(&f, t, &z, mid);
+                if event(&zm).0 > 0.0 {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
+            }
+            let (zi, _) = dp_step(&f, t, &z, hi);
+            t += hi;
+            pre = zi;
+            path.push((t, zi));
+            impact_time = Some(t);
+            break;
+        }
+        t += h;
+        z = zn;
+        path.push((t, z));
+        if t <= period {
+            let (zp, _) = plan(t)?;
+            max_dev = max_dev.max((0..4).map(|i| (z[i] - zp[i]).abs()).fold(0.0, f64::max));
+        }
+        h *= (0.9 * (scale / err.max(1e-300)).powf(0.2)).clamp(0.2, 5.0);
+    }
+    let (period_error, periodicity_error) = match impact_time {
+        Some(ti) => {
+            let imp = model.impact(&[pre[0], pre[1]], &[pre[2], pre[3]])?;
+            let zp = [imp.q_plus[0], imp.q_plus[1], imp.dq_plus[0], imp.dq_plus[1]];
+            (
+                (ti - period).abs(),
+                (0..4).map(|i| (zp[i] - z0[i]).abs()).fold(0.0, f64::max),
+            )
+        }
+        None => (f64::INFINITY, f64::INFINITY),
+    };
+    Ok(SimResult {
+        path,
+        impact_time,
+        max_deviation: max_dev,
+        period_error,
+        periodicity_error,
+    })
+}

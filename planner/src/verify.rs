@@ -1,0 +1,257 @@
+//! Verification of a planned step: every constraint of its stage on a grid
+//! `verify_factor ×` finer than the optimiser's, plus a forward simulation.
+//! A stage counts as feasible only if this passes.
+
+use crate::gait;
+use crate::problem::step_length;
+use crate::samples::{self, Sample};
+use crate::settings::PlanSettings;
+use crate::simulate::{self, SimOptions, SimResult};
+use crate::stage::Stage;
+use model_dsl::runtime::{Model, ModelError};
+use serde::Serialize;
+
+/// Simulation checks: deviation, period and periodicity errors must stay below this.
+pub const SIM_TOL: f64 = 1e-5;
+
+/// Measured quantities of one planned step (dense grid and simulation).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Dense grid intervals.
+    pub dense_intervals: usize,
+    /// Step period.
+    pub period: f64,
+    /// Mid time.
+    pub t_mid: f64,
+    /// Step length `2 |sin q1⁻|`.
+    pub step_length: f64,
+    /// Average speed `L/T`.
+    pub speed: f64,
+    /// `max |ÿ|`.
+    pub max_ydd: f64,
+    /// `min h` over the interior of the step.
+    pub min_h: f64,
+    /// `min N`.
+    pub min_normal: f64,
+    /// `max q̇1`.
+    pub max_dq1: f64,
+    /// Swing reversal time `t_r` (stages with the swing constraint; else `0`).
+    pub t_reversal: f64,
+    /// `min φ̇` on `[t_r, T]`.
+    pub min_swing_rate: f64,
+    /// `max φ̇` on `[0, t_r]`.
+    pub max_back_rate: f64,
+    /// Back-swing left: `φ(0) − min φ` over the step (radians).
+    pub back_swing: f64,
+    /// `q1` and `φ = q1 + q2 − π` at `t_m`.
+    pub q_at_mid: [f64; 2],
+    /// `max |F_T| / N` over the step (required friction coefficient).
+    pub required_friction: f64,
+    /// Impact impulse `[tangential, normal]`.
+    pub impulse: [f64; 2],
+    /// `|impulse_T| / impulse_N`.
+    pub impact_friction: f64,
+    /// Vertical velocity of the trailing foot right after impact.
+    pub lift_off_velocity: f64,
+    /// Swing rate right after impact (= `q̇1⁻` by the trailing leg's momentum).
+    pub swing_rate_after_impact: f64,
+    /// `∫u² dt` on the dense grid.
+    pub energy: f64,
+    /// Cost of transport `∫u² dt / L`.
+    pub cost_of_transport: f64,
+    /// `max |u|`.
+    pub max_u: f64,
+    /// Simulation: max deviation from the plan.
+    pub sim_max_deviation: f64,
+    /// Simulation: `|t_impact − T|`.
+    pub sim_period_error: f64,
+    /// Simulation: periodicity error through the impact map.
+    pub sim_periodicity_error: f64,
+}
+
+/// The outcome of verification.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Verification {
+    /// All checks of the stage passed.
+    pub passed: bool,
+    /// The failed checks, one line each.
+    pub failures: Vec<String>,
+    /// Measured numbers.
+    pub metrics: Metrics,
+}
+
+/// Dense samples, simulation and verification of `x` as a `stage` gait.
+pub fn verify<M: Model>(
+    model: &M,
+    settings: &PlanSettings,
+    stage: Stage,
+    x: &[f64],
+) -> Result<(Vec<Sample>, SimResult, Verification), ModelError> {
+    let n = settings.grid * settings.verify_factor;
+    let (g, dense) = samples::dense(model, x, settings.fourier_terms, n)?;
+    let sim = simulate::simulate(model, &g, &SimOptions::default())?;
+    let period = x[gait::PERIOD];
+    let t_mid = x[gait::T_MID];
+    let t_r = if stage.swing() {
+        x[gait::S_REV] * period
+    } else {
+        0.0
+    };
+    let tol = settings.verify_tol;
+    let fold = |it: &mut dyn Iterator<Item = f64>, max: bool| {
+        it.fold(
+            if max {
+                f64::NEG_INFINITY
+            } else {
+                f64::INFINITY
+            },
+            |a, v| {
+                if v.is_nan() {
+                    f64::NAN
+                } else if max {
+                    a.max(v)
+                } else {
+                    a.min(v)
+                }
+            },
+        )
+    };
+    let interior = |s: &&Sample| s.t > 1e-12 && s.t < period - 1e-12;
+    let l = step_length(x[gait::Q1_MINUS]);
+    let energy: f64 = dense
+        .windows(2)
+        .map(|p| 0.5 * (p[1].t - p[0].t) * (p[0].u * p[0].u + p[1].u * p[1].u))
+        .sum();
+    let mid = dense
+        .iter()
+        .min_by(|a, b| (a.t - t_mid).abs().total_cmp(&(b.t - t_mid).abs()))
+        .cloned();
+    let phi0 = dense.first().map(Sample::swing_angle).unwrap_or(f64::NAN);
+    let imp = &g.impact;
+    let m = Metrics {
+        dense_intervals: n,
+        period,
+        t_mid,
+        step_length: l,
+        speed: l / period,
+        max_ydd: fold(&mut dense.iter().map(|s| s.y[2].abs()), true),
+        min_h: fold(&mut dense.iter().filter(interior).map(|s| s.h), false),
+        min_normal: fold(&mut dense.iter().map(|s| s.normal), false),
+        max_dq1: fold(&mut dense.iter().map(|s| s.dq[0]), true),
+        t_reversal: t_r,
+        min_swing_rate: fold(
+            &mut dense.iter().filter(|s| s.t >= t_r).map(Sample::swing_rate),
+            false,
+        ),
+        max_back_rate: fold(
+            &mut dense.iter().filter(|s| s.t <= t_r).map(Sample::swing_rate),
+            true,
+        ),
+        back_swing: phi0 - fold(&mut dense.iter().map(Sample::swing_angle), false),
+        q_at_mid: mid
+            .map(|s| [s.q[0], s.swing_angle()])
+            .unwrap_or([f64::NAN; 2]),
+        required_friction: fold(
+            &mut dense.iter().map(|s| s.tangential.abs() / s.normal),
+            true,
+        ),
+        impulse: imp.impulse,
+        impact_friction: imp.impulse[0].abs() / imp.impulse[1],
+        lift_off_velocity: imp.trailing_foot_velocity[1],
+        swing_rate_after_impact: imp.dq_plus[0] + imp.dq_plus[1],
+        energy,
+        cost_of_transport: energy / l,
+        max_u: fold(&mut dense.iter().map(|s| s.u.abs()), true),
+        sim_max_deviation: sim.max_deviation,
+        sim_period_error: sim.period_error,
+        sim_periodicity_error: sim.periodicity_error,
+    };
+    let mut fails = Vec::new();
+    let mut check = |ok: bool, what: String| {
+        if !ok {
+            fails.push(what);
+        }
+    };
+    let finite = dense
+        .iter()
+        .all(|s| s.q.iter().chain(&s.dq).chain([&s.u]).all(|v| v.is_finite()));
+    check(finite, "states are not real (|ÿ| ≥ 1 somewhere)".into());
+    check(
+        m.max_ydd <= 1.0 - settings.ydd_margin + tol,
+        format!(
+            "(40) max|ÿ| = {:.6} > {:.6}",
+            m.max_ydd,
+            1.0 - settings.ydd_margin
+        ),
+    );
+    if stage.has_objective() {
+        check(
+            m.sim_max_deviation <= SIM_TOL
+                && m.sim_period_error <= SIM_TOL
+                && m.sim_periodicity_error <= SIM_TOL,
+            format!(
+                "simulation: deviation {:.2e}, |t_impact − T| {:.2e}, periodicity {:.2e} (limit {SIM_TOL:.0e})",
+                m.sim_max_deviation, m.sim_period_error, m.sim_periodicity_error
+            ),
+        );
+    }
+    if stage.forward_stance() {
+        check(
+            m.max_dq1 <= tol,
+            format!("(38) max q̇1 = {:.3e} > 0", m.max_dq1),
+        );
+    }
+    if stage.swing() {
+        check(
+            m.min_swing_rate >= -tol,
+            format!("(41) min φ̇ on [t_r, T] = {:.3e} < 0", m.min_swing_rate),
+        );
+        check(
+            m.max_back_rate <= tol,
+            format!("(41) max φ̇ on [0, t_r] = {:.3e} > 0", m.max_back_rate),
+        );
+    }
+    if stage.contact() {
+        check(
+            m.min_normal >= -tol,
+            format!("(36) min N = {:.3e} < 0", m.min_normal),
+        );
+        check(
+            m.min_h >= -tol,
+            format!("(37) min h = {:.3e} < 0 (tolerance {tol:.0e})", m.min_h),
+        );
+        check(
+            m.q_at_mid[0].abs() <= settings.q1_mid_max,
+            format!("(39) |q_m1| = {:.3e}", m.q_at_mid[0]),
+        );
+        check(
+            m.impulse[1] > 0.0,
+            format!("impact normal impulse {:.3e} ≤ 0", m.impulse[1]),
+        );
+        check(
+            m.lift_off_velocity >= -tol,
+            format!(
+                "trailing foot does not lift off (ż = {:.3e})",
+                m.lift_off_velocity
+            ),
+        );
+        if let Some(mu) = settings.friction {
+            check(
+                m.required_friction <= mu + tol && m.impact_friction <= mu + tol,
+                format!(
+                    "friction needs {:.3}/{:.3} > μ = {mu}",
+                    m.required_friction, m.impact_friction
+                ),
+            );
+        }
+    }
+    Ok((
+        dense,
+        sim,
+        Verification {
+            passed: fails.is_empty(),
+            failures: fails,
+            metrics: m,
+        },
+    ))
+}
