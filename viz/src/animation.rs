@@ -1,5 +1,6 @@
 //! Stick-figure walking animation as an animated GIF with a fixed small palette.
 
+use std::collections::HashMap;
 use std::path::Path;
 
 use crate::error::{VizError, invalid};
@@ -339,24 +340,34 @@ pub fn animate_gif(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec
         let mut enc = ::gif::Encoder::new(&mut out, w16, h16, &flat).map_err(enc_err)?;
         enc.set_repeat(::gif::Repeat::Infinite).map_err(enc_err)?;
         let delay = (100.0 / f64::from(opts.fps)).round() as u16;
-        let mut cache = std::collections::HashMap::new();
+        let mut cache = HashMap::new();
         for &i in &order {
             let pm = rasterise(&frame_scene(&frames[i], &v, opts))?;
-            let idx: Vec<u8> = pm
-                .data()
-                .chunks_exact(4)
-                .map(|px| {
-                    *cache
-                        .entry([px[0], px[1], px[2]])
-                        .or_insert_with(|| nearest(&pal, px))
-                })
-                .collect();
+            let idx = quantise(pm.data(), &pal, &mut cache);
             let mut frame = ::gif::Frame::from_indexed_pixels(w16, h16, idx, None);
             frame.delay = delay;
             enc.write_frame(&frame).map_err(enc_err)?;
         }
     }
     Ok(out)
+}
+
+/// Maps RGBA pixels to palette indices (nearest colour, memoised; runs of one colour are cheap).
+fn quantise(rgba: &[u8], pal: &[Color], cache: &mut HashMap<[u8; 3], u8>) -> Vec<u8> {
+    let mut last: Option<([u8; 3], u8)> = None;
+    rgba.chunks_exact(4)
+        .map(|px| {
+            let rgb = [px[0], px[1], px[2]];
+            match last {
+                Some((c, i)) if c == rgb => i,
+                _ => {
+                    let i = *cache.entry(rgb).or_insert_with(|| nearest(pal, px));
+                    last = Some((rgb, i));
+                    i
+                }
+            }
+        })
+        .collect()
 }
 
 /// Index of the palette colour nearest to an RGB(A) pixel.
@@ -377,4 +388,132 @@ pub fn write_gif(
     let bytes = animate_gif(frames, opts)?;
     atomic_write(path, &bytes)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn walk() -> Vec<StickFrame> {
+        (0..120)
+            .map(|i| {
+                let k = (i / 30) as f64;
+                let s = (i % 30) as f64 / 30.0;
+                let th = 0.3 - 0.6 * s;
+                let hip = [0.6 * k - th.sin(), th.cos()];
+                StickFrame {
+                    t: i as f64 * 0.02,
+                    stance_foot: [0.6 * k, 0.0],
+                    hip,
+                    swing_foot: [hip[0] + th.sin(), 0.02],
+                }
+            })
+            .collect()
+    }
+
+    /// Pixel positions of the two legs' end points (the leg polylines) in a frame scene.
+    fn leg_points(s: &Scene) -> Vec<(f32, f32)> {
+        s.shapes
+            .iter()
+            .filter_map(|sh| match sh {
+                Shape::Line { pts, color, .. } if *color == STANCE || *color == SWING => {
+                    Some(pts.clone())
+                }
+                _ => None,
+            })
+            .flatten()
+            .collect()
+    }
+
+    #[test]
+    fn walker_stays_in_view() {
+        let frames = walk();
+        for camera in [
+            Camera::FitAll,
+            Camera::FollowHip { width: 0.0 },
+            Camera::FollowHip { width: 3.0 },
+        ] {
+            let opts = AnimationOptions {
+                camera,
+                ..AnimationOptions::default()
+            };
+            let v = view(&frames, &opts);
+            for f in &frames {
+                let s = frame_scene(f, &v, &opts);
+                let pts = leg_points(&s);
+                assert_eq!(pts.len(), 4);
+                for (x, y) in pts {
+                    assert!(
+                        x > 0.0 && x < opts.width as f32 && y > 0.0 && y < opts.height as f32,
+                        "{camera:?} {x} {y}"
+                    );
+                }
+                if let Camera::FollowHip { .. } = camera {
+                    // The hip is the first point of each leg and sits in the middle column.
+                    let hx = leg_points(&s)[0].0;
+                    assert!((hx - opts.width as f32 / 2.0).abs() < 1e-3);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn world_scale_is_isotropic_and_ground_at_z0() {
+        let frames = walk();
+        let opts = AnimationOptions::default();
+        let v = view(&frames, &opts);
+        let s = frame_scene(&frames[0], &v, &opts);
+        let pts = leg_points(&s);
+        let f = frames[0];
+        // Stance foot is on the ground line: its pixel row equals the ground line's row.
+        let ground_y = s
+            .shapes
+            .iter()
+            .find_map(|sh| match sh {
+                Shape::Line { pts, color, .. }
+                    if *color == INK && pts.len() == 2 && pts[0].1 == pts[1].1 =>
+                {
+                    Some(pts[0].1)
+                }
+                _ => None,
+            })
+            .unwrap();
+        assert!((pts[3].1 - ground_y).abs() < 1e-3);
+        // Leg length in pixels equals leg length in metres times the scale.
+        let (dx, dy) = (pts[3].0 - pts[2].0, pts[3].1 - pts[2].1);
+        let leg = (f.stance_foot[0] - f.hip[0]).hypot(f.stance_foot[1] - f.hip[1]);
+        assert!(((dx.hypot(dy) as f64) - leg * v.scale).abs() < 1e-2);
+    }
+
+    #[test]
+    fn schedule_holds_the_latest_frame() {
+        let frames = walk(); // t = 0, 0.02, .., 2.38
+        let opts = AnimationOptions {
+            fps: 10,
+            ..AnimationOptions::default()
+        };
+        let idx = schedule(&frames, &opts).unwrap();
+        assert_eq!(idx.len(), 24);
+        for (k, &i) in idx.iter().enumerate() {
+            let t = k as f64 * 0.1;
+            assert!(
+                frames[i].t <= t + 1e-9 && (i + 1 == frames.len() || frames[i + 1].t > t + 1e-9)
+            );
+        }
+    }
+
+    #[test]
+    fn quantise_maps_palette_colours_exactly() {
+        let pal = palette();
+        assert_eq!(pal.len(), 32);
+        let rgba: Vec<u8> = pal
+            .iter()
+            .take(20)
+            .flat_map(|c| [c.0, c.1, c.2, 255])
+            .collect();
+        let idx = quantise(&rgba, &pal, &mut HashMap::new());
+        for (k, &i) in idx.iter().enumerate() {
+            assert_eq!(pal[i as usize], pal[k]);
+        }
+    }
 }
