@@ -16,8 +16,9 @@ pub struct Arena {
     nodes: Vec<Node>,
     map: HashMap<Node, Id>,
     /// Memo of `simplify`: input id → canonical id.
-    #[allow(dead_code)]
     pub(crate) simp_memo: HashMap<Id, Id>,
+    /// Memo of the rational-function form of each id.
+    pub(crate) rf_memo: HashMap<Id, super::simplify::RatFun>,
 }
 
 impl Arena {

@@ -1,5 +1,5 @@
 //! Symbolic differentiation. The derivative of each elementary function is
-//! a named rule in [`FUNC_RULES`]; sums, products and powers follow the
+//! a named rule in [`DIFF_RULES`]; sums, products and powers follow the
 //! usual calculus.
 
 use super::arena::Arena;
@@ -17,7 +17,7 @@ pub struct DiffRule {
 }
 
 /// The derivative of every elementary function.
-pub const FUNC_RULES: &[DiffRule] = &[
+pub const DIFF_RULES: &[DiffRule] = &[
     DiffRule {
         name: "d-sin",
         func: Func::Sin,
@@ -93,10 +93,10 @@ fn one_over_sqrt_1_minus_sq(a: &mut Arena, x: Id, sign: i64) -> Id {
 
 /// The rule for `f`.
 pub fn rule(f: Func) -> &'static DiffRule {
-    FUNC_RULES
+    DIFF_RULES
         .iter()
         .find(|r| r.func == f)
-        .unwrap_or(&FUNC_RULES[0])
+        .unwrap_or(&DIFF_RULES[0])
 }
 
 impl Arena {

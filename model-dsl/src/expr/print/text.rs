@@ -120,8 +120,8 @@ fn frac(a: &Arena, fr: &Fraction, signed: bool) -> (String, u8) {
         if den.is_empty() {
             (n, P_MUL)
         } else {
-            let d = if den.len() == 1 && den[0].1 >= P_POW {
-                den.pop().unwrap_or_default().0
+            let d = if den.len() == 1 {
+                paren(den.pop().unwrap_or_default(), P_POW)
             } else {
                 format!(
                     "({})",

@@ -1,18 +1,415 @@
 //! Canonical simplification.
+//!
+//! Every expression is brought to a rational function `N / (f1^k1 … fn^kn)`
+//! over *atoms* (symbols, canonical function applications, non-integer
+//! powers): `N` is an expanded Laurent polynomial with exact rational
+//! coefficients, each `fi` a primitive polynomial (integer coprime
+//! coefficients, first term positive, no monomial factor). Factors that
+//! divide `N` exactly are cancelled, so `2*(1/2 - eps)/(1 - 2*eps)` is `1`.
+//! Products are reduced by the rules in [`rules`] (`sin(x)^2 → 1 - cos(x)^2`,
+//! `sqrt(a)^2 → a`, …) and function applications by [`rules::FUNC_RULES`].
+//! The result is rebuilt as nodes in a structural order that does not
+//! depend on insertion history; see [`Arena::simplify`].
+
+mod order;
+mod poly;
+pub(crate) mod rules;
+
+pub(crate) use order::cmp as structural_cmp;
+use poly::{Mono, Poly};
 
 use super::arena::Arena;
-use super::node::Id;
+use super::node::{Id, Node, Rational, rat_as_i64};
+use num_traits::{One, Signed};
+use std::cmp::Ordering;
+
+/// A rational function: expanded numerator over normalised factors.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct RatFun {
+    pub num: Poly,
+    pub den: Vec<(Poly, u32)>,
+}
+
+impl RatFun {
+    pub fn constant(c: Rational) -> Self {
+        RatFun {
+            num: Poly::constant(c),
+            den: Vec::new(),
+        }
+    }
+    pub fn int(v: i64) -> Self {
+        Self::constant(Rational::from_integer(v.into()))
+    }
+    pub fn atom(id: Id) -> Self {
+        RatFun {
+            num: Poly::monomial(vec![(id, 1)], Rational::one()),
+            den: Vec::new(),
+        }
+    }
+    pub fn poly(p: Poly) -> Self {
+        RatFun {
+            num: p,
+            den: Vec::new(),
+        }
+    }
+    pub fn as_constant(&self) -> Option<Rational> {
+        if self.den.is_empty() {
+            self.num.as_constant()
+        } else {
+            None
+        }
+    }
+}
+
+/// Sums of more terms than this are not raised to integer powers above 16.
+const MAX_EXPAND_POW: i64 = 16;
 
 impl Arena {
-    /// Canonical form of `e` (idempotent: `simplify(simplify(e)) == simplify(e)`).
+    /// Canonical form of `e`: idempotent, and equal (same [`Id`]) for
+    /// expressions that are equal as rational functions of their atoms
+    /// after the reduction rules. Results are memoised in the arena.
     pub fn simplify(&mut self, e: Id) -> Id {
-        e
+        if let Some(&c) = self.simp_memo.get(&e) {
+            return c;
+        }
+        let rf = self.rf(e);
+        let id = self.build(&rf);
+        self.simp_memo.insert(e, id);
+        self.simp_memo.insert(id, id);
+        id
     }
 
-    /// `num / den` simplified, with exact polynomial division where `den`
-    /// divides `num`.
+    /// `num / den` simplified; polynomial factors of `den` that divide
+    /// `num` exactly cancel (same as `simplify(div(num, den))`).
     pub fn cancel(&mut self, num: Id, den: Id) -> Id {
         let q = self.div(num, den);
         self.simplify(q)
     }
+
+    /// The rational function of `e` (memoised).
+    pub(crate) fn rf(&mut self, e: Id) -> RatFun {
+        if let Some(r) = self.rf_memo.get(&e) {
+            return r.clone();
+        }
+        let r = match self.node(e).clone() {
+            Node::Num(r) => RatFun::constant(r),
+            Node::Float(_) | Node::Sym(_) => RatFun::atom(e),
+            Node::Add(v) => {
+                let mut acc = RatFun::int(0);
+                for c in v {
+                    let x = self.rf(c);
+                    acc = self.rf_add(&acc, &x);
+                }
+                acc
+            }
+            Node::Mul(v) => {
+                let mut acc = RatFun::int(1);
+                for c in v {
+                    let x = self.rf(c);
+                    acc = self.rf_mul(&acc, &x);
+                }
+                acc
+            }
+            Node::Pow(b, k) => self.rf_pow(b, k),
+            Node::Func(f, x) => {
+                let cx = self.simplify(x);
+                rules::apply(self, f, cx)
+            }
+        };
+        self.rf_memo.insert(e, r.clone());
+        r
+    }
+
+    fn rf_pow(&mut self, b: Id, k: Id) -> RatFun {
+        let ck = self.simplify(k);
+        let rb = self.rf(b);
+        if let Some(r) = self.as_rational(ck).cloned() {
+            if let Some(n) = rat_as_i64(&r) {
+                let big = rb.num.len() > 1 && n.abs() > MAX_EXPAND_POW;
+                let zero_inv = n < 0 && rb.num.is_zero();
+                if !big && !zero_inv && n.abs() <= i32::MAX as i64 {
+                    return self.rf_powi(&rb, n as i32);
+                }
+            } else if let (Some(n), Some(q)) = (
+                rat_as_i64(&Rational::from_integer(r.numer().clone())),
+                rat_as_i64(&Rational::from_integer(r.denom().clone())),
+            ) && n.abs() <= 64
+                && q <= 64
+            {
+                // b^(n/q) = (b^(1/q))^n, with b^(1/2) = sqrt(b)
+                let cb = self.build(&rb);
+                let root = if q == 2 {
+                    rules::apply(self, super::node::Func::Sqrt, cb)
+                } else {
+                    let e = self.rational(1, q);
+                    RatFun::atom(self.insert(Node::Pow(cb, e)))
+                };
+                return self.rf_powi(&root, n as i32);
+            }
+        }
+        if let Some(c) = rb.as_constant()
+            && c.is_one()
+        {
+            return RatFun::int(1);
+        }
+        let cb = self.build(&rb);
+        let id = self.insert(Node::Pow(cb, ck));
+        RatFun::atom(id)
+    }
+
+    pub(crate) fn rf_add(&mut self, a: &RatFun, b: &RatFun) -> RatFun {
+        if a.num.is_zero() {
+            return b.clone();
+        }
+        if b.num.is_zero() {
+            return a.clone();
+        }
+        if a.den == b.den {
+            let r = RatFun {
+                num: a.num.add(&b.num),
+                den: a.den.clone(),
+            };
+            return self.rf_cancel(r);
+        }
+        // Common denominator: the union of factors at their larger multiplicity.
+        let mut l = a.den.clone();
+        for (f, k) in &b.den {
+            match l.iter_mut().find(|(g, _)| g == f) {
+                Some((_, j)) => *j = (*j).max(*k),
+                None => l.push((f.clone(), *k)),
+            }
+        }
+        let lift = |s: &mut Arena, x: &RatFun| {
+            let mut acc = RatFun::poly(x.num.clone());
+            for (f, k) in &l {
+                let have = x.den.iter().find(|(g, _)| g == f).map_or(0, |p| p.1);
+                if k > &have {
+                    let fk = RatFun::poly(f.pow(k - have));
+                    acc = s.rf_mul(&acc, &fk);
+                }
+            }
+            acc
+        };
+        let na = lift(self, a);
+        let nb = lift(self, b);
+        let sum = if na.den.is_empty() && nb.den.is_empty() {
+            RatFun::poly(na.num.add(&nb.num))
+        } else {
+            self.rf_add(&na, &nb)
+        };
+        let inv = RatFun {
+            num: Poly::constant(Rational::one()),
+            den: l,
+        };
+        self.rf_mul(&sum, &inv)
+    }
+
+    pub(crate) fn rf_mul(&mut self, a: &RatFun, b: &RatFun) -> RatFun {
+        if a.num.is_zero() || b.num.is_zero() {
+            return RatFun::int(0);
+        }
+        let mut den = a.den.clone();
+        merge(&mut den, &b.den);
+        let r = self.reduce(a.num.mul(&b.num));
+        merge(&mut den, &r.den);
+        self.rf_cancel(RatFun { num: r.num, den })
+    }
+
+    pub(crate) fn rf_recip(&mut self, a: &RatFun) -> RatFun {
+        if a.num.is_zero() {
+            let z = self.int(0);
+            let m1 = self.int(-1);
+            let id = self.insert(Node::Pow(z, m1));
+            return RatFun::atom(id);
+        }
+        let (c, m, g) = self.normalize_factor(&a.num);
+        let inv_m: Mono = m.iter().map(|&(x, e)| (x, -e)).collect();
+        let mut r = RatFun {
+            num: Poly::monomial(inv_m, c.recip()),
+            den: Vec::new(),
+        };
+        if g.as_constant().is_none() {
+            r.den.push((g, 1));
+        }
+        for (f, k) in &a.den {
+            let fk = RatFun::poly(f.pow(*k));
+            r = self.rf_mul(&r, &fk);
+        }
+        self.rf_cancel(r)
+    }
+
+    pub(crate) fn rf_powi(&mut self, a: &RatFun, n: i32) -> RatFun {
+        if n < 0 {
+            let r = self.rf_recip(a);
+            return self.rf_powi(&r, -n);
+        }
+        let mut acc = RatFun::int(1);
+        let mut base = a.clone();
+        let mut n = n as u32;
+        while n > 0 {
+            if n & 1 == 1 {
+                acc = self.rf_mul(&acc, &base);
+            }
+            n >>= 1;
+            if n > 0 {
+                base = self.rf_mul(&base, &base);
+            }
+        }
+        acc
+    }
+
+    /// Cancel denominator factors that divide the numerator exactly.
+    fn rf_cancel(&mut self, mut r: RatFun) -> RatFun {
+        if r.num.is_zero() {
+            return RatFun::int(0);
+        }
+        for (f, k) in r.den.iter_mut() {
+            while *k > 0 {
+                match r.num.div_exact(f) {
+                    Some(q) => {
+                        r.num = q;
+                        *k -= 1;
+                    }
+                    None => break,
+                }
+            }
+        }
+        r.den.retain(|(_, k)| *k > 0);
+        r
+    }
+
+    /// `p = c * m * g` with `g` primitive, first term positive, proper.
+    pub(crate) fn normalize_factor(&mut self, p: &Poly) -> (Rational, Mono, Poly) {
+        let m = p.mono_content();
+        let inv: Mono = m.iter().map(|&(x, e)| (x, -e)).collect();
+        let g1 = p.mul_mono(&inv, &Rational::one());
+        let mut c = g1.content();
+        let mut g = g1.scale(&c.recip());
+        let first = self.first_mono(&g);
+        if g.first_is_negative(&first) {
+            c = -c;
+            g = g.neg();
+        }
+        (c, m, g)
+    }
+
+    /// The first monomial of `p` in reading order.
+    pub(crate) fn first_mono(&self, p: &Poly) -> Mono {
+        p.terms
+            .keys()
+            .min_by(|x, y| self.mono_cmp(x, y))
+            .cloned()
+            .unwrap_or_default()
+    }
+
+    /// Reading order of monomials: total degree, then atoms structurally
+    /// (higher power of the same atom first).
+    pub(crate) fn mono_cmp(&self, x: &Mono, y: &Mono) -> Ordering {
+        let deg = |m: &Mono| m.iter().map(|&(_, e)| e as i64).sum::<i64>();
+        deg(x).cmp(&deg(y)).then_with(|| {
+            let sx = self.sorted_atoms(x);
+            let sy = self.sorted_atoms(y);
+            for (a, b) in sx.iter().zip(&sy) {
+                let o = structural_cmp(self, a.0, b.0).then(b.1.cmp(&a.1));
+                if o != Ordering::Equal {
+                    return o;
+                }
+            }
+            sx.len().cmp(&sy.len())
+        })
+    }
+
+    fn sorted_atoms(&self, m: &Mono) -> Mono {
+        let mut v = m.clone();
+        v.sort_by(|a, b| structural_cmp(self, a.0, b.0));
+        v
+    }
+
+    /// Canonical nodes of a rational function.
+    pub(crate) fn build(&mut self, r: &RatFun) -> Id {
+        let num = self.build_poly(&r.num);
+        if r.den.is_empty() {
+            return num;
+        }
+        let mut factors = match self.node(num).clone() {
+            Node::Mul(v) => v,
+            Node::Num(c) if c.is_one() => vec![],
+            _ => vec![num],
+        };
+        let mut dens = Vec::new();
+        for (f, k) in &r.den {
+            let b = self.build_poly(f);
+            let e = self.int(-(*k as i64));
+            dens.push(self.insert(Node::Pow(b, e)));
+        }
+        dens.sort_by(|a, b| structural_cmp(self, *a, *b));
+        factors.extend(dens);
+        if factors.len() == 1 {
+            return factors[0];
+        }
+        self.insert(Node::Mul(factors))
+    }
+
+    fn build_poly(&mut self, p: &Poly) -> Id {
+        let mut monos: Vec<&Mono> = p.terms.keys().collect();
+        monos.sort_by(|x, y| self.mono_cmp(x, y));
+        let monos: Vec<Mono> = monos.into_iter().cloned().collect();
+        let mut terms = Vec::with_capacity(monos.len());
+        for m in monos {
+            let c = p.terms[&m].clone();
+            terms.push(self.build_term(&m, &c));
+        }
+        match terms.len() {
+            0 => self.int(0),
+            1 => terms[0],
+            _ => self.insert(Node::Add(terms)),
+        }
+    }
+
+    fn build_term(&mut self, m: &Mono, c: &Rational) -> Id {
+        let mut fs = Vec::with_capacity(m.len() + 1);
+        let atoms = self.sorted_atoms(m);
+        // positive powers first, then the denominator
+        let (pos, neg): (Vec<_>, Vec<_>) = atoms.into_iter().partition(|&(_, e)| e > 0);
+        for (x, e) in pos.into_iter().chain(neg) {
+            if e == 1 {
+                fs.push(x);
+            } else {
+                let k = self.int(e as i64);
+                fs.push(self.insert(Node::Pow(x, k)));
+            }
+        }
+        if fs.is_empty() {
+            return self.rat(c.clone());
+        }
+        if !c.is_one() {
+            let n = self.rat(c.clone());
+            fs.insert(0, n);
+        }
+        if fs.len() == 1 {
+            fs[0]
+        } else {
+            self.insert(Node::Mul(fs))
+        }
+    }
+
+    /// Whether the canonical `e` reads as negative (its first term has a
+    /// negative coefficient).
+    pub(crate) fn reads_negative(&mut self, e: Id) -> bool {
+        let r = self.rf(e);
+        let first = self.first_mono(&r.num);
+        r.num.coeff_of(&first).is_some_and(|c| c.is_negative())
+    }
 }
+
+fn merge(den: &mut Vec<(Poly, u32)>, other: &[(Poly, u32)]) {
+    for (f, k) in other {
+        match den.iter_mut().find(|(g, _)| g == f) {
+            Some((_, j)) => *j += k,
+            None => den.push((f.clone(), *k)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
