@@ -5,6 +5,7 @@ use std::path::Path;
 
 use crate::error::{VizError, invalid};
 use crate::io::atomic_write;
+use crate::palette::{palette, quantise};
 use crate::raster::rasterise;
 use crate::scene::{Anchor, Color, Scene, Shape};
 use crate::ticks::{format_tick, nice_step};
@@ -106,26 +107,6 @@ const GROUND: Color = Color(228, 224, 214);
 const STANCE: Color = Color(31, 90, 180);
 const SWING: Color = Color(210, 60, 40);
 const INK: Color = Color(40, 40, 40);
-
-/// The fixed GIF palette: base colours and tints towards white and the ground colour
-/// (so anti-aliased edges map to something close), padded to 32 entries.
-fn palette() -> Vec<Color> {
-    let mix = |a: Color, b: Color, t: f32| {
-        let m = |x: u8, y: u8| (f32::from(x) * (1.0 - t) + f32::from(y) * t).round() as u8;
-        Color(m(a.0, b.0), m(a.1, b.1), m(a.2, b.2))
-    };
-    let mut p = vec![Color::WHITE, Color::BLACK, GROUND];
-    for c in [STANCE, SWING, INK] {
-        p.push(c);
-        for t in [0.3, 0.6, 0.85] {
-            p.push(mix(c, Color::WHITE, t));
-        }
-        p.push(mix(c, GROUND, 0.5));
-    }
-    p.push(mix(INK, GROUND, 0.8));
-    p.resize(32, Color::BLACK);
-    p
-}
 
 /// Input frame indices shown in the GIF, in order.
 fn schedule(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec<usize>, VizError> {
@@ -331,7 +312,7 @@ pub fn animate_gif(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec
     check_frames(frames)?;
     let order = schedule(frames, opts)?;
     let v = view(frames, opts);
-    let pal = palette();
+    let pal = palette(&[STANCE, SWING, INK], GROUND);
     let flat: Vec<u8> = pal.iter().flat_map(|c| [c.0, c.1, c.2]).collect();
     let (w16, h16) = (opts.width as u16, opts.height as u16);
     let enc_err = |e: ::gif::EncodingError| VizError::Encode(e.to_string());
@@ -350,33 +331,6 @@ pub fn animate_gif(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec
         }
     }
     Ok(out)
-}
-
-/// Maps RGBA pixels to palette indices (nearest colour, memoised; runs of one colour are cheap).
-fn quantise(rgba: &[u8], pal: &[Color], cache: &mut HashMap<[u8; 3], u8>) -> Vec<u8> {
-    let mut last: Option<([u8; 3], u8)> = None;
-    rgba.chunks_exact(4)
-        .map(|px| {
-            let rgb = [px[0], px[1], px[2]];
-            match last {
-                Some((c, i)) if c == rgb => i,
-                _ => {
-                    let i = *cache.entry(rgb).or_insert_with(|| nearest(pal, px));
-                    last = Some((rgb, i));
-                    i
-                }
-            }
-        })
-        .collect()
-}
-
-/// Index of the palette colour nearest to an RGB(A) pixel.
-fn nearest(pal: &[Color], px: &[u8]) -> u8 {
-    let d = |c: &Color| {
-        let e = |a: u8, b: u8| (i32::from(a) - i32::from(b)).pow(2);
-        e(c.0, px[0]) + e(c.1, px[1]) + e(c.2, px[2])
-    };
-    (0..pal.len()).min_by_key(|&i| d(&pal[i])).unwrap_or(0) as u8
 }
 
 /// [`animate_gif`] written atomically to `path`.
@@ -499,21 +453,6 @@ mod tests {
             assert!(
                 frames[i].t <= t + 1e-9 && (i + 1 == frames.len() || frames[i + 1].t > t + 1e-9)
             );
-        }
-    }
-
-    #[test]
-    fn quantise_maps_palette_colours_exactly() {
-        let pal = palette();
-        assert_eq!(pal.len(), 32);
-        let rgba: Vec<u8> = pal
-            .iter()
-            .take(20)
-            .flat_map(|c| [c.0, c.1, c.2, 255])
-            .collect();
-        let idx = quantise(&rgba, &pal, &mut HashMap::new());
-        for (k, &i) in idx.iter().enumerate() {
-            assert_eq!(pal[i as usize], pal[k]);
         }
     }
 }

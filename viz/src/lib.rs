@@ -23,6 +23,7 @@ mod error;
 mod font;
 mod io;
 mod layout;
+mod palette;
 mod plot;
 mod raster;
 mod scene;

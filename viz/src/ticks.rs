@@ -57,6 +57,15 @@ pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Ticks {
     loop {
         let k0 = (lo / step - 1e-6).ceil();
         let k1 = (hi / step + 1e-6).floor();
+        if !(k1 - k0 <= 1000.0) {
+            // Only for absurd spans (overflowing or sub-normal): just the end points.
+            return Ticks {
+                lo,
+                hi,
+                step: hi - lo,
+                values: vec![lo, hi],
+            };
+        }
         if k1 > k0 {
             let values = (0..=(k1 - k0) as i64)
                 .map(|i| snap((k0 + i as f64) * step, step))
@@ -158,6 +167,10 @@ mod tests {
         assert!(t.lo <= -1.0 && t.hi >= 1.0);
         let t = nice_ticks(f64::NAN, 1.0, 5);
         assert_eq!((t.lo, t.hi), (0.0, 1.0));
+        for (lo, hi) in [(-1e308, 1e308), (1e-320, 3e-320), (5e15, 5e15 + 1.0)] {
+            let t = nice_ticks(lo, hi, 5);
+            assert!(t.values.len() >= 2 && t.values.len() <= 1001, "{lo} {hi}");
+        }
         let t = nice_ticks(3.0, -1.0, 4);
         assert_eq!((t.lo, t.hi), (-1.0, 3.0));
         // A narrow range between two coarse ticks still gets two ticks.

@@ -164,6 +164,18 @@ fn bad_figures_are_errors() {
     check_xml(&empty.to_svg());
     assert!(empty.to_png(100, 100).is_ok());
     assert!(Figure::default().to_png(64, 64).is_ok());
+    // Extreme magnitudes render without panicking.
+    for (a, b) in [
+        (-1e300, 1e300),
+        (1e-300, 2e-300),
+        (1e15, 1e15 + 0.5),
+        (f64::MAX, f64::MIN),
+    ] {
+        let p = Plot::new("x", "t", "y").with_series(Series::new("s", vec![0.0, 1.0], vec![a, b]));
+        let fig = Figure::new("", vec![p], 1);
+        check_xml(&fig.to_svg());
+        assert!(fig.to_png(200, 150).is_ok());
+    }
 }
 
 #[test]
