@@ -57,7 +57,7 @@ pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Ticks {
     loop {
         let k0 = (lo / step - 1e-6).ceil();
         let k1 = (hi / step + 1e-6).floor();
-        if !(k1 - k0 <= 1000.0) {
+        if (k1 - k0).is_nan() || k1 - k0 > 1000.0 {
             // Only for absurd spans (overflowing or sub-normal): just the end points.
             return Ticks {
                 lo,
