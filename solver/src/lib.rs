@@ -8,7 +8,7 @@
 //! Write the problem once, generic over num-dual scalars ([`Problem`]), and
 //! wrap it in [`AutoDiff`]; or implement [`Nlp`] with your own derivatives.
 //!
-//! ```no_run
+//! ```
 //! use num_dual::DualNum;
 //! use solver::{solve, AutoDiff, EvalError, Options, Problem};
 //!
@@ -46,11 +46,24 @@
 //! assert!(second.stats.iterations <= first.stats.iterations);
 //! ```
 #![warn(missing_docs)]
+// Index loops over several parallel vectors read closer to the formulas.
+#![allow(clippy::needless_range_loop)]
 
 mod autodiff;
+mod core;
+mod evaluator;
+mod filter;
+mod inertia;
+mod ipm;
+mod kkt;
+mod layout;
+mod lbfgs;
+mod linesearch;
+mod mu;
 mod nlp;
 mod options;
 pub mod problem;
+mod restoration;
 mod solution;
 mod solve;
 

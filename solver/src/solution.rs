@@ -112,7 +112,23 @@ pub struct IterLog {
 impl IterLog {
     /// The column header matching [`IterLog`]'s `Display`.
     pub const HEADER: &'static str =
-        "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls";
+        "iter     objective    inf_pr   inf_du  lg(mu)    ||d||  lg(rg) alpha_du alpha_pr  ls";
+}
+
+/// `1.23e+01`-style number in `width` columns.
+fn sci(v: f64, prec: usize, width: usize) -> String {
+    let s = format!("{v:.prec$e}");
+    let out = match s.split_once('e') {
+        Some((m, e)) => {
+            let (sign, digits) = match e.strip_prefix('-') {
+                Some(d) => ('-', d),
+                None => ('+', e),
+            };
+            format!("{m}e{sign}{digits:0>2}")
+        }
+        None => s,
+    };
+    format!("{out:>width$}")
 }
 
 impl fmt::Display for IterLog {
@@ -125,15 +141,15 @@ impl fmt::Display for IterLog {
         };
         write!(
             f,
-            "{:4}{r} {:13.7e} {:8.2e} {:8.2e} {:6.1} {:8.2e} {rg} {:8.2e} {:8.2e} {:3}",
+            "{:4}{r} {} {} {} {:6.1} {} {rg} {} {} {:3}",
             self.iter,
-            self.objective,
-            self.inf_pr,
-            self.inf_du,
+            sci(self.objective, 7, 14),
+            sci(self.inf_pr, 2, 8),
+            sci(self.inf_du, 2, 8),
             self.mu.log10(),
-            self.d_norm,
-            self.alpha_du,
-            self.alpha_pr,
+            sci(self.d_norm, 2, 8),
+            sci(self.alpha_du, 2, 8),
+            sci(self.alpha_pr, 2, 8),
             self.ls
         )
     }

@@ -1,0 +1,68 @@
+//! Inertia correction (Wächter & Biegler 2006, Algorithm IC).
+//!
+//! Factorise with `δw = δc = 0`; if the inertia is wrong, add `δc` for zero
+//! eigenvalues (rank-deficient equality Jacobian) and increase `δw` until the
+//! reduced matrix has `n` positive and `|E|` negative eigenvalues.
+
+use crate::kkt::{Factor, Kkt};
+
+const DELTA_W_MIN: f64 = 1e-20;
+const DELTA_W_0: f64 = 1e-4;
+const DELTA_W_MAX: f64 = 1e40;
+const KAPPA_W_MINUS: f64 = 1.0 / 3.0;
+const KAPPA_W_PLUS: f64 = 8.0;
+const KAPPA_W_PLUS_BAR: f64 = 100.0;
+const DELTA_C_BAR: f64 = 1e-8;
+const KAPPA_C: f64 = 0.25;
+
+/// A factor with the right inertia and the `δw` used, or `None` if `δw`
+/// would exceed `1e40`.
+pub(crate) fn factor_with_correction<'a, 'k>(
+    kkt: &'k Kkt<'a>,
+    mu: f64,
+    delta_w_last: &mut f64,
+    n_factor: &mut usize,
+) -> Option<(Factor<'a, 'k>, f64)> {
+    let target = kkt.target();
+    *n_factor += 1;
+    let f = kkt.factor(0.0, 0.0);
+    if f.inertia == target {
+        return Some((f, 0.0));
+    }
+    let dc = if f.inertia.2 > 0 {
+        DELTA_C_BAR * mu.powf(KAPPA_C)
+    } else {
+        0.0
+    };
+    if dc > 0.0 {
+        *n_factor += 1;
+        let f = kkt.factor(0.0, dc);
+        if f.inertia == target {
+            return Some((f, 0.0));
+        }
+    }
+    let mut dw = if *delta_w_last == 0.0 {
+        DELTA_W_0
+    } else {
+        DELTA_W_MIN.max(KAPPA_W_MINUS * *delta_w_last)
+    };
+    loop {
+        *n_factor += 1;
+        let f = kkt.factor(dw, dc);
+        if crate::core::debug() {
+            eprintln!("inertia {:?} target {target:?} dw {dw:e}", f.inertia);
+        }
+        if f.inertia == target {
+            *delta_w_last = dw;
+            return Some((f, dw));
+        }
+        dw *= if *delta_w_last == 0.0 {
+            KAPPA_W_PLUS_BAR
+        } else {
+            KAPPA_W_PLUS
+        };
+        if dw > DELTA_W_MAX {
+            return None;
+        }
+    }
+}

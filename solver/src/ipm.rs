@@ -1,0 +1,305 @@
+//! The main interior-point loop (Wächter & Biegler 2006, Algorithm A).
+
+use std::time::Instant;
+
+use nalgebra::DMatrix;
+
+use crate::core::{Core, Ctx, Derivs, Iterate, Obj, Point};
+use crate::filter::Filter;
+use crate::inertia::factor_with_correction;
+use crate::kkt::Kkt;
+use crate::lbfgs::Lbfgs;
+use crate::linesearch::{self, Dir, LsInput};
+use crate::mu::{BarrierUpdate, Errors};
+use crate::options::HessianApprox;
+use crate::restoration::{self, RestoOutcome, RestoTarget};
+use crate::solution::{IterLog, Status};
+
+/// `κ_Σ`: bound multipliers stay within `[μ/(κ_Σ s), κ_Σ μ/s]`.
+const KAPPA_SIGMA: f64 = 1e10;
+
+/// How a run of the loop ended.
+pub(crate) enum Outcome {
+    /// A final status.
+    Done(Status),
+    /// Restoration reached its target (only with a `RestoTarget`).
+    Restored,
+}
+
+/// The state the loop ends with.
+pub(crate) struct RunResult {
+    pub(crate) outcome: Outcome,
+    pub(crate) point: Option<Point>,
+}
+
+fn reset_z(core: &Core, it: &mut Iterate, mu: f64) {
+    let (sl, su) = core.slacks(&it.w);
+    for j in 0..it.w.len() {
+        if core.has_l[j] {
+            it.zl[j] = it.zl[j].clamp(mu / (KAPPA_SIGMA * sl[j]), KAPPA_SIGMA * mu / sl[j]);
+        }
+        if core.has_u[j] {
+            it.zu[j] = it.zu[j].clamp(mu / (KAPPA_SIGMA * su[j]), KAPPA_SIGMA * mu / su[j]);
+        }
+    }
+}
+
+fn max_step(dw: &[f64]) -> f64 {
+    dw.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+}
+
+/// Lagrangian gradient in `x`: `∇f + J^T λ`.
+fn grad_lag_x(core: &Core, d: &Derivs, lam: &[f64]) -> Vec<f64> {
+    let a = core.at_lam(d, lam);
+    (0..core.n()).map(|j| d.grad[j] + a[j]).collect()
+}
+
+/// Least-squares constraint multipliers: `min ‖∇f + A^T λ - z_L + z_U‖`
+/// (IPOPT's `constr_mult_init_max = 1e3` safeguard: zero if larger).
+pub(crate) fn ls_multipliers(ctx: &mut Ctx, core: &Core, it: &Iterate, d: &Derivs) -> Vec<f64> {
+    let t = Instant::now();
+    let nw = core.lay.nw();
+    let zero = DMatrix::zeros(core.n(), core.n());
+    let sigma = vec![1.0; nw];
+    let kkt = Kkt::new(&core.lay, &zero, &sigma, &d.jac);
+    let f = kkt.factor(0.0, 1e-8);
+    let r_w: Vec<f64> = (0..nw).map(|j| d.grad[j] - it.zl[j] + it.zu[j]).collect();
+    let r_l = vec![0.0; core.lay.m];
+    let out = f.solve(&r_w, &r_l).map(|(_, l)| l);
+    ctx.ev.stats.n_factorizations += 1;
+    ctx.ev.add_linalg_time(t.elapsed());
+    match out {
+        Some(l) if l.iter().all(|v| v.abs() <= 1e3) => l,
+        _ => vec![0.0; core.lay.m],
+    }
+}
+
+/// Run the loop from `it` with barrier parameter `mu0`.
+pub(crate) fn run(
+    ctx: &mut Ctx,
+    core: &Core,
+    it: &mut Iterate,
+    mu0: f64,
+    target: Option<&RestoTarget>,
+) -> RunResult {
+    let opt = ctx.opt;
+    let n = core.n();
+    let Some(mut point) = core.eval_point(ctx, &it.w) else {
+        return RunResult {
+            outcome: Outcome::Done(Status::EvaluationError),
+            point: None,
+        };
+    };
+    let Some(mut derivs) = core.eval_derivs(ctx, &it.w) else {
+        return RunResult {
+            outcome: Outcome::Done(Status::EvaluationError),
+            point: Some(point),
+        };
+    };
+    let theta0 = point.theta;
+    let theta_max = 1e4 * theta0.max(1.0);
+    let theta_min = 1e-4 * theta0.max(1.0);
+    let mut filter = Filter::new(theta_max);
+    let mut mu_up = BarrierUpdate::new(opt, mu0);
+    let mut lbfgs = match opt.hessian {
+        HessianApprox::LimitedMemory { memory } => Some(Lbfgs::new(memory)),
+        HessianApprox::Exact => None,
+    };
+    let mut delta_w_last = 0.0;
+    let mut n_acceptable = 0;
+    let mut last = (0.0, 0.0, 0.0, 0usize, 0.0);
+    let done = |outcome, point, _mu: f64| RunResult {
+        outcome,
+        point: Some(point),
+    };
+    loop {
+        let err = Errors::compute(core, it, &point, &derivs, ctx);
+        let in_resto = !matches!(core.obj, Obj::Original);
+        let (ad, ap, dn, ls, rg) = last;
+        let objective = if in_resto {
+            point.fx
+        } else {
+            point.fx / ctx.ev.obj_scale
+        };
+        ctx.push_log(IterLog {
+            iter: ctx.iter,
+            restoration: in_resto,
+            objective,
+            inf_pr: err.primal_unscaled,
+            inf_du: err.dual_unscaled,
+            mu: mu_up.mu,
+            d_norm: dn,
+            regularization: rg,
+            alpha_du: ad,
+            alpha_pr: ap,
+            ls,
+        });
+        if let Some(t) = target
+            && t.reached(ctx, &it.w, &point)
+        {
+            return done(Outcome::Restored, point, mu_up.mu);
+        }
+        // Termination tests.
+        let converged = err.e0 <= opt.tol
+            && err.primal_unscaled <= opt.constr_viol_tol
+            && err.dual_unscaled <= opt.dual_inf_tol
+            && err.compl_unscaled <= opt.compl_inf_tol;
+        if converged {
+            return done(Outcome::Done(Status::Solved), point, mu_up.mu);
+        }
+        if err.e0 <= opt.acceptable_tol {
+            n_acceptable += 1;
+            if n_acceptable >= opt.acceptable_iter {
+                return done(
+                    Outcome::Done(Status::SolvedToAcceptableLevel),
+                    point,
+                    mu_up.mu,
+                );
+            }
+        } else {
+            n_acceptable = 0;
+        }
+        if it.w[..n]
+            .iter()
+            .any(|v| v.abs() > opt.diverging_iterates_tol)
+        {
+            return done(Outcome::Done(Status::Diverging), point, mu_up.mu);
+        }
+        if ctx.iter >= opt.max_iter {
+            return done(Outcome::Done(Status::MaxIterations), point, mu_up.mu);
+        }
+        if ctx.start.elapsed() >= opt.max_wall_time {
+            return done(Outcome::Done(Status::MaxTime), point, mu_up.mu);
+        }
+        // Barrier parameter.
+        if mu_up.update(core, it, &point, &derivs, &err, ctx) {
+            filter = Filter::new(theta_max);
+        }
+        let mu = mu_up.mu;
+        let tau = (1.0 - mu).max(0.99);
+        // Hessian and KKT factorisation.
+        let hess = match &lbfgs {
+            None => match core.hessian(ctx, &it.w[..n], &it.lam) {
+                Some(h) => h,
+                None => return done(Outcome::Done(Status::EvaluationError), point, mu),
+            },
+            Some(l) => {
+                let mut b = l.matrix(n);
+                for (j, d) in core.known_hessian_diag().iter().enumerate() {
+                    b[(j, j)] += d;
+                }
+                b
+            }
+        };
+        let t_la = Instant::now();
+        let sigma = core.sigma(it);
+        let kkt = Kkt::new(&core.lay, &hess, &sigma, &derivs.jac);
+        let fac = factor_with_correction(
+            &kkt,
+            mu,
+            &mut delta_w_last,
+            &mut ctx.ev.stats.n_factorizations,
+        );
+        let gphi = core.grad_phi(&it.w, &derivs, mu);
+        let atl = core.at_lam(&derivs, &it.lam);
+        let r_w: Vec<f64> = gphi.iter().zip(&atl).map(|(a, b)| a + b).collect();
+        let dir = fac.as_ref().and_then(|(f, _)| f.solve(&r_w, &point.r));
+        ctx.ev.add_linalg_time(t_la.elapsed());
+        ctx.iter += 1;
+        if ctx.in_restoration {
+            ctx.ev.stats.restoration_iterations += 1;
+        }
+        let phi = core.phi(&it.w, &point, mu);
+        let searched = match (&fac, dir) {
+            (Some((f, _)), Some((dw, dlam))) => {
+                let inp = LsInput {
+                    it,
+                    point: &point,
+                    phi,
+                    grad_phi: &gphi,
+                    r_w: &r_w,
+                    mu,
+                    tau,
+                    theta_min,
+                };
+                linesearch::search(ctx, core, &inp, Dir { dw, dlam }, f, &mut filter).ok()
+            }
+            _ => None,
+        };
+        let reg = fac.as_ref().map_or(0.0, |(_, dw)| *dw);
+        let Some(acc) = searched else {
+            // Line search failed: feasibility restoration.
+            if target.is_some() {
+                return done(Outcome::Done(Status::RestorationFailed), point, mu);
+            }
+            linesearch::add_current(&mut filter, point.theta, phi);
+            match restoration::restore(ctx, core, it, &point, mu, &filter) {
+                RestoOutcome::Success {
+                    it: new_it,
+                    point: p,
+                    derivs: d,
+                } => {
+                    *it = new_it;
+                    point = p;
+                    derivs = d;
+                    last = (0.0, 0.0, 0.0, 0, reg);
+                    continue;
+                }
+                RestoOutcome::Failed(status, p, w) => {
+                    it.w = w;
+                    if let Some(mut p) = p {
+                        p.r.truncate(core.lay.m);
+                        core.lay.residual(&p.g, &it.w, &mut p.r);
+                        p.theta = p.r.iter().map(|v| v.abs()).sum();
+                        point = p;
+                    }
+                    return done(Outcome::Done(status), point, mu);
+                }
+            }
+        };
+        // Accept: primal, constraint multipliers, bound multipliers.
+        let (sl, su) = core.slacks(&it.w);
+        let dw = &acc.dir.dw;
+        let mut dzl = vec![0.0; it.w.len()];
+        let mut dzu = vec![0.0; it.w.len()];
+        let mut alpha_z: f64 = 1.0;
+        for j in 0..it.w.len() {
+            if core.has_l[j] {
+                dzl[j] = mu / sl[j] - it.zl[j] - it.zl[j] / sl[j] * dw[j];
+                if dzl[j] < 0.0 {
+                    alpha_z = alpha_z.min(-tau * it.zl[j] / dzl[j]);
+                }
+            }
+            if core.has_u[j] {
+                dzu[j] = mu / su[j] - it.zu[j] + it.zu[j] / su[j] * dw[j];
+                if dzu[j] < 0.0 {
+                    alpha_z = alpha_z.min(-tau * it.zu[j] / dzu[j]);
+                }
+            }
+        }
+        let old_x = it.w[..n].to_vec();
+        let new_lam: Vec<f64> = it
+            .lam
+            .iter()
+            .zip(&acc.dir.dlam)
+            .map(|(l, d)| l + acc.alpha * d)
+            .collect();
+        if let Some(l) = lbfgs.as_mut() {
+            let g_old = grad_lag_x(core, &derivs, &new_lam);
+            let g_new = grad_lag_x(core, &acc.derivs, &new_lam);
+            let s: Vec<f64> = (0..n).map(|j| acc.w[j] - old_x[j]).collect();
+            let y: Vec<f64> = (0..n).map(|j| g_new[j] - g_old[j]).collect();
+            l.update(&s, &y);
+        }
+        it.w = acc.w;
+        it.lam = new_lam;
+        for j in 0..it.w.len() {
+            it.zl[j] += alpha_z * dzl[j];
+            it.zu[j] += alpha_z * dzu[j];
+        }
+        reset_z(core, it, mu);
+        point = acc.point;
+        derivs = acc.derivs;
+        last = (alpha_z, acc.alpha, max_step(dw), acc.ls, reg);
+    }
+}
