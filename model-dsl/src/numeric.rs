@@ -43,7 +43,7 @@ pub fn solve<D: Scalar>(a: &mut [D], b: &mut [D], n: usize, what: &str) -> Resul
             .max_by(|&i, &j| a[i * n + c].re().abs().total_cmp(&a[j * n + c].re().abs()))
             .unwrap_or(c);
         let piv = a[p * n + c].re().abs();
-        if !(piv > 1e-13 * scale) {
+        if piv.is_nan() || piv <= 1e-13 * scale {
             return Err(ModelError::Singular {
                 what: what.to_string(),
             });

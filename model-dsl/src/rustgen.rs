@@ -39,10 +39,13 @@ fn input_expr(d: &Derivation, name: &str) -> String {
     if m.params.iter().any(|(p, _)| p == name) {
         return format!("D::from(self.{})", field(name));
     }
-    if let Ok(f) = &d.flat {
-        if let Some(i) = f.names.iter().position(|n| n == name) {
-            return format!("y[{i}]");
-        }
+    if let Some(i) = d
+        .flat
+        .as_ref()
+        .ok()
+        .and_then(|f| f.names.iter().position(|n| n == name))
+    {
+        return format!("y[{i}]");
     }
     format!("compile_error!(\"unbound symbol `{name}`\")")
 }

@@ -1,1 +1,15 @@
 //! The model files in this folder, compiled by the `codegen` proc-macro.
+//!
+//! * [`Biped2`] — `biped2.model`, the seed's two-link biped (default `eps = 0.07`).
+//! * [`Compass`] — `compass.model`, the point-mass compass gait (derives dynamics and
+//!   impact; not flat).
+//!
+//! ```
+//! use model_dsl::runtime::Model;
+//! let m = models::Biped2::default();
+//! assert_eq!(m.parameters(), vec![("eps".to_string(), 0.07)]);
+//! ```
+#![warn(missing_docs)]
+
+codegen::model!("biped2.model");
+codegen::model!("compass.model");

@@ -67,11 +67,11 @@ pub fn euler_lagrange(arena: &mut Arena, m: &Mechanism) -> Result<Dynamics, Diag
     let mut coriolis = Vec::with_capacity(n);
     let mut gravity = Vec::with_capacity(n);
     let mut bias = Vec::with_capacity(n);
-    for i in 0..n {
+    for (i, &p) in momenta.iter().enumerate() {
         // d/dt ∂T/∂q̇ᵢ without the q̈ terms, minus ∂T/∂qᵢ.
         let mut c = arena.int(0);
         for j in 0..n {
-            let dp = arena.diff(momenta[i], &m.coords[j]);
+            let dp = arena.diff(p, &m.coords[j]);
             let dq = arena.sym(&vel(&m.coords[j]));
             let t = arena.mul(dp, dq);
             c = arena.add(c, t);
