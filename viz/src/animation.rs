@@ -307,6 +307,18 @@ fn frame_scene(f: &StickFrame, v: &View, opts: &AnimationOptions) -> Scene {
 }
 
 /// Encodes the frames as a looping animated GIF (see [`AnimationOptions`]).
+///
+/// ```
+/// use viz::{AnimationOptions, StickFrame, animate_gif};
+/// let frames: Vec<StickFrame> = (0..10)
+///     .map(|i| {
+///         let x = 0.05 * i as f64;
+///         StickFrame { t: 0.1 * i as f64, stance_foot: [0.3, 0.0], hip: [x, 0.9], swing_foot: [2.0 * x - 0.3, 0.05] }
+///     })
+///     .collect();
+/// let gif = animate_gif(&frames, &AnimationOptions { fps: 10, ..AnimationOptions::default() }).unwrap();
+/// assert_eq!(&gif[..6], b"GIF89a");
+/// ```
 pub fn animate_gif(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec<u8>, VizError> {
     opts.validate()?;
     check_frames(frames)?;

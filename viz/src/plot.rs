@@ -161,12 +161,23 @@ impl Figure {
     /// Writes `dir/stem.svg` and `dir/stem.png` (default size), each atomically.
     /// `dir` is created if missing.
     pub fn write(&self, dir: &Path, stem: &str) -> Result<(), VizError> {
+        let (w, h) = self.default_size();
+        self.write_sized(dir, stem, w, h)
+    }
+
+    /// Like [`Figure::write`], with the PNG at `width` × `height` pixels (the SVG keeps its
+    /// default size; it scales losslessly).
+    pub fn write_sized(
+        &self,
+        dir: &Path,
+        stem: &str,
+        width: u32,
+        height: u32,
+    ) -> Result<(), VizError> {
         if stem.is_empty() || stem.contains(['/', '\\']) {
             return Err(invalid(format!("bad file stem '{stem}'")));
         }
-        self.validate()?;
-        let (w, h) = self.default_size();
-        let png = self.to_png(w, h)?;
+        let png = self.to_png(width, height)?;
         std::fs::create_dir_all(dir)?;
         atomic_write(&dir.join(format!("{stem}.svg")), self.to_svg().as_bytes())?;
         atomic_write(&dir.join(format!("{stem}.png")), &png)?;

@@ -189,6 +189,14 @@ fn write_creates_both_files_atomically() {
     names.sort();
     assert_eq!(names, ["stage3_q.png", "stage3_q.svg"]);
     assert!(figure().write(&dir, "a/b").is_err());
+    figure().write_sized(&dir, "big", 1600, 700).unwrap();
+    let pm = tiny_skia::Pixmap::decode_png(&std::fs::read(dir.join("big.png")).unwrap()).unwrap();
+    assert_eq!((pm.width(), pm.height()), (1600, 700));
+    assert!(
+        std::fs::read_to_string(dir.join("big.svg"))
+            .unwrap()
+            .starts_with("<svg")
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
