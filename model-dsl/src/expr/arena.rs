@@ -118,7 +118,7 @@ impl Arena {
         }
         if !c.is_zero() {
             let n = self.rat(c);
-            out.push(n);
+            out.insert(0, n);
         }
         match out.len() {
             0 => self.int(0),

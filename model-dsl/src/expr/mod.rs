@@ -19,6 +19,11 @@ mod simplify;
 mod solve;
 mod tape;
 
+#[cfg(test)]
+mod proptests;
+#[cfg(test)]
+mod tests;
+
 pub use arena::Arena;
 pub use diff::{DIFF_RULES, DiffRule};
 pub use node::{FloatBits, Func, Id, Node, Rational, parse_decimal, rat_from_f64, rat_to_f64};

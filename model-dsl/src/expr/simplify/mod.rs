@@ -124,6 +124,19 @@ impl Arena {
         let ck = self.simplify(k);
         let rb = self.rf(b);
         if let Some(r) = self.as_rational(ck).cloned() {
+            if let Some(n) = rat_as_i64(&r)
+                && n < 0
+                && let Node::Mul(v) = self.node(b).clone()
+            {
+                // keep a product's factors apart in a denominator
+                let mut acc = RatFun::int(1);
+                for f in v {
+                    let p = self.insert(Node::Pow(f, ck));
+                    let x = self.rf(p);
+                    acc = self.rf_mul(&acc, &x);
+                }
+                return acc;
+            }
             if let Some(n) = rat_as_i64(&r) {
                 let big = rb.num.len() > 1 && n.abs() > MAX_EXPAND_POW;
                 let zero_inv = n < 0 && rb.num.is_zero();
