@@ -1,0 +1,100 @@
+//! Tiny data builders for the Hock–Schittkowski tests.
+#![allow(dead_code, unused_macros)]
+
+use solver::{AutoDiff, Options, Problem, Solution, solve};
+
+/// `f64::INFINITY`.
+pub const INF: f64 = f64::INFINITY;
+
+/// Define a [`Problem`] from its data and formulas.
+macro_rules! hs {
+    ($name:ident,
+     x0: [$($x0:expr),* $(,)?],
+     xl: [$($xl:expr),* $(,)?],
+     xu: [$($xu:expr),* $(,)?],
+     gl: [$($gl:expr),* $(,)?],
+     gu: [$($gu:expr),* $(,)?],
+     f: |$x:ident| $f:expr,
+     g: |$gx:ident, $g:ident| $gb:block) => {
+        #[derive(Clone, Copy, Debug)]
+        struct $name;
+        impl solver::Problem for $name {
+            fn n_vars(&self) -> usize { self.initial_point().len() }
+            fn n_cons(&self) -> usize { self.con_bounds().0.len() }
+            fn var_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+                (vec![$($xl as f64),*], vec![$($xu as f64),*])
+            }
+            fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+                let l: Vec<f64> = vec![$($gl as f64),*];
+                let u: Vec<f64> = vec![$($gu as f64),*];
+                (l, u)
+            }
+            fn initial_point(&self) -> Vec<f64> { vec![$($x0 as f64),*] }
+            #[allow(unused_variables)]
+            fn objective<D: num_dual::DualNum<Primitive = f64> + Copy>(
+                &self, $x: &[D],
+            ) -> Result<D, solver::EvalError> {
+                Ok($f)
+            }
+            #[allow(unused_variables)]
+            fn constraints<D: num_dual::DualNum<Primitive = f64> + Copy>(
+                &self, $gx: &[D], $g: &mut [D],
+            ) -> Result<(), solver::EvalError> {
+                $gb
+                Ok(())
+            }
+        }
+    };
+}
+
+/// Solve from the standard start with default options.
+pub fn run<P: Problem>(p: P) -> Solution {
+    solve(&AutoDiff::new(p), &Options::default(), None)
+}
+
+/// Solve and check status, feasibility and the literature optimum `f_star`
+/// (relative `1e-6`), and `x_star` when given (absolute `1e-4`).
+pub fn check<P: Problem + Clone>(p: P, f_star: f64, x_star: Option<&[f64]>) -> Solution {
+    let (xl, xu) = p.var_bounds();
+    let (gl, gu) = p.con_bounds();
+    let sol = run(p);
+    assert!(
+        sol.status.is_success(),
+        "status {:?} (f = {})",
+        sol.status,
+        sol.objective
+    );
+    let tol = 1e-6 * f_star.abs().max(1.0);
+    assert!(
+        (sol.objective - f_star).abs() <= tol,
+        "f = {:.10}, literature {f_star:.10}",
+        sol.objective
+    );
+    for j in 0..xl.len() {
+        assert!(
+            sol.x[j] >= xl[j] - 1e-6 && sol.x[j] <= xu[j] + 1e-6,
+            "x[{j}] = {} out of bounds",
+            sol.x[j]
+        );
+    }
+    for i in 0..gl.len() {
+        let s = 1e-6 * gl[i].abs().max(gu[i].abs().min(1e6)).max(1.0);
+        assert!(
+            sol.g[i] >= gl[i] - s && sol.g[i] <= gu[i] + s,
+            "g[{i}] = {} violates [{}, {}]",
+            sol.g[i],
+            gl[i],
+            gu[i]
+        );
+    }
+    if let Some(xs) = x_star {
+        for (a, b) in sol.x.iter().zip(xs) {
+            assert!(
+                (a - b).abs() <= 1e-4 * b.abs().max(1.0),
+                "x = {:?}, literature {xs:?}",
+                sol.x
+            );
+        }
+    }
+    sol
+}
