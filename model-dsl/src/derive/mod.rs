@@ -11,6 +11,7 @@ pub mod contact;
 pub mod euler_lagrange;
 pub mod flat;
 pub mod impact;
+pub mod report;
 
 pub use contact::Contact;
 pub use euler_lagrange::Dynamics;

@@ -1,0 +1,546 @@
+//! Everything a derivation found, as a list of named quantities, rendered as plain text,
+//! LaTeX or JSON (expressions as strings in the model language's infix syntax).
+//! `flatwalk derive` prints this; the snapshot tests store it.
+
+use super::Derivation;
+use crate::derive::calc::acc;
+use crate::expr::Id;
+use std::fmt::Write;
+
+/// Output format of a report.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Format {
+    /// Plain text, expressions in the model language.
+    #[default]
+    Text,
+    /// LaTeX (`align*` blocks).
+    Latex,
+    /// JSON: `{"model": …, "sections": [{"title", "items": [{"key", "label", "value"}]}]}`.
+    Json,
+}
+
+impl std::str::FromStr for Format {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "text" => Ok(Format::Text),
+            "latex" => Ok(Format::Latex),
+            "json" => Ok(Format::Json),
+            other => Err(format!(
+                "unknown format `{other}` (expected text, latex or json)"
+            )),
+        }
+    }
+}
+
+/// A derived quantity's value.
+#[derive(Clone, Debug)]
+pub enum Value {
+    /// One expression.
+    Expr(Id),
+    /// A row-major matrix (`cols == 1`: a column vector).
+    Matrix(usize, usize, Vec<Id>),
+    /// A remark (e.g. why the flat check failed).
+    Note(String),
+}
+
+/// One line of the report.
+#[derive(Clone, Debug)]
+pub struct Item {
+    /// Machine key (JSON).
+    pub key: String,
+    /// Human label, with the seed's equation number where there is one.
+    pub label: String,
+    /// Left-hand side symbol, e.g. `D` (text) / `D` (LaTeX).
+    pub lhs: (String, String),
+    /// The value.
+    pub value: Value,
+}
+
+/// A titled group of items.
+#[derive(Clone, Debug)]
+pub struct Section {
+    /// Title.
+    pub title: String,
+    /// Items.
+    pub items: Vec<Item>,
+}
+
+fn item(key: &str, label: &str, lhs: &str, lhs_tex: &str, value: Value) -> Item {
+    Item {
+        key: key.into(),
+        label: label.into(),
+        lhs: (lhs.into(), lhs_tex.into()),
+        value,
+    }
+}
+
+/// Collect the report of a derivation.
+pub fn sections(d: &mut Derivation) -> Vec<Section> {
+    let m = d.mechanism.clone();
+    let n = m.coords.len();
+    let nu = m.inputs.len();
+    let a = &mut d.arena;
+    let dy = d.dynamics.clone();
+    // Seed (4) form: D q̈ = B u − h.
+    let mut rhs = Vec::new();
+    for i in 0..n {
+        let mut r = a.neg(dy.bias[i]);
+        for (k, (u, _)) in m.inputs.iter().enumerate() {
+            if dy.input_map[i * nu + k] != 0.0 {
+                let b = a.num(dy.input_map[i * nu + k]);
+                let s = a.sym(u);
+                let t = a.mul(b, s);
+                r = a.add(r, t);
+            }
+        }
+        rhs.push(a.simplify(r));
+    }
+    let b: Vec<Id> = dy.input_map.iter().map(|&v| a.num(v)).collect();
+    let ddq: Vec<Id> = m.coords.iter().map(|c| a.sym(&acc(c))).collect();
+    let swing = vec![
+        item(
+            "kinetic_energy",
+            "kinetic energy",
+            "T",
+            "T",
+            Value::Expr(dy.kinetic),
+        ),
+        item(
+            "potential_energy",
+            "potential energy",
+            "V",
+            "V",
+            Value::Expr(dy.potential),
+        ),
+        item(
+            "mass_matrix",
+            "mass matrix D(q) (seed eq 4)",
+            "D",
+            "D",
+            Value::Matrix(n, n, dy.mass.clone()),
+        ),
+        item(
+            "accelerations",
+            "accelerations",
+            "ddq",
+            "\\ddot q",
+            Value::Matrix(n, 1, ddq),
+        ),
+        item(
+            "bias",
+            "velocity and gravity terms h = C + G, D ddq + h = B u",
+            "h",
+            "h",
+            Value::Matrix(n, 1, dy.bias.clone()),
+        ),
+        item(
+            "coriolis",
+            "velocity terms C(q, dq)",
+            "C",
+            "C",
+            Value::Matrix(n, 1, dy.coriolis.clone()),
+        ),
+        item(
+            "gravity",
+            "gravity terms G(q)",
+            "G",
+            "G",
+            Value::Matrix(n, 1, dy.gravity.clone()),
+        ),
+        item(
+            "input_map",
+            "input map B",
+            "B",
+            "B",
+            Value::Matrix(n, nu, b),
+        ),
+        item(
+            "rhs",
+            "D ddq = B u - h (seed eq 4, right-hand side)",
+            "D*ddq",
+            "D\\ddot q",
+            Value::Matrix(n, 1, rhs),
+        ),
+    ];
+    let im = d.impact.clone();
+    let ne = n + 2;
+    // Relabelling in matrix form: q+ = R(0) + (dR/dq) q-.
+    let mut offset = Vec::new();
+    for &r in &im.relabel {
+        let mut e = r;
+        for c in &m.coords {
+            let z = a.int(0);
+            e = a.subst(e, c, z);
+        }
+        offset.push(e);
+    }
+    let mut impact = vec![
+        item(
+            "extended_mass_matrix",
+            "extended mass matrix D_e(q), coordinates (q, z_x, z_z) (seed eq 7)",
+            "D_e",
+            "D_e",
+            Value::Matrix(ne, ne, im.ext_mass.clone()),
+        ),
+        item(
+            "contact_jacobian",
+            "contact Jacobian J = d(swing foot)/dq; E = [J, I] (seed eq 10)",
+            "J",
+            "J",
+            Value::Matrix(2, n, im.contact_jacobian.clone()),
+        ),
+        item(
+            "pinned_mass",
+            "mass matrix pinned at the landing foot M_s = T'D_e T, T = [I; -J]",
+            "M_s",
+            "M_s",
+            Value::Matrix(n, n, im.pinned_mass.clone()),
+        ),
+        item(
+            "pinned_rhs",
+            "M_s dq+ = N dq-, N = T'D_e [I; 0]",
+            "N",
+            "N",
+            Value::Matrix(n, n, im.pinned_rhs.clone()),
+        ),
+        item(
+            "pinned_det",
+            "det M_s",
+            "det(M_s)",
+            "\\det M_s",
+            Value::Expr(im.det),
+        ),
+        item(
+            "relabel",
+            "coordinates after impact, relabelled (seed eq 17)",
+            "q+",
+            "q^+",
+            Value::Matrix(n, 1, im.relabel.clone()),
+        ),
+        item(
+            "relabel_offset",
+            "q+ = c + R q- : offset c (seed eq 17)",
+            "c",
+            "c",
+            Value::Matrix(n, 1, offset),
+        ),
+        item(
+            "relabel_matrix",
+            "q+ = c + R q- : matrix R (seed eq 17)",
+            "R",
+            "R",
+            Value::Matrix(n, n, im.relabel_jacobian.clone()),
+        ),
+    ];
+    match (&im.relabelled_velocity_map, &im.impulse_map, &im.trailing_map) {
+        (Some(p), Some(f), Some(t)) => {
+            impact.push(item("velocity_map", "dq+ = P dq-, relabelled (seed eq 18)", "P", "P", Value::Matrix(n, n, p.clone())));
+            impact.push(item("impulse_map", "impulse on the landing foot [F_T; F_N] = Phi dq-", "Phi", "\\Phi", Value::Matrix(2, n, f.clone())));
+            impact.push(item("trailing_foot_map", "trailing-foot velocity after impact = Psi dq-", "Psi", "\\Psi", Value::Matrix(2, n, t.clone())));
+        }
+        _ => impact.push(item(
+            "velocity_map",
+            "dq+ (seed eq 18)",
+            "dq+",
+            "\\dot q^+",
+            Value::Note("det M_s depends on q: evaluation solves M_s dq+ = N dq- numerically, then relabels with R".into()),
+        )),
+    }
+    let c = d.contact.clone();
+    let contact = vec![
+        item(
+            "swing_foot",
+            "swing foot relative to the stance foot",
+            "p_swing",
+            "p_{\\mathrm{swing}}",
+            Value::Matrix(2, 1, c.swing_foot.to_vec()),
+        ),
+        item(
+            "swing_foot_height",
+            "swing-foot height (seed eq 27)",
+            "h_swing",
+            "h",
+            Value::Expr(c.height),
+        ),
+        item(
+            "ground_reaction",
+            "ground reaction on the stance foot [F_T; N] (seed eq 26)",
+            "F_ground",
+            "[F_T; N]",
+            Value::Matrix(2, 1, c.ground_reaction.to_vec()),
+        ),
+    ];
+    let flat = match &d.flat {
+        Ok(f) => {
+            let yn = &f.names;
+            let mut v = vec![
+                item(
+                    "flat_output",
+                    "flat output (seed eq 19)",
+                    &yn[0],
+                    &yn[0],
+                    Value::Expr(f.output),
+                ),
+                item(
+                    "flat_derivatives",
+                    "[y, y1, y2, y3] as functions of (q, dq) (seed eq 20: y2)",
+                    &format!("[{}, {}, {}, {}]", yn[0], yn[1], yn[2], yn[3]),
+                    "[y, \\dot y, \\ddot y, y^{(3)}]",
+                    Value::Matrix(4, 1, f.derivatives.to_vec()),
+                ),
+            ];
+            for (i, q) in m.coords.iter().enumerate() {
+                v.push(item(
+                    &format!("flat_{q}"),
+                    &format!(
+                        "{q} from the flat output (seed eq {})",
+                        ["21", "22"].get(i).unwrap_or(&"-")
+                    ),
+                    q,
+                    q,
+                    Value::Expr(f.q[i]),
+                ));
+            }
+            for (i, q) in m.coords.iter().enumerate() {
+                v.push(item(
+                    &format!("flat_d{q}"),
+                    &format!(
+                        "d{q} from the flat output (seed eq {})",
+                        ["23", "24"].get(i).unwrap_or(&"-")
+                    ),
+                    &format!("d{q}"),
+                    &format!("d{q}"),
+                    Value::Expr(f.dq[i]),
+                ));
+            }
+            for (i, q) in m.coords.iter().enumerate() {
+                v.push(item(
+                    &format!("flat_dd{q}"),
+                    &format!("dd{q} from the flat output"),
+                    &format!("dd{q}"),
+                    &format!("dd{q}"),
+                    Value::Expr(f.ddq[i]),
+                ));
+            }
+            for (k, (u, _)) in m.inputs.iter().enumerate() {
+                v.push(item(
+                    &format!("flat_{u}"),
+                    &format!("input {u} from the flat output (seed eq 25)"),
+                    u,
+                    u,
+                    Value::Expr(f.u[k]),
+                ));
+            }
+            v
+        }
+        Err(reason) => vec![item(
+            "flat",
+            "flatness check",
+            "flat",
+            "flat",
+            Value::Note(format!("not flat: {reason}")),
+        )],
+    };
+    vec![
+        Section {
+            title: "Swing phase (Euler-Lagrange)".into(),
+            items: swing,
+        },
+        Section {
+            title: "Impact (floating base, impulsive contact, relabelling)".into(),
+            items: impact,
+        },
+        Section {
+            title: "Contact".into(),
+            items: contact,
+        },
+        Section {
+            title: "Flat output and flat inverse".into(),
+            items: flat,
+        },
+    ]
+}
+
+/// Render the report of a derivation.
+pub fn render(d: &mut Derivation, format: Format) -> String {
+    let secs = sections(d);
+    match format {
+        Format::Text => text(d, &secs),
+        Format::Latex => latex(d, &secs),
+        Format::Json => json(d, &secs),
+    }
+}
+
+fn header(d: &Derivation) -> (String, String, String) {
+    let m = &d.mechanism;
+    let inputs: Vec<String> = m
+        .inputs
+        .iter()
+        .map(|(u, i)| format!("{u} on {}", m.coords[*i]))
+        .collect();
+    let params: Vec<String> = m.params.iter().map(|(p, v)| format!("{p} = {v}")).collect();
+    (m.coords.join(", "), inputs.join(", "), params.join(", "))
+}
+
+fn text(d: &Derivation, secs: &[Section]) -> String {
+    let m = &d.mechanism;
+    let (c, i, p) = header(d);
+    let mut s = format!(
+        "model {} ({})\ncoordinates: {c}\ninputs: {i}\nparameters: {p}\n",
+        m.name, m.file
+    );
+    for sec in secs {
+        let _ = writeln!(s, "\n== {} ==", sec.title);
+        for it in &sec.items {
+            let _ = writeln!(s, "# {}", it.label);
+            match &it.value {
+                Value::Expr(e) => {
+                    let _ = writeln!(s, "{} = {}", it.lhs.0, d.text(*e));
+                }
+                Value::Matrix(r, c, v) => {
+                    let rows: Vec<String> = (0..*r)
+                        .map(|i| {
+                            (0..*c)
+                                .map(|j| d.text(v[i * c + j]))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        })
+                        .collect();
+                    let _ = writeln!(s, "{} = [{}]", it.lhs.0, rows.join("; "));
+                }
+                Value::Note(t) => {
+                    let _ = writeln!(s, "{t}");
+                }
+            }
+        }
+    }
+    s
+}
+
+fn latex(d: &Derivation, secs: &[Section]) -> String {
+    let m = &d.mechanism;
+    let (c, i, p) = header(d);
+    let mut s = format!(
+        "% model {} ({})\n% coordinates: {c}; inputs: {i}; parameters: {p}\n",
+        m.name, m.file
+    );
+    for sec in secs {
+        let _ = writeln!(s, "\n\\paragraph{{{}}}", sec.title);
+        let _ = writeln!(s, "\\begin{{align*}}");
+        for it in &sec.items {
+            let body = match &it.value {
+                Value::Expr(e) => d.latex(*e),
+                Value::Matrix(r, c, v) => {
+                    let rows: Vec<String> = (0..*r)
+                        .map(|i| {
+                            (0..*c)
+                                .map(|j| d.latex(v[i * c + j]))
+                                .collect::<Vec<_>>()
+                                .join(" & ")
+                        })
+                        .collect();
+                    format!(
+                        "\\begin{{bmatrix}} {} \\end{{bmatrix}}",
+                        rows.join(" \\\\ ")
+                    )
+                }
+                Value::Note(t) => format!("\\text{{{}}}", t.replace('_', "\\_")),
+            };
+            let lhs = latex_lhs(&it.lhs.1, d);
+            let _ = writeln!(
+                s,
+                "  {lhs} &= {body} && \\text{{{}}} \\\\",
+                it.label.replace('_', "\\_")
+            );
+        }
+        let _ = writeln!(s, "\\end{{align*}}");
+    }
+    s
+}
+
+/// LaTeX for a left-hand side: coordinate-like names through the expression printer.
+fn latex_lhs(lhs: &str, d: &Derivation) -> String {
+    let plain = lhs.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if plain && lhs.len() <= 6 && !lhs.contains('_') {
+        let mut a = d.arena.clone();
+        let e = a.sym(lhs);
+        let mut o = crate::expr::PrintOptions::mode(crate::expr::PrintMode::Latex);
+        if let Ok(f) = &d.flat {
+            o.derivative_bases = vec![f.names[0].clone()];
+        }
+        a.display(e, o).to_string()
+    } else {
+        lhs.to_string()
+    }
+}
+
+fn json_str(s: &str) -> String {
+    let mut o = String::with_capacity(s.len() + 2);
+    o.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            '\n' => o.push_str("\\n"),
+            c if (c as u32) < 0x20 => {
+                let _ = write!(o, "\\u{:04x}", c as u32);
+            }
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
+fn json(d: &Derivation, secs: &[Section]) -> String {
+    let m = &d.mechanism;
+    let strs = |v: &[String]| v.iter().map(|x| json_str(x)).collect::<Vec<_>>().join(", ");
+    let mut s = String::from("{\n");
+    let _ = writeln!(s, "  \"model\": {},", json_str(&m.name));
+    let _ = writeln!(s, "  \"coordinates\": [{}],", strs(&m.coords));
+    let inputs: Vec<String> = m.inputs.iter().map(|(u, _)| u.clone()).collect();
+    let _ = writeln!(s, "  \"inputs\": [{}],", strs(&inputs));
+    let params: Vec<String> = m
+        .params
+        .iter()
+        .map(|(p, v)| format!("{}: {v:?}", json_str(p)))
+        .collect();
+    let _ = writeln!(s, "  \"parameters\": {{{}}},", params.join(", "));
+    let _ = writeln!(s, "  \"flat\": {},", d.flat.is_ok());
+    let _ = writeln!(s, "  \"sections\": [");
+    for (si, sec) in secs.iter().enumerate() {
+        let _ = writeln!(s, "    {{\"title\": {}, \"items\": [", json_str(&sec.title));
+        for (ii, it) in sec.items.iter().enumerate() {
+            let value = match &it.value {
+                Value::Expr(e) => json_str(&d.text(*e)),
+                Value::Matrix(r, c, v) => {
+                    let rows: Vec<String> = (0..*r)
+                        .map(|i| {
+                            format!(
+                                "[{}]",
+                                (0..*c)
+                                    .map(|j| json_str(&d.text(v[i * c + j])))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            )
+                        })
+                        .collect();
+                    format!("[{}]", rows.join(", "))
+                }
+                Value::Note(t) => format!("{{\"note\": {}}}", json_str(t)),
+            };
+            let comma = if ii + 1 < sec.items.len() { "," } else { "" };
+            let _ = writeln!(
+                s,
+                "      {{\"key\": {}, \"label\": {}, \"value\": {value}}}{comma}",
+                json_str(&it.key),
+                json_str(&it.label)
+            );
+        }
+        let comma = if si + 1 < secs.len() { "," } else { "" };
+        let _ = writeln!(s, "    ]}}{comma}");
+    }
+    s.push_str("  ]\n}\n");
+    s
+}
