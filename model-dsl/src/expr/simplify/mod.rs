@@ -14,6 +14,7 @@
 mod order;
 mod poly;
 pub(crate) mod rules;
+mod trig;
 
 pub(crate) use order::cmp as structural_cmp;
 use poly::{Mono, Poly};
@@ -73,6 +74,7 @@ impl Arena {
             return c;
         }
         let rf = self.rf(e);
+        let rf = self.contract_trig(rf);
         let id = self.build(&rf);
         self.simp_memo.insert(e, id);
         self.simp_memo.insert(id, id);

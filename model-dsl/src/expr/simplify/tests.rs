@@ -116,6 +116,22 @@ fn nested_fraction() {
 }
 
 #[test]
+fn angle_sum() {
+    assert_eq!(s("sin(q1)*sin(q1 + q2) + cos(q1)*cos(q1 + q2)"), "cos(q2)")
+}
+#[test]
+fn angle_sum_sin() {
+    assert_eq!(
+        s("2*eps*(sin(a)*cos(b) - cos(a)*sin(b))"),
+        "2*eps*sin(a - b)"
+    )
+}
+#[test]
+fn angle_sum_keeps_derivative_shape() {
+    assert_eq!(s("-sin(q1)*cos(q2) - cos(q1)*sin(q2)"), "-sin(q1 + q2)")
+}
+
+#[test]
 fn idempotent_and_hash_consed() {
     let mut a = Arena::new();
     let e = parse_expr("(a + b)^2/(1 - eps) - sin(q)^3", &mut a).unwrap();
