@@ -1,7 +1,7 @@
 //! Tiny data builders for the Hock–Schittkowski tests.
 #![allow(dead_code, unused_macros)]
 
-use solver::{AutoDiff, Options, Problem, Solution, solve};
+use solver::{AutoDiff, Options, Problem, Solution, WarmStart, solve};
 
 /// `f64::INFINITY`.
 pub const INF: f64 = f64::INFINITY;
@@ -50,6 +50,22 @@ macro_rules! hs {
 /// Solve from the standard start with default options.
 pub fn run<P: Problem>(p: P) -> Solution {
     solve(&AutoDiff::new(p), &Options::default(), None)
+}
+
+/// Solve from the primal point `x0` (multipliers left to the solver).
+pub fn run_from<P: Problem>(p: P, x0: &[f64]) -> Solution {
+    let (n, m) = (p.n_vars(), p.n_cons());
+    let warm = WarmStart {
+        x: x0.to_vec(),
+        lambda: vec![0.0; m],
+        z_l: vec![0.0; n],
+        z_u: vec![0.0; n],
+    };
+    let opt = Options {
+        warm_start_bound_push: 1e-2,
+        ..Options::default()
+    };
+    solve(&AutoDiff::new(p), &opt, Some(&warm))
 }
 
 /// Solve and check status, feasibility and the literature optimum `f_star`
