@@ -80,6 +80,17 @@ impl Arena {
         self.insert(Node::Num(r))
     }
 
+    /// The undefined value (`x/0`), a NaN that absorbs every operation
+    /// in `simplify`; prints as `(0/0)`.
+    pub fn nan(&mut self) -> Id {
+        self.insert(Node::Float(FloatBits(f64::NAN.to_bits())))
+    }
+
+    /// Whether `e` is the NaN constant.
+    pub fn is_nan(&self, e: Id) -> bool {
+        matches!(self.node(e), Node::Float(b) if b.value().is_nan())
+    }
+
     /// A symbol.
     pub fn sym(&mut self, name: &str) -> Id {
         self.insert(Node::Sym(name.to_string()))
@@ -100,6 +111,9 @@ impl Arena {
 
     /// Sum of many terms (numbers folded, zeros dropped, sums flattened).
     pub fn add_all(&mut self, terms: &[Id]) -> Id {
+        if let Some(&n) = terms.iter().find(|&&t| self.is_nan(t)) {
+            return n;
+        }
         let mut out = Vec::with_capacity(terms.len());
         let mut c = Rational::zero();
         for &t in terms {
@@ -146,6 +160,9 @@ impl Arena {
 
     /// Product of many factors.
     pub fn mul_all(&mut self, factors: &[Id]) -> Id {
+        if let Some(&n) = factors.iter().find(|&&t| self.is_nan(t)) {
+            return n;
+        }
         let mut out = Vec::with_capacity(factors.len());
         let mut c = Rational::one();
         for &t in factors {
@@ -177,9 +194,10 @@ impl Arena {
 
     /// `a / b`.
     pub fn div(&mut self, a: Id, b: Id) -> Id {
-        if let Some(r) = self.as_rational(b)
-            && !r.is_zero()
-        {
+        if let Some(r) = self.as_rational(b) {
+            if r.is_zero() {
+                return self.nan();
+            }
             let inv = self.rat(r.recip());
             return self.mul(a, inv);
         }
@@ -200,8 +218,10 @@ impl Arena {
             if let (Some(base), true) = (self.as_rational(a), e.is_integer())
                 && let Some(k) = e.numer().to_i32()
                 && k.unsigned_abs() <= 64
-                && !(base.is_zero() && k < 0)
             {
+                if base.is_zero() && k < 0 {
+                    return self.nan();
+                }
                 let v = num_traits::pow(base.clone(), k.unsigned_abs() as usize);
                 let v = if k < 0 { v.recip() } else { v };
                 return self.rat(v);

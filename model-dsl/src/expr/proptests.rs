@@ -235,3 +235,18 @@ fn parser_fuzz_never_panics() {
         let _ = parse_expr(&s, &mut Arena::new());
     }
 }
+
+#[test]
+fn collect_preserves_canonical_form_and_round_trips() {
+    let mut r = Rng::new(6);
+    for i in 0..300 {
+        let mut a = Arena::new();
+        let e = random_expr(&mut a, &mut r, 4);
+        let c = a.simplify(e);
+        let g = a.collect(e, &["eps"]);
+        assert_eq!(a.simplify(g), c, "case {i}: {}", a.to_text(g));
+        let t = a.to_text(g);
+        let back = parse_expr(&t, &mut a).unwrap();
+        assert_eq!(a.simplify(back), c, "case {i}: `{t}`");
+    }
+}

@@ -11,6 +11,7 @@
 //! The result is rebuilt as nodes in a structural order that does not
 //! depend on insertion history; see [`Arena::simplify`].
 
+mod collect;
 mod order;
 mod poly;
 pub(crate) mod rules;
@@ -115,7 +116,11 @@ impl Arena {
             Node::Pow(b, k) => self.rf_pow(b, k),
             Node::Func(f, x) => {
                 let cx = self.simplify(x);
-                rules::apply(self, f, cx)
+                if self.is_nan(cx) {
+                    self.rf_nan()
+                } else {
+                    rules::apply(self, f, cx)
+                }
             }
         };
         self.rf_memo.insert(e, r.clone());
@@ -125,6 +130,9 @@ impl Arena {
     fn rf_pow(&mut self, b: Id, k: Id) -> RatFun {
         let ck = self.simplify(k);
         let rb = self.rf(b);
+        if self.is_nan(ck) || self.rf_is_nan(&rb) {
+            return self.rf_nan();
+        }
         if let Some(r) = self.as_rational(ck).cloned() {
             if let Some(n) = rat_as_i64(&r)
                 && n < 0
@@ -141,8 +149,7 @@ impl Arena {
             }
             if let Some(n) = rat_as_i64(&r) {
                 let big = rb.num.len() > 1 && n.abs() > MAX_EXPAND_POW;
-                let zero_inv = n < 0 && rb.num.is_zero();
-                if !big && !zero_inv && n.abs() <= i32::MAX as i64 {
+                if !big && n.abs() <= i32::MAX as i64 {
                     return self.rf_powi(&rb, n as i32);
                 }
             } else if let (Some(n), Some(q)) = (
@@ -172,7 +179,23 @@ impl Arena {
         RatFun::atom(id)
     }
 
+    fn rf_nan(&mut self) -> RatFun {
+        RatFun::atom(self.nan())
+    }
+
+    fn rf_is_nan(&self, a: &RatFun) -> bool {
+        a.den.is_empty()
+            && a.num.len() == 1
+            && a.num
+                .terms
+                .keys()
+                .all(|m| m.len() == 1 && self.is_nan(m[0].0))
+    }
+
     pub(crate) fn rf_add(&mut self, a: &RatFun, b: &RatFun) -> RatFun {
+        if self.rf_is_nan(a) || self.rf_is_nan(b) {
+            return self.rf_nan();
+        }
         if a.num.is_zero() {
             return b.clone();
         }
@@ -220,6 +243,9 @@ impl Arena {
     }
 
     pub(crate) fn rf_mul(&mut self, a: &RatFun, b: &RatFun) -> RatFun {
+        if self.rf_is_nan(a) || self.rf_is_nan(b) {
+            return self.rf_nan();
+        }
         if a.num.is_zero() || b.num.is_zero() {
             return RatFun::int(0);
         }
@@ -231,11 +257,8 @@ impl Arena {
     }
 
     pub(crate) fn rf_recip(&mut self, a: &RatFun) -> RatFun {
-        if a.num.is_zero() {
-            let z = self.int(0);
-            let m1 = self.int(-1);
-            let id = self.insert(Node::Pow(z, m1));
-            return RatFun::atom(id);
+        if a.num.is_zero() || self.rf_is_nan(a) {
+            return self.rf_nan();
         }
         let (c, m, g) = self.normalize_factor(&a.num);
         let inv_m: Mono = m.iter().map(|&(x, e)| (x, -e)).collect();
@@ -334,7 +357,7 @@ impl Arena {
         })
     }
 
-    fn sorted_atoms(&self, m: &Mono) -> Mono {
+    pub(crate) fn sorted_atoms(&self, m: &Mono) -> Mono {
         let mut v = m.clone();
         v.sort_by(|a, b| structural_cmp(self, a.0, b.0));
         v
@@ -365,7 +388,7 @@ impl Arena {
         self.insert(Node::Mul(factors))
     }
 
-    fn build_poly(&mut self, p: &Poly) -> Id {
+    pub(crate) fn build_poly(&mut self, p: &Poly) -> Id {
         let mut monos: Vec<&Mono> = p.terms.keys().collect();
         monos.sort_by(|x, y| self.mono_cmp(x, y));
         let monos: Vec<Mono> = monos.into_iter().cloned().collect();
@@ -381,7 +404,7 @@ impl Arena {
         }
     }
 
-    fn build_term(&mut self, m: &Mono, c: &Rational) -> Id {
+    pub(crate) fn build_term(&mut self, m: &Mono, c: &Rational) -> Id {
         let mut fs = Vec::with_capacity(m.len() + 1);
         let atoms = self.sorted_atoms(m);
         // positive powers first, then the denominator

@@ -264,6 +264,42 @@ impl Poly {
         self.terms.get(m)
     }
 
+    /// Multivariate division with remainder in lex order:
+    /// `self = q * d + r` where no term of `r` is divisible by the leading
+    /// monomial of `d` (a proper polynomial). `None` if `d` is zero.
+    pub fn div_rem(&self, d: &Poly) -> Option<(Poly, Poly)> {
+        let (lm, lc) = d.leading().map(|(m, c)| (m.clone(), c.clone()))?;
+        let clear: Mono = self
+            .mono_content()
+            .into_iter()
+            .filter(|&(_, e)| e < 0)
+            .map(|(x, e)| (x, -e))
+            .collect();
+        let mut p = self.mul_mono(&clear, &Rational::one());
+        let (mut q, mut r) = (Poly::zero(), Poly::zero());
+        let mut steps = 0usize;
+        while let Some((pm, pc)) = p.leading().map(|(m, c)| (m.clone(), c.clone())) {
+            steps += 1;
+            if steps > 20_000 {
+                return None;
+            }
+            let m = mono_div(&pm, &lm);
+            if m.iter().any(|&(_, e)| e < 0) {
+                p.terms.remove(&pm);
+                r.add_term(pm, pc);
+            } else {
+                let c = &pc / &lc;
+                p = p.add(&d.mul_mono(&m, &(-c.clone())));
+                q.add_term(m, c);
+            }
+        }
+        let unclear: Mono = clear.iter().map(|&(x, e)| (x, -e)).collect();
+        Some((
+            q.mul_mono(&unclear, &Rational::one()),
+            r.mul_mono(&unclear, &Rational::one()),
+        ))
+    }
+
     /// Number of terms.
     pub fn len(&self) -> usize {
         self.terms.len()

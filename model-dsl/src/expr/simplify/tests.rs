@@ -157,3 +157,10 @@ fn every_rule_is_named_and_tested() {
         );
     }
 }
+
+#[test]
+fn division_by_zero_is_nan() {
+    assert_eq!(s("x/(x - x) + 1"), "(0/0)");
+    assert_eq!(s("0*(1/0)"), "(0/0)");
+    assert_eq!(s("sin(0^(-1))"), "(0/0)");
+}
