@@ -29,8 +29,9 @@ pub(crate) fn factor_with_correction<'a, 'k>(
     if f.inertia == target {
         return Some((f, 0.0));
     }
-    let dc = if f.inertia.2 > 0 {
-        DELTA_C_BAR * mu.powf(KAPPA_C)
+    let dc_value = DELTA_C_BAR * mu.powf(KAPPA_C);
+    let mut dc = if f.inertia.2 > 0 || f.inertia.1 < target.1 {
+        dc_value
     } else {
         0.0
     };
@@ -55,6 +56,12 @@ pub(crate) fn factor_with_correction<'a, 'k>(
         if f.inertia == target {
             *delta_w_last = dw;
             return Some((f, dw));
+        }
+        // Too few negative (or zero) eigenvalues: the equality Jacobian is
+        // (numerically) rank deficient, which `δw` cannot fix.
+        if dc == 0.0 && (f.inertia.2 > 0 || f.inertia.1 < target.1) {
+            dc = dc_value;
+            continue;
         }
         dw *= if *delta_w_last == 0.0 {
             KAPPA_W_PLUS_BAR

@@ -128,9 +128,9 @@ impl<'a> Kkt<'a> {
 }
 
 /// Inertia of a block-diagonal `B` (1x1 and 2x2 blocks); pivots below
-/// `1e-14 * scale` in magnitude count as zero.
+/// `1e-20 * scale` in magnitude count as zero.
 fn inertia_of(d: &DMatrix<f64>, scale: f64) -> (usize, usize, usize) {
-    let tiny = 1e-14 * scale;
+    let tiny = 1e-20 * scale;
     let (mut p, mut q, mut z) = (0, 0, 0);
     let n = d.nrows();
     let mut k = 0;
