@@ -130,7 +130,7 @@ fn rust_printing_and_tape_code() {
     let e = simp(&mut a, "sin(q1)^3/2 + 0.5*cos(q1)");
     assert_eq!(
         a.to_rust_expr(e),
-        "D::from(0.5) * q1.sin() + D::from(0.5) * q1.cos() + D::from(-0.5) * q1.sin() * q1.cos().powi(2)"
+        "D::from(0.5) * q1.sin() + D::from(0.5) * q1.cos() - D::from(0.5) * q1.sin() * q1.cos().powi(2)"
     );
     let f = simp(&mut a, "cos(q1)^2");
     let tape = Tape::with_inputs(&a, &[e, f], &["q1"]).unwrap();

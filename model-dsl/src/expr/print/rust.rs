@@ -26,27 +26,23 @@ fn node(a: &Arena, e: Id) -> (String, u8) {
             P_ATOM,
         ),
         Node::Add(v) => {
-            let s = v
-                .iter()
-                .map(|&t| paren(node(a, t), P_ADD))
-                .collect::<Vec<_>>()
-                .join(" + ");
+            let mut s = String::new();
+            for (i, &t) in v.iter().enumerate() {
+                match (i, a.negative_coeff(t)) {
+                    (0, _) => s += &paren(node(a, t), P_ADD),
+                    (_, Some(_)) => {
+                        s += " - ";
+                        s += &paren(product(a, t, true), P_MUL);
+                    }
+                    _ => {
+                        s += " + ";
+                        s += &paren(node(a, t), P_ADD);
+                    }
+                }
+            }
             (s, P_ADD)
         }
-        Node::Mul(v) => {
-            if let Some(r) = a.as_rational(v[0])
-                && rat_to_f64(r) == -1.0
-                && v.len() == 2
-            {
-                return (format!("-{}", paren(node(a, v[1]), P_ATOM)), P_MUL);
-            }
-            let s = v
-                .iter()
-                .map(|&t| paren(node(a, t), P_MUL + 1))
-                .collect::<Vec<_>>()
-                .join(" * ");
-            (s, P_MUL)
-        }
+        Node::Mul(_) => product(a, e, false),
         Node::Pow(b, k) => {
             let base = paren(node(a, *b), P_ATOM);
             match a.as_rational(*k) {
@@ -58,5 +54,35 @@ fn node(a: &Arena, e: Id) -> (String, u8) {
                 None => (format!("{base}.powd({})", node(a, *k).0), P_ATOM),
             }
         }
+    }
+}
+
+/// A product (or number), negated when `negate` (used after ` - `).
+fn product(a: &Arena, e: Id, negate: bool) -> (String, u8) {
+    let v = match a.node(e) {
+        Node::Mul(v) => v.clone(),
+        _ => vec![e],
+    };
+    let mut parts = Vec::with_capacity(v.len());
+    let mut sign = if negate { -1.0 } else { 1.0 };
+    for (i, &t) in v.iter().enumerate() {
+        match a.as_rational(t) {
+            Some(r) if i == 0 => {
+                let c = sign * rat_to_f64(r);
+                sign = 1.0;
+                if c == -1.0 && v.len() > 1 {
+                    sign = -1.0;
+                } else if c != 1.0 || v.len() == 1 {
+                    parts.push(format!("D::from({})", rust_f64(c)));
+                }
+            }
+            _ => parts.push(paren(node(a, t), P_MUL + 1)),
+        }
+    }
+    let s = parts.join(" * ");
+    if sign < 0.0 {
+        (format!("-{s}"), P_MUL)
+    } else {
+        (s, P_MUL)
     }
 }
