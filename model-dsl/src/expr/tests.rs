@@ -112,6 +112,7 @@ fn latex_printing() {
             "\\frac{\\ddot y}{\\sqrt{1 - \\ddot y^{2}}}",
         ),
         ("asin(y2)", "\\arcsin \\ddot y"),
+        ("y3^2", "{y^{(3)}}^{2}"),
     ];
     for (src, want) in cases {
         let e = simp(&mut a, src);

@@ -176,8 +176,12 @@ fn power(a: &Arena, b: Id, k: String, o: &PrintOptions) -> (String, u8) {
     if let Node::Func(f, x) = a.node(b) {
         return func(a, *f, *x, Some(k), o);
     }
-    let base = node(a, b, o);
-    (format!("{}^{{{k}}}", paren(base, P_ATOM)), P_POW)
+    let base = paren(node(a, b, o), P_ATOM);
+    if base.contains('^') {
+        // `y^{(3)}` or `e^{x}` as a base: braces avoid a double superscript
+        return (format!("{{{base}}}^{{{k}}}"), P_POW);
+    }
+    (format!("{base}^{{{k}}}"), P_POW)
 }
 
 fn frac(a: &Arena, fr: &Fraction, signed: bool, o: &PrintOptions) -> (String, u8) {

@@ -83,6 +83,26 @@ impl Arena {
                 m.iter().partition(|&&(x, _)| self.atom_is_param(x, params));
             groups.entry(sm).or_default().add_term(pm, c.clone());
         }
+        if groups.len() >= 2 {
+            // a parameter factor common to every group: (1 - 2*eps)*(1 + cos(q2))
+            let gs: Vec<Poly> = groups
+                .values()
+                .map(|c| self.normalize_factor(c).2)
+                .collect();
+            if gs[0].as_constant().is_none()
+                && gs.iter().all(|g| *g == gs[0])
+                && let Some(q) = p.div_exact(&gs[0])
+            {
+                let inner = self.grouped(&q, params);
+                let g = self.build_poly(&gs[0]);
+                let mut fs = vec![g];
+                match self.node(inner).clone() {
+                    Node::Mul(v) => fs.extend(v),
+                    _ => fs.push(inner),
+                }
+                return self.insert(Node::Mul(fs));
+            }
+        }
         let mut keys: Vec<Mono> = groups.keys().cloned().collect();
         keys.sort_by(|x, y| self.mono_cmp(x, y));
         let mut terms = Vec::new();
