@@ -27,7 +27,7 @@ mod tests;
 pub use arena::Arena;
 pub use diff::{DIFF_RULES, DiffRule};
 pub use node::{FloatBits, Func, Id, Node, Rational, parse_decimal, rat_from_f64, rat_to_f64};
-pub use parse::{ParseError, parse_expr, parse_expr_at};
+pub use parse::{MAX_NESTING, ParseError, parse_expr, parse_expr_at};
 pub use print::{PrintMode, PrintOptions, Printed};
 pub use simplify::rules::{FUNC_RULES as SIMPLIFY_RULES, FuncRule, POWER_RULES, PowerRule};
 pub use tape::{EvalError, Op, Tape};

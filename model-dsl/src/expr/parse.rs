@@ -50,7 +50,12 @@ struct Parser<'a> {
     src: &'a str,
     pos: usize,
     depth: usize,
+    /// Recursion depth of `unary`, bounded by [`MAX_NESTING`].
+    nest: usize,
 }
+
+/// Deepest nesting of parentheses, calls, unary signs and exponents.
+pub const MAX_NESTING: usize = 200;
 
 /// Parse a whole string as one expression.
 pub fn parse_expr(src: &str, arena: &mut Arena) -> Result<Id, ParseError> {
@@ -59,6 +64,7 @@ pub fn parse_expr(src: &str, arena: &mut Arena) -> Result<Id, ParseError> {
         src,
         pos: end,
         depth: 0,
+        nest: 0,
     };
     loop {
         let (tok, off, len) = p.peek();
@@ -99,6 +105,7 @@ pub fn parse_expr_at(
         src,
         pos: start,
         depth: 0,
+        nest: 0,
     };
     let id = p.expr(arena)?;
     Ok((id, p.pos))
@@ -249,6 +256,21 @@ impl Parser<'_> {
     }
 
     fn unary(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
+        self.nest += 1;
+        if self.nest > MAX_NESTING {
+            let (_, off, len) = self.peek();
+            return Err(err(
+                off,
+                len,
+                format!("expression nested more than {MAX_NESTING} levels deep"),
+            ));
+        }
+        let r = self.unary_inner(a);
+        self.nest -= 1;
+        r
+    }
+
+    fn unary_inner(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
         match self.peek_operand() {
             (Tok::Op(b'-'), off, _) => {
                 self.pos = off + 1;

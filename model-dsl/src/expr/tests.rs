@@ -196,3 +196,23 @@ fn biped2_impact_system_determinant_is_constant() {
     );
     assert_eq!(a.to_text(inv), "cos(q2)/(1 - eps)");
 }
+
+#[test]
+fn hostile_inputs_give_errors_not_crashes() {
+    let mut a = Arena::new();
+    let deep = format!("{}x{}", "(".repeat(100_000), ")".repeat(100_000));
+    let e = parse_expr(&deep, &mut a).unwrap_err();
+    assert!(e.message.contains("nested more than"), "{}", e.message);
+    let signs = format!("{}x", "-".repeat(100_000));
+    assert!(parse_expr(&signs, &mut a).is_err());
+    // huge powers stay symbolic instead of exhausting memory or overflowing
+    let big = simp(
+        &mut a,
+        "2^(10^9) + x^2147483647*x^2147483647 + (1 + x)^1000",
+    );
+    assert!(
+        a.to_text(big).contains("2^1000000000"),
+        "{}",
+        a.to_text(big)
+    );
+}

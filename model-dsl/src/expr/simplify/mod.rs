@@ -63,6 +63,9 @@ impl RatFun {
     }
 }
 
+/// Integer powers beyond this stay unexpanded atoms.
+const MAX_EXPONENT: i64 = 1 << 20;
+
 /// Sums of more terms than this are not raised to integer powers above 16.
 const MAX_EXPAND_POW: i64 = 16;
 
@@ -148,8 +151,10 @@ impl Arena {
                 return acc;
             }
             if let Some(n) = rat_as_i64(&r) {
-                let big = rb.num.len() > 1 && n.abs() > MAX_EXPAND_POW;
-                if !big && n.abs() <= i32::MAX as i64 {
+                let big = (rb.num.len() > 1 && n.abs() > MAX_EXPAND_POW)
+                    || (rb.as_constant().is_some() && n.abs() > 1024)
+                    || n.abs() > MAX_EXPONENT;
+                if !big {
                     return self.rf_powi(&rb, n as i32);
                 }
             } else if let (Some(n), Some(q)) = (

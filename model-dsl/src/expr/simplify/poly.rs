@@ -28,7 +28,7 @@ pub(crate) fn mono_mul(a: &Mono, b: &Mono) -> Mono {
             out.push(b[j]);
             j += 1;
         } else {
-            let e = a[i].1 + b[j].1;
+            let e = a[i].1.saturating_add(b[j].1);
             if e != 0 {
                 out.push((a[i].0, e));
             }
