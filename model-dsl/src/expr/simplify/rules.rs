@@ -2,6 +2,12 @@
 //! a canonical argument ([`FUNC_RULES`]), and reductions of powers of atoms
 //! inside products ([`POWER_RULES`]). Each has a one-line test in
 //! `simplify/tests.rs`.
+//!
+//! The rules are identities on the real domain where the original is
+//! defined, on principal branches: `sqrt(a)^2 = a` needs `a >= 0`,
+//! `sin(asin(y)) = y` and `cos(asin(y)) = sqrt(1 - y^2)` need `|y| <= 1`,
+//! `exp(ln(y)) = y` needs `y > 0`. Outside those domains the original
+//! evaluates to NaN while the simplified form may be finite.
 
 use super::RatFun;
 use super::poly::Poly;
@@ -60,7 +66,7 @@ pub struct PowerRule {
     pub doc: &'static str,
 }
 
-/// Power reductions applied to every monomial (see [`reduce_atom`]).
+/// Power reductions applied to every monomial of a product.
 pub const POWER_RULES: &[PowerRule] = &[
     PowerRule {
         name: "pythagoras",
