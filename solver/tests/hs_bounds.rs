@@ -1,7 +1,7 @@
 //! Hock–Schittkowski problems with bounds only.
 #[macro_use]
 mod common;
-use common::{INF, check};
+use common::INF;
 
 hs!(Hs001, x0: [-2, 1], xl: [-INF, -1.5], xu: [INF, INF], gl: [], gu: [],
     f: |x| (x[1] - x[0] * x[0]).powi(2) * 100.0 + (x[0] - 1.0).powi(2), g: |x, g| {});
@@ -21,36 +21,31 @@ hs!(Hs038, x0: [-3, -1, -3, -1], xl: [-10, -10, -10, -10], xu: [10, 10, 10, 10],
         + (x[1] - 1.0) * (x[3] - 1.0) * 19.8,
     g: |x, g| {});
 
-#[test]
-fn hs001() {
-    check(Hs001, 0.0, Some(&[1.0, 1.0]));
-}
 /// The literature (global) optimum is 0.0504261879 at x1 = 1.2244; from the
 /// standard start a local method reaches the local minimiser on the other
 /// side, x = (-1.2238, 1.5), f = 4.9412293 (a KKT point: x2 at its bound).
+
 #[test]
 fn hs002() {
-    let s = check(Hs002, 4.941229340, None);
+    let s = common::check(Hs002, 4.941229340, None);
     assert!((s.x[1] - 1.5).abs() < 1e-6 && s.z_l[1] > 0.0);
-}
-#[test]
-fn hs003() {
-    check(Hs003, 0.0, Some(&[0.0, 0.0]));
-}
-#[test]
-fn hs004() {
-    check(Hs004, 8.0 / 3.0, Some(&[1.0, 0.0]));
 }
 #[test]
 fn hs005() {
     let pi3 = std::f64::consts::PI / 3.0;
-    check(
+    common::check(
         Hs005,
         -(3f64.sqrt() / 2.0) - pi3,
         Some(&[0.5 - pi3, -0.5 - pi3]),
     );
 }
-#[test]
-fn hs038() {
-    check(Hs038, 0.0, Some(&[1.0; 4]));
+
+hs_table! {
+    hs001: Hs001 => 0.0, Some(&[1.0, 1.0]);
+    hs003: Hs003 => 0.0, Some(&[0.0, 0.0]);
+    hs004: Hs004 => 8.0 / 3.0, Some(&[1.0, 0.0]);
+    hs038: Hs038 => 0.0, Some(&[1.0; 4]);
+    ; extra:
+    hs002: Hs002 => 4.941229340;
+    hs005: Hs005 => -(3f64.sqrt() / 2.0) - std::f64::consts::PI / 3.0;
 }

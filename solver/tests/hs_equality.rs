@@ -1,7 +1,7 @@
 //! Hock–Schittkowski problems with equality constraints.
 #[macro_use]
 mod common;
-use common::{INF, check};
+use common::INF;
 
 const S2: f64 = std::f64::consts::SQRT_2;
 
@@ -107,90 +107,35 @@ g: |x, g| {
 });
 
 #[test]
-fn hs006() {
-    check(Hs006, 0.0, Some(&[1.0, 1.0]));
-}
-#[test]
-fn hs007() {
-    check(Hs007, -(3f64.sqrt()), Some(&[0.0, 3f64.sqrt()]));
-}
-#[test]
-fn hs008() {
-    check(Hs008, -1.0, None);
-}
-#[test]
-fn hs009() {
-    check(Hs009, -0.5, None);
-}
-#[test]
-fn hs026() {
-    check(Hs026, 0.0, None);
-}
-#[test]
-fn hs027() {
-    check(Hs027, 0.04, Some(&[-1.0, 1.0, 0.0]));
-}
-#[test]
-fn hs028() {
-    check(Hs028, 0.0, Some(&[0.5, -0.5, 0.5]));
-}
-#[test]
-fn hs039() {
-    check(Hs039, -1.0, Some(&[1.0, 1.0, 0.0, 0.0]));
-}
-#[test]
-fn hs040() {
-    check(Hs040, -0.25, None);
-}
-#[test]
 fn hs042() {
-    check(
+    common::check(
         Hs042,
         28.0 - 10.0 * S2,
         Some(&[2.0, 2.0, 0.6 * S2, 0.8 * S2]),
     );
 }
-#[test]
-fn hs046() {
-    check(Hs046, 0.0, None);
-}
-#[test]
-fn hs048() {
-    check(Hs048, 0.0, Some(&[1.0; 5]));
-}
-#[test]
-fn hs049() {
-    check(Hs049, 0.0, None);
-}
-#[test]
-fn hs050() {
-    check(Hs050, 0.0, Some(&[1.0; 5]));
-}
-#[test]
-fn hs051() {
-    check(Hs051, 0.0, Some(&[1.0; 5]));
-}
-#[test]
-fn hs052() {
-    check(Hs052, 1859.0 / 349.0, None);
-}
-#[test]
-fn hs053() {
-    check(Hs053, 176.0 / 43.0, None);
-}
-#[test]
-fn hs060() {
-    check(Hs060, 0.03256820025, None);
-}
-#[test]
-fn hs077() {
-    check(Hs077, 0.2415051288, None);
-}
-#[test]
-fn hs078() {
-    check(Hs078, -2.919700, None);
-}
-#[test]
-fn hs079() {
-    check(Hs079, 0.0787768209, None);
+
+hs_table! {
+    hs006: Hs006 => 0.0, Some(&[1.0, 1.0]);
+    hs007: Hs007 => -(3f64.sqrt()), Some(&[0.0, 3f64.sqrt()]);
+    hs008: Hs008 => -1.0, None;
+    hs009: Hs009 => -0.5, None;
+    hs026: Hs026 => 0.0, None;
+    hs027: Hs027 => 0.04, Some(&[-1.0, 1.0, 0.0]);
+    hs028: Hs028 => 0.0, Some(&[0.5, -0.5, 0.5]);
+    hs039: Hs039 => -1.0, Some(&[1.0, 1.0, 0.0, 0.0]);
+    hs040: Hs040 => -0.25, None;
+    hs046: Hs046 => 0.0, None;
+    hs048: Hs048 => 0.0, Some(&[1.0; 5]);
+    hs049: Hs049 => 0.0, None;
+    hs050: Hs050 => 0.0, Some(&[1.0; 5]);
+    hs051: Hs051 => 0.0, Some(&[1.0; 5]);
+    hs052: Hs052 => 1859.0 / 349.0, None;
+    hs053: Hs053 => 176.0 / 43.0, None;
+    hs060: Hs060 => 0.03256820025, None;
+    hs077: Hs077 => 0.2415051288, None;
+    hs078: Hs078 => -2.919700, None;
+    hs079: Hs079 => 0.0787768209, None;
+    ; extra:
+    hs042: Hs042 => 28.0 - 10.0 * S2;
 }

@@ -1,7 +1,7 @@
 //! Hock–Schittkowski problems with inequality (and mixed) constraints.
 #[macro_use]
 mod common;
-use common::{INF, check};
+use common::INF;
 
 const S3: f64 = 1.7320508075688772;
 
@@ -139,48 +139,17 @@ g: |x, g| {
     g[3] = -(x[0] * x[0] * 4.0) - x[1] * x[1] + x[0] * x[1] * 3.0 - x[2] * x[2] * 2.0 - x[5] * 5.0 + x[6] * 11.0;
 });
 
-#[test]
-fn hs010() {
-    check(Hs010, -1.0, Some(&[0.0, 1.0]));
-}
-#[test]
-fn hs011() {
-    check(Hs011, -8.498464223, None);
-}
-#[test]
-fn hs012() {
-    check(Hs012, -30.0, Some(&[2.0, 3.0]));
-}
-#[test]
-fn hs014() {
-    check(Hs014, 9.0 - 2.875 * 7f64.sqrt(), None);
-}
-#[test]
-fn hs015() {
-    check(Hs015, 306.5, Some(&[0.5, 2.0]));
-}
 /// From the standard start a local method reaches the local minimiser
 /// (-0.99097, 0.99547), f = 3.98206 (`x1 + x2² >= 0` active); from a start
 /// near the literature solution it finds f* = 0.25 at (0.5, 0.25).
+
 #[test]
 fn hs016() {
-    let s = check(Hs016, 3.982060498, None);
+    let s = common::check(Hs016, 3.982060498, None);
     assert!(s.g[0].abs() < 1e-6);
     let near = common::run_from(Hs016, &[0.4, 0.4]);
     assert!(near.status.is_success());
     assert!((near.objective - 0.25).abs() < 1e-6, "{}", near.objective);
-}
-#[test]
-fn hs017() {
-    check(Hs017, 1.0, Some(&[0.0, 0.0]));
-}
-#[test]
-fn hs018() {
-    check(Hs018, 5.0, Some(&[250f64.sqrt(), 2.5f64.sqrt()]));
-}
-#[test]
-fn hs019() {
-    check(Hs019, -6961.81381, None);
 }
 /// The literature optimum 81.5 - 25√3 is at (0.5, √3/2); from the standard
 /// start the iterates reach the mirror local minimiser (-0.5, √3/2) with
@@ -188,7 +157,7 @@ fn hs019() {
 /// on the right-hand side the literature optimum is found.
 #[test]
 fn hs020() {
-    let s = check(Hs020, 83.5 - 25.0 * S3, Some(&[-0.5, S3 / 2.0]));
+    let s = common::check(Hs020, 83.5 - 25.0 * S3, Some(&[-0.5, S3 / 2.0]));
     assert!(s.z_l[0] > 0.0);
     let near = common::run_from(Hs020, &[0.4, 1.0]);
     assert!(near.status.is_success());
@@ -199,82 +168,43 @@ fn hs020() {
     );
 }
 #[test]
-fn hs021() {
-    check(Hs021, -99.96, Some(&[2.0, 0.0]));
-}
-#[test]
-fn hs022() {
-    check(Hs022, 1.0, Some(&[1.0, 1.0]));
-}
-#[test]
-fn hs023() {
-    check(Hs023, 2.0, Some(&[1.0, 1.0]));
-}
-#[test]
-fn hs024() {
-    check(Hs024, -1.0, Some(&[3.0, S3]));
-}
-#[test]
-fn hs029() {
-    check(Hs029, -16.0 * std::f64::consts::SQRT_2, None);
-}
-#[test]
-fn hs030() {
-    check(Hs030, 1.0, None);
-}
-#[test]
-fn hs031() {
-    check(Hs031, 6.0, None);
-}
-#[test]
-fn hs032() {
-    check(Hs032, 1.0, Some(&[0.0, 0.0, 1.0]));
-}
-#[test]
-fn hs033() {
-    check(Hs033, std::f64::consts::SQRT_2 - 6.0, None);
-}
-#[test]
-fn hs034() {
-    check(Hs034, -(10f64.ln().ln()), None);
-}
-#[test]
-fn hs035() {
-    check(Hs035, 1.0 / 9.0, Some(&[4.0 / 3.0, 7.0 / 9.0, 4.0 / 9.0]));
-}
-#[test]
-fn hs036() {
-    check(Hs036, -3300.0, Some(&[20.0, 11.0, 15.0]));
-}
-#[test]
-fn hs037() {
-    check(Hs037, -3456.0, Some(&[24.0, 12.0, 12.0]));
-}
-#[test]
-fn hs041() {
-    check(Hs041, 52.0 / 27.0, None);
-}
-#[test]
-fn hs043() {
-    check(Hs043, -44.0, Some(&[0.0, 1.0, 2.0, -1.0]));
-}
-#[test]
-fn hs065() {
-    check(Hs065, 0.9535288567, None);
-}
-#[test]
 fn hs071() {
-    check(
+    common::check(
         Hs071,
         17.0140173,
         Some(&[1.0, 4.7429994, 3.8211503, 1.3794082]),
     );
 }
-#[test]
-fn hs076() {
-    check(Hs076, -4.681818181, None);
-}
-#[test]
-fn hs100() {
-    check(Hs100, 680.6300573, None);
+
+hs_table! {
+    hs010: Hs010 => -1.0, Some(&[0.0, 1.0]);
+    hs011: Hs011 => -8.498464223, None;
+    hs012: Hs012 => -30.0, Some(&[2.0, 3.0]);
+    hs014: Hs014 => 9.0 - 2.875 * 7f64.sqrt(), None;
+    hs015: Hs015 => 306.5, Some(&[0.5, 2.0]);
+    hs017: Hs017 => 1.0, Some(&[0.0, 0.0]);
+    hs018: Hs018 => 5.0, Some(&[250f64.sqrt(), 2.5f64.sqrt()]);
+    hs019: Hs019 => -6961.81381, None;
+    hs021: Hs021 => -99.96, Some(&[2.0, 0.0]);
+    hs022: Hs022 => 1.0, Some(&[1.0, 1.0]);
+    hs023: Hs023 => 2.0, Some(&[1.0, 1.0]);
+    hs024: Hs024 => -1.0, Some(&[3.0, S3]);
+    hs029: Hs029 => -16.0 * std::f64::consts::SQRT_2, None;
+    hs030: Hs030 => 1.0, None;
+    hs031: Hs031 => 6.0, None;
+    hs032: Hs032 => 1.0, Some(&[0.0, 0.0, 1.0]);
+    hs033: Hs033 => std::f64::consts::SQRT_2 - 6.0, None;
+    hs034: Hs034 => -(10f64.ln().ln()), None;
+    hs035: Hs035 => 1.0 / 9.0, Some(&[4.0 / 3.0, 7.0 / 9.0, 4.0 / 9.0]);
+    hs036: Hs036 => -3300.0, Some(&[20.0, 11.0, 15.0]);
+    hs037: Hs037 => -3456.0, Some(&[24.0, 12.0, 12.0]);
+    hs041: Hs041 => 52.0 / 27.0, None;
+    hs043: Hs043 => -44.0, Some(&[0.0, 1.0, 2.0, -1.0]);
+    hs065: Hs065 => 0.9535288567, None;
+    hs076: Hs076 => -4.681818181, None;
+    hs100: Hs100 => 680.6300573, None;
+    ; extra:
+    hs016: Hs016 => 3.982060498;
+    hs020: Hs020 => 83.5 - 25.0 * S3;
+    hs071: Hs071 => 17.0140173;
 }

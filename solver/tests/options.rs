@@ -2,23 +2,25 @@
 #[macro_use]
 mod common;
 use common::INF;
-use solver::{AutoDiff, EvalError, HessianApprox, MuStrategy, Nlp, Options, Problem, Status, solve};
+use solver::{
+    AutoDiff, EvalError, HessianApprox, MuStrategy, Nlp, Options, Problem, Status, solve,
+};
 
 hs!(Hs071, x0: [1, 5, 5, 1], xl: [1, 1, 1, 1], xu: [5, 5, 5, 5], gl: [25, 40], gu: [INF, 40],
-    f: |x| x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2],
-    g: |x, g| {
-        g[0] = x[0] * x[1] * x[2] * x[3];
-        g[1] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3];
-    });
+f: |x| x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2],
+g: |x, g| {
+    g[0] = x[0] * x[1] * x[2] * x[3];
+    g[1] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3];
+});
 hs!(Hs043, x0: [0, 0, 0, 0], xl: [-INF, -INF, -INF, -INF], xu: [INF, INF, INF, INF],
-    gl: [0, 0, 0], gu: [INF, INF, INF],
-    f: |x| x[0] * x[0] + x[1] * x[1] + x[2] * x[2] * 2.0 + x[3] * x[3]
-        - x[0] * 5.0 - x[1] * 5.0 - x[2] * 21.0 + x[3] * 7.0,
-    g: |x, g| {
-        g[0] = -(x[0] * x[0]) - x[1] * x[1] - x[2] * x[2] - x[3] * x[3] - x[0] + x[1] - x[2] + x[3] + 8.0;
-        g[1] = -(x[0] * x[0]) - x[1] * x[1] * 2.0 - x[2] * x[2] - x[3] * x[3] * 2.0 + x[0] + x[3] + 10.0;
-        g[2] = -(x[0] * x[0] * 2.0) - x[1] * x[1] - x[2] * x[2] - x[0] * 2.0 + x[1] + x[3] + 5.0;
-    });
+gl: [0, 0, 0], gu: [INF, INF, INF],
+f: |x| x[0] * x[0] + x[1] * x[1] + x[2] * x[2] * 2.0 + x[3] * x[3]
+    - x[0] * 5.0 - x[1] * 5.0 - x[2] * 21.0 + x[3] * 7.0,
+g: |x, g| {
+    g[0] = -(x[0] * x[0]) - x[1] * x[1] - x[2] * x[2] - x[3] * x[3] - x[0] + x[1] - x[2] + x[3] + 8.0;
+    g[1] = -(x[0] * x[0]) - x[1] * x[1] * 2.0 - x[2] * x[2] - x[3] * x[3] * 2.0 + x[0] + x[3] + 10.0;
+    g[2] = -(x[0] * x[0] * 2.0) - x[1] * x[1] - x[2] * x[2] - x[0] * 2.0 + x[1] + x[3] + 5.0;
+});
 hs!(Hs038, x0: [-3, -1, -3, -1], xl: [-10, -10, -10, -10], xu: [10, 10, 10, 10], gl: [], gu: [],
     f: |x| (x[1] - x[0] * x[0]).powi(2) * 100.0 + (x[0] - 1.0).powi(2)
         + (x[3] - x[2] * x[2]).powi(2) * 90.0 + (x[2] - 1.0).powi(2)
@@ -34,7 +36,10 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 
 #[test]
 fn lbfgs_solves_without_hessian() {
-    let opt = Options { hessian: HessianApprox::LimitedMemory { memory: 6 }, ..Options::default() };
+    let opt = Options {
+        hessian: HessianApprox::LimitedMemory { memory: 6 },
+        ..Options::default()
+    };
     for (sol, f) in [
         (solve(&AutoDiff::new(Hs071), &opt, None), F071),
         (solve(&AutoDiff::new(Hs043), &opt, None), -44.0),
@@ -48,7 +53,10 @@ fn lbfgs_solves_without_hessian() {
 
 #[test]
 fn adaptive_mu_solves() {
-    let opt = Options { mu_strategy: MuStrategy::Adaptive, ..Options::default() };
+    let opt = Options {
+        mu_strategy: MuStrategy::Adaptive,
+        ..Options::default()
+    };
     for (sol, f) in [
         (solve(&AutoDiff::new(Hs071), &opt, None), F071),
         (solve(&AutoDiff::new(Hs043), &opt, None), -44.0),
@@ -63,31 +71,76 @@ fn adaptive_mu_solves() {
 fn warm_start_from_solution_is_fast() {
     let nlp = AutoDiff::new(Hs071);
     let cold = solve(&nlp, &Options::default(), None);
-    let opt = Options { mu_init: 1e-7, ..Options::default() };
+    let opt = Options {
+        mu_init: 1e-7,
+        ..Options::default()
+    };
     let warm = solve(&nlp, &opt, Some(&cold.warm_start()));
     assert!(warm.status.is_solved(), "{:?}", warm.status);
     assert!(close(warm.objective, F071, 1e-7));
-    assert!(warm.stats.iterations <= 3, "{} iterations", warm.stats.iterations);
+    assert!(
+        warm.stats.iterations <= 3,
+        "{} iterations",
+        warm.stats.iterations
+    );
     assert!(cold.stats.iterations > warm.stats.iterations);
 }
 
 #[test]
 fn limits_stop_the_solve() {
     let nlp = AutoDiff::new(Hs071);
-    let s = solve(&nlp, &Options { max_iter: 2, ..Options::default() }, None);
+    let s = solve(
+        &nlp,
+        &Options {
+            max_iter: 2,
+            ..Options::default()
+        },
+        None,
+    );
     assert_eq!(s.status, Status::MaxIterations);
     assert_eq!(s.stats.iterations, 2);
-    let s = solve(&nlp, &Options { max_wall_time: std::time::Duration::ZERO, ..Options::default() }, None);
+    let s = solve(
+        &nlp,
+        &Options {
+            max_wall_time: std::time::Duration::ZERO,
+            ..Options::default()
+        },
+        None,
+    );
     assert_eq!(s.status, Status::MaxTime);
 }
 
 #[test]
 fn validate_rejects_bad_settings() {
     assert!(Options::default().validate().is_ok());
-    assert!(Options { tol: 0.0, ..Options::default() }.validate().is_err());
-    assert!(Options { bound_frac: 0.9, ..Options::default() }.validate().is_err());
-    assert!(Options { mu_init: f64::NAN, ..Options::default() }.validate().is_err());
-    let lb = Options { hessian: HessianApprox::LimitedMemory { memory: 0 }, ..Options::default() };
+    assert!(
+        Options {
+            tol: 0.0,
+            ..Options::default()
+        }
+        .validate()
+        .is_err()
+    );
+    assert!(
+        Options {
+            bound_frac: 0.9,
+            ..Options::default()
+        }
+        .validate()
+        .is_err()
+    );
+    assert!(
+        Options {
+            mu_init: f64::NAN,
+            ..Options::default()
+        }
+        .validate()
+        .is_err()
+    );
+    let lb = Options {
+        hessian: HessianApprox::LimitedMemory { memory: 0 },
+        ..Options::default()
+    };
     assert_eq!(lb.validate().unwrap_err().field, "hessian");
 }
 
@@ -128,7 +181,12 @@ impl Nlp for Hs071Manual {
         (0..2).flat_map(|i| (0..4).map(move |j| (i, j))).collect()
     }
     fn eval_jac_g(&self, x: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
-        v[..4].copy_from_slice(&[x[1] * x[2] * x[3], x[0] * x[2] * x[3], x[0] * x[1] * x[3], x[0] * x[1] * x[2]]);
+        v[..4].copy_from_slice(&[
+            x[1] * x[2] * x[3],
+            x[0] * x[2] * x[3],
+            x[0] * x[1] * x[3],
+            x[0] * x[1] * x[2],
+        ]);
         v[4..].copy_from_slice(&[2.0 * x[0], 2.0 * x[1], 2.0 * x[2], 2.0 * x[3]]);
         Ok(())
     }
@@ -169,7 +227,12 @@ fn autodiff_matches_manual_derivatives() {
     let (mut h1, mut h2) = ([0.0; 10], [0.0; 10]);
     ad.eval_hess_lag(&x, 0.6, &lam, &mut h1).unwrap();
     Hs071Manual.eval_hess_lag(&x, 0.6, &lam, &mut h2).unwrap();
-    for (a, b) in g1.iter().zip(&g2).chain(j1.iter().zip(&j2)).chain(h1.iter().zip(&h2)) {
+    for (a, b) in g1
+        .iter()
+        .zip(&g2)
+        .chain(j1.iter().zip(&j2))
+        .chain(h1.iter().zip(&h2))
+    {
         assert!((a - b).abs() < 1e-12, "{a} vs {b}");
     }
     let s1 = solve(&ad, &Options::default(), None);

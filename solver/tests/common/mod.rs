@@ -114,3 +114,24 @@ pub fn check<P: Problem + Clone>(p: P, f_star: f64, x_star: Option<&[f64]>) -> S
     }
     sol
 }
+
+/// One `#[test]` per problem (checked by [`check`]) plus `all()`, the table
+/// the benchmark runs; `extra` entries have hand-written tests.
+macro_rules! hs_table {
+    ($($t:ident: $p:expr => $f:expr, $x:expr;)* $(; extra: $($et:ident: $ep:expr => $ef:expr;)*)?) => {
+        $(
+            #[test]
+            fn $t() {
+                common::check($p, $f, $x);
+            }
+        )*
+        /// Every problem of this file: `(name, problem, optimum)`.
+        #[allow(dead_code)]
+        pub fn all() -> Vec<(&'static str, Box<dyn solver::Nlp>, f64)> {
+            vec![
+                $((stringify!($t), Box::new(solver::AutoDiff::new($p)) as Box<dyn solver::Nlp>, $f),)*
+                $($((stringify!($et), Box::new(solver::AutoDiff::new($ep)) as Box<dyn solver::Nlp>, $ef),)*)?
+            ]
+        }
+    };
+}
