@@ -250,3 +250,31 @@ fn collect_preserves_canonical_form_and_round_trips() {
         assert_eq!(a.simplify(back), c, "case {i}: `{t}`");
     }
 }
+
+#[test]
+fn trig_expansion_preserves_values() {
+    let mut r = Rng::new(7);
+    let mut checked = 0;
+    for i in 0..300 {
+        let mut a = Arena::new();
+        let e = random_expr(&mut a, &mut r, 3);
+        let x = a.expand_trig(e);
+        if a.is_nan(x) {
+            continue;
+        }
+        let d = a.sub(e, x);
+        assert!(a.is_identically_zero(d), "case {i}: {}", a.to_text(e));
+        let p = point(&mut r);
+        let (u, v) = (a.eval(e, &env(p)).unwrap(), a.eval(x, &env(p)).unwrap());
+        if usable(u) && usable(v) {
+            assert!(
+                close(u, v, 1e-9),
+                "case {i}: {} vs {}",
+                a.to_text(e),
+                a.to_text(x)
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100);
+}

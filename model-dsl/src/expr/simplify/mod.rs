@@ -12,6 +12,7 @@
 //! depend on insertion history; see [`Arena::simplify`].
 
 mod collect;
+mod expand;
 mod order;
 mod poly;
 pub(crate) mod rules;
