@@ -34,6 +34,10 @@ pub enum Op {
     Input(u32),
     /// A constant.
     Const(f64),
+    /// Sum of two slots.
+    Add2(u32, u32),
+    /// Product of two slots.
+    Mul2(u32, u32),
     /// Sum of `args[start..start + len]`.
     Add(u32, u32),
     /// Product of `args[start..start + len]`.
@@ -101,6 +105,8 @@ impl Tape {
                     Some(&i) => Op::Input(i),
                     None => Op::Const(std::f64::consts::PI), // only `pi` is unbound here
                 },
+                Node::Add(v) if v.len() == 2 => Op::Add2(slot[&v[0]], slot[&v[1]]),
+                Node::Mul(v) if v.len() == 2 => Op::Mul2(slot[&v[0]], slot[&v[1]]),
                 Node::Add(v) | Node::Mul(v) => {
                     let start = args.len() as u32;
                     args.extend(v.iter().map(|c| slot[c]));
@@ -194,6 +200,8 @@ impl Tape {
             let v = match op {
                 Op::Input(i) => inputs[*i as usize],
                 Op::Const(c) => D::from(*c),
+                Op::Add2(x, y) => s(x) + s(y),
+                Op::Mul2(x, y) => s(x) * s(y),
                 Op::Add(st, n) => {
                     let a = &self.args[*st as usize..(*st + *n) as usize];
                     let mut acc = s(&a[0]);
@@ -248,6 +256,8 @@ impl Tape {
             let rhs = match op {
                 Op::Input(k) => input(*k as usize, &self.inputs[*k as usize]),
                 Op::Const(c) => format!("D::from({})", rust_f64(*c)),
+                Op::Add2(x, y) => format!("{} + {}", t(x), t(y)),
+                Op::Mul2(x, y) => format!("{} * {}", t(x), t(y)),
                 Op::Add(st, n) => list(st, n, " + "),
                 Op::Mul(st, n) => list(st, n, " * "),
                 Op::Powi(a, k) => format!("{}.powi({k})", t(a)),
