@@ -1,0 +1,175 @@
+//! Bad model files: each gives one clear error with `file:line:col`; a parser fuzz test
+//! finds no panic.
+
+mod common;
+
+use model_dsl::{Derivation, Interpreted};
+
+fn err(src: &str) -> String {
+    Derivation::from_source("bad.model", src)
+        .map(|_| ())
+        .unwrap_err()
+        .to_string()
+}
+
+fn with(line: &str, replacement: &str) -> String {
+    let src = model_dsl::BIPED2_SOURCE;
+    assert!(src.contains(line), "{line}");
+    src.replacen(line, replacement, 1)
+}
+
+fn line_of(src: &str, needle: &str) -> usize {
+    src.lines().position(|l| l.contains(needle)).unwrap() + 1
+}
+
+#[test]
+fn malformed_syntax() {
+    let src = with("let m = 1/2 - eps", "let m = 1/2 - * eps");
+    let e = err(&src);
+    assert!(
+        e.starts_with(&format!("bad.model:{}:", line_of(&src, "let m"))),
+        "{e}"
+    );
+    let src = with("param eps = 0.07", "param eps 0.07");
+    let e = err(&src);
+    assert_eq!(
+        e,
+        format!(
+            "bad.model:{}:11: expected `=`, found `0`",
+            line_of(&src, "param eps")
+        )
+    );
+    let e = err(&with("coordinates q1, q2", "coordinates q1 q2"));
+    assert!(e.contains("expected end of line, found `q2`"), "{e}");
+    let e = err(&with(
+        "point hip = [sin(q1), cos(q1)]",
+        "point hip = [sin(q1), cos(q1)",
+    ));
+    assert!(e.contains("expected `]`"), "{e}");
+    let e = err(&with("model biped2", "modle biped2"));
+    assert!(e.contains("unknown statement `modle`"), "{e}");
+}
+
+#[test]
+fn unknown_names() {
+    let src = with("let m = 1/2 - eps", "let m = 1/2 - epsilon");
+    let e = err(&src);
+    let l = line_of(&src, "let m");
+    let col = src.lines().nth(l - 1).unwrap().find("epsilon").unwrap() + 1;
+    assert_eq!(
+        e,
+        format!("bad.model:{l}:{col}: unknown name `epsilon` in a derived parameter")
+    );
+    let e = err(&with("input u on q2", "input u on q3"));
+    assert!(e.contains("unknown coordinate `q3`"), "{e}");
+    let e = err(&with("contact swing_foot", "contact swing_fot"));
+    assert!(e.contains("unknown point `swing_fot`"), "{e}");
+    let e = err(&with("let g = 1/(1 - 2*eps)", "let g = 1/(1 - 2*q1)"));
+    assert!(
+        e.contains("`q1` is a coordinate, not allowed in a derived parameter"),
+        "{e}"
+    );
+}
+
+#[test]
+fn wrong_arity() {
+    let e = err(&with(
+        "point hip = [sin(q1), cos(q1)]",
+        "point hip = [sin(q1), cos(q1), 0]",
+    ));
+    assert!(e.contains("a point has 2 components"), "{e}");
+    let e = err(&with(
+        "point hip = [sin(q1), cos(q1)]",
+        "point hip = [sin(q1)]",
+    ));
+    assert!(e.contains("a point has 2 components"), "{e}");
+    let e = err(&with(
+        "relabel q1 = q1 + q2 - pi, q2 = 2*pi - q2",
+        "relabel q1 = q1 + q2 - pi",
+    ));
+    assert!(e.contains("`relabel` does not give `q2`"), "{e}");
+    let e = err(&with(
+        "point hip = [sin(q1), cos(q1)]",
+        "point hip = [sin(q1, q2), cos(q1)]",
+    ));
+    assert!(e.starts_with("bad.model:"), "{e}");
+    // Slices of the wrong length are errors from the Result-returning methods.
+    use model_dsl::runtime::Model;
+    let m = models::Biped2::default();
+    assert!(m.impact(&[0.1], &[0.0, 0.0]).is_err());
+    assert!(m.flat_derivatives(&[0.1, 0.2, 0.3], &[0.0, 0.0]).is_err());
+}
+
+#[test]
+fn non_flat_output_names_the_failing_condition() {
+    let d = Derivation::from_source("compass.model", model_dsl::COMPASS_SOURCE).unwrap();
+    let e = d.flat_error().unwrap().to_string();
+    assert!(e.starts_with("compass.model:"), "{e}");
+    assert!(e.contains("D[0][1] = ") || e.contains("D[0][0] = "), "{e}");
+    assert!(e.contains("depends on q2"), "{e}");
+    // The compass gait still derives dynamics and impact.
+    use model_dsl::runtime::Model;
+    let m = Interpreted::from_derivation(d);
+    assert!(!m.is_flat());
+    assert!(
+        m.impact(&[-0.2, std::f64::consts::PI + 0.4], &[-0.5, 0.3])
+            .is_ok()
+    );
+    // A wrong output for biped2: not proportional to the unactuated row of D.
+    let src = with("flat y = q1 + eps*q2", "flat y = q1 + 2*eps*q2");
+    let d = Derivation::from_source("bad.model", &src).unwrap();
+    let e = d.flat_error().unwrap().to_string();
+    assert!(
+        e.contains("not proportional to the unactuated row of D: D[0]·q = q1 + eps*q2"),
+        "{e}"
+    );
+    assert!(
+        e.starts_with(&format!("bad.model:{}:", line_of(&src, "flat y"))),
+        "{e}"
+    );
+}
+
+#[test]
+fn singular_mass_matrix() {
+    // A swing leg with neither mass nor inertia: nothing moves with q2.
+    let src = with(
+        "body swing_leg { mass = m, com = hip, inertia = I, angle = q1 + q2 }",
+        "body swing_leg { mass = 0, com = hip }",
+    );
+    let e = err(&src);
+    assert!(
+        e.starts_with(&format!(
+            "bad.model:{}:1: singular mass matrix",
+            line_of(&src, "coordinates")
+        )),
+        "{e}"
+    );
+}
+
+#[test]
+fn parser_fuzz_finds_no_panic() {
+    let base = model_dsl::BIPED2_SOURCE.as_bytes();
+    let alphabet = b"[](){}=,;+-*/^#\n q1q2eps0.7e-3_pi sin body point model";
+    let mut rng = common::Rng::new(99);
+    let mut errors = 0;
+    for _ in 0..300 {
+        let mut s = base.to_vec();
+        for _ in 0..1 + rng.next_u64() % 6 {
+            let i = (rng.next_u64() as usize) % s.len();
+            match rng.next_u64() % 3 {
+                0 => s[i] = alphabet[(rng.next_u64() as usize) % alphabet.len()],
+                1 => {
+                    s.remove(i);
+                }
+                _ => s.insert(i, alphabet[(rng.next_u64() as usize) % alphabet.len()]),
+            }
+        }
+        let text = String::from_utf8_lossy(&s);
+        if let Err(e) = Derivation::from_source("fuzz.model", &text) {
+            errors += 1;
+            let msg = e.to_string();
+            assert!(msg.starts_with("fuzz.model:"), "{msg}");
+        }
+    }
+    assert!(errors > 50, "the mutations should break most files");
+}

@@ -1,0 +1,361 @@
+//! Invariants of the derived models at many random states, for the compiled
+//! (`models::Biped2`, `models::Compass`) and the interpreted (`model_dsl::Interpreted`)
+//! forms: energy conservation, impact laws, flat round trip, compiled = interpreted,
+//! num-dual derivatives = finite differences.
+
+mod common;
+
+use common::*;
+use model_dsl::Interpreted;
+use model_dsl::derive::calc::dt;
+use model_dsl::runtime::Model;
+use num_dual::Dual64;
+
+fn interp(src: &str) -> Interpreted {
+    Interpreted::from_source("model", src).expect("model derives")
+}
+
+fn energy_is_conserved<M: Model>(m: &M, seed: u64) {
+    let mut rng = Rng::new(seed);
+    for _ in 0..6 {
+        let (mut q, mut dq) = state(&mut rng);
+        let e0 = total_energy(m, &q, &dq);
+        for _ in 0..2000 {
+            rk4_step(m, &mut q, &mut dq, 1e-3);
+        }
+        let e1 = total_energy(m, &q, &dq);
+        assert!(
+            rel(e0, e1) < 1e-9,
+            "{}: energy drift {e0} -> {e1}",
+            m.name()
+        );
+    }
+}
+
+#[test]
+fn swing_dynamics_conserve_energy_with_zero_input() {
+    energy_is_conserved(&models::Biped2::default(), 1);
+    energy_is_conserved(&interp(model_dsl::BIPED2_SOURCE), 2);
+    // Compass gait in SI units: shorter steps for the same accuracy.
+    energy_is_conserved(&models::Compass::default(), 3);
+}
+
+/// Angular momentum (counter-clockwise, in the x–z plane) about `o` of the bodies named
+/// in `which` (all if empty), at base velocity `zdot` and coordinate velocities `dq`
+/// (old labelling), from the symbolic bodies of the interpreted model.
+fn angular_momentum(
+    m: &Interpreted,
+    which: &[&str],
+    q: &[f64],
+    dq: &[f64],
+    zdot: [f64; 2],
+    o: [f64; 2],
+) -> f64 {
+    let d = m.derivation();
+    let mut arena = d.arena.clone();
+    let mech = &d.mechanism;
+    let env = model_dsl::derive::env_f64(mech, q, dq, &[]);
+    let mut l = 0.0;
+    for b in mech
+        .bodies
+        .iter()
+        .filter(|b| which.is_empty() || which.contains(&b.name.as_str()))
+    {
+        let ev = |arena: &model_dsl::expr::Arena, e| arena.eval::<f64>(e, &env).unwrap();
+        let r = [ev(&arena, b.com[0]) - o[0], ev(&arena, b.com[1]) - o[1]];
+        let vx = dt(&mut arena, b.com[0], &mech.coords);
+        let vz = dt(&mut arena, b.com[1], &mech.coords);
+        let w = dt(&mut arena, b.angle, &mech.coords);
+        let v = [ev(&arena, vx) + zdot[0], ev(&arena, vz) + zdot[1]];
+        let mass = ev(&arena, b.mass);
+        let inertia = ev(&arena, b.inertia);
+        // Angles are measured from the vertical towards +x: clockwise, hence the minus.
+        l += mass * (r[0] * v[1] - r[1] * v[0]) - inertia * ev(&arena, w);
+    }
+    l
+}
+
+fn impact_laws_hold(m: &Interpreted, seed: u64) {
+    let mut rng = Rng::new(seed);
+    let r = [1.0, 1.0, 0.0, -1.0]; // relabel matrix of both models (checked below)
+    for _ in 0..200 {
+        let (q, dq) = pre_impact_state(&mut rng);
+        let im = m.impact(&q, &dq).unwrap();
+        // Kinetic energy never increases.
+        let t0 = m.kinetic_energy(&q, &dq);
+        let t1 = m.kinetic_energy(&im.q_plus, &im.dq_plus);
+        assert!(
+            t1 <= t0 * (1.0 + 1e-12) + 1e-15,
+            "impact gained energy: {t0} -> {t1}"
+        );
+        // Lands on the switching surface: the new swing foot (old stance foot) is on the ground.
+        let h = m.swing_foot(&im.q_plus)[1];
+        assert!(
+            h.abs() < 1e-12,
+            "after relabelling the swing foot is at height {h}"
+        );
+        // Old-label post-impact velocities: R is an involution ([1 1; 0 -1]^2 = I).
+        let dq_old = [
+            r[0] * im.dq_plus[0] + r[1] * im.dq_plus[1],
+            r[2] * im.dq_plus[0] + r[3] * im.dq_plus[1],
+        ];
+        let foot = m.swing_foot(&q);
+        // The landing foot does not move after impact.
+        let jv = {
+            let d = m.derivation();
+            let mut arena = d.arena.clone();
+            let env = model_dsl::derive::env_f64(&d.mechanism, &q, &dq_old, &[]);
+            let c = d.mechanism.contact.1;
+            let vx = dt(&mut arena, c[0], &d.mechanism.coords);
+            let vz = dt(&mut arena, c[1], &d.mechanism.coords);
+            [
+                arena.eval::<f64>(vx, &env).unwrap(),
+                arena.eval::<f64>(vz, &env).unwrap(),
+            ]
+        };
+        let z = im.trailing_foot_velocity;
+        assert!(
+            (z[0] + jv[0]).abs() < 1e-12 && (z[1] + jv[1]).abs() < 1e-12,
+            "landing foot slips or rebounds"
+        );
+        // Whole system's angular momentum about the landing foot is conserved.
+        let l0 = angular_momentum(m, &[], &q, &dq, [0.0, 0.0], foot);
+        let l1 = angular_momentum(m, &[], &q, &dq_old, z, foot);
+        assert!(
+            rel(l0, l1) < 1e-12,
+            "angular momentum about the landing foot: {l0} -> {l1}"
+        );
+        // The trailing leg's angular momentum about the hip is conserved.
+        let hip = {
+            let d = m.derivation();
+            let p = d
+                .mechanism
+                .points
+                .iter()
+                .find(|(n, _)| n == "hip")
+                .unwrap()
+                .1;
+            let env = model_dsl::derive::env_f64(&d.mechanism, &q, &[], &[]);
+            [
+                d.arena.eval::<f64>(p[0], &env).unwrap(),
+                d.arena.eval::<f64>(p[1], &env).unwrap(),
+            ]
+        };
+        let a0 = angular_momentum(m, &["stance_leg"], &q, &dq, [0.0, 0.0], hip);
+        let a1 = angular_momentum(m, &["stance_leg"], &q, &dq_old, z, hip);
+        assert!(
+            rel(a0, a1) < 1e-12,
+            "trailing leg's angular momentum about the hip: {a0} -> {a1}"
+        );
+    }
+}
+
+#[test]
+fn impact_never_gains_energy_conserves_momenta_and_lands_on_the_surface() {
+    for (src, seed) in [
+        (model_dsl::BIPED2_SOURCE, 4),
+        (model_dsl::COMPASS_SOURCE, 5),
+    ] {
+        let m = interp(src);
+        assert_eq!(
+            m.derivation()
+                .impact
+                .relabel_jacobian
+                .iter()
+                .map(|&e| m.derivation().arena.as_f64(e).unwrap())
+                .collect::<Vec<_>>(),
+            vec![1.0, 1.0, 0.0, -1.0]
+        );
+        impact_laws_hold(&m, seed);
+    }
+}
+
+#[test]
+fn flat_inverse_round_trips_and_satisfies_the_dynamics() {
+    let compiled = models::Biped2::default();
+    let interpreted = interp(model_dsl::BIPED2_SOURCE);
+    let mut rng = Rng::new(6);
+    let mut worst: f64 = 0.0;
+    for _ in 0..500 {
+        let q = vec![rng.uniform(-1.2, 1.2), rng.uniform(0.5, 5.5)];
+        let dq = vec![rng.uniform(-2.0, 2.0), rng.uniform(-3.0, 3.0)];
+        let y4 = rng.uniform(-2.0, 2.0);
+        let y = compiled.flat_derivatives(&q, &dq).unwrap();
+        let yy = [y[0], y[1], y[2], y[3], y4];
+        for p in [
+            compiled.flat_inverse(&yy).unwrap(),
+            interpreted.flat_inverse(&yy).unwrap(),
+        ] {
+            for i in 0..2 {
+                worst = worst
+                    .max((p.q[i] - q[i]).abs())
+                    .max((p.dq[i] - dq[i]).abs());
+            }
+            // D q̈ + h = B u.
+            let d = compiled.mass_matrix(&p.q);
+            let h = compiled.bias(&p.q, &p.dq);
+            for i in 0..2 {
+                let r = d[2 * i] * p.ddq[0] + d[2 * i + 1] * p.ddq[1] + h[i]
+                    - if i == 1 { p.u[0] } else { 0.0 };
+                assert!(r.abs() < 1e-9, "dynamics residual {r}");
+            }
+        }
+    }
+    assert!(worst < 1e-11, "flat round trip error {worst}");
+    // Outside the domain (|ÿ| > 1) the inverse gives NaN, not an error.
+    let p = compiled
+        .flat_inverse(&[0.0f64, 0.0, 1.5, 0.0, 0.0])
+        .unwrap();
+    assert!(p.q[0].is_nan());
+}
+
+fn agree<A: Model, B: Model>(a: &A, b: &B, seed: u64) {
+    let mut rng = Rng::new(seed);
+    let close = |x: &[f64], y: &[f64], what: &str| {
+        assert_eq!(x.len(), y.len());
+        for (u, v) in x.iter().zip(y) {
+            assert!(rel(*u, *v) < 1e-12, "{what}: {x:?} vs {y:?}");
+        }
+    };
+    assert_eq!(a.coordinates(), b.coordinates());
+    assert_eq!(a.inputs(), b.inputs());
+    assert_eq!(a.parameters(), b.parameters());
+    assert_eq!(a.input_map(), b.input_map());
+    assert_eq!(a.is_flat(), b.is_flat());
+    for _ in 0..200 {
+        let (q, dq) = state(&mut rng);
+        let ddq = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)];
+        close(&a.mass_matrix(&q), &b.mass_matrix(&q), "mass matrix");
+        close(&a.bias(&q, &dq), &b.bias(&q, &dq), "bias");
+        close(
+            &[a.kinetic_energy(&q, &dq), a.potential_energy(&q)],
+            &[b.kinetic_energy(&q, &dq), b.potential_energy(&q)],
+            "energy",
+        );
+        close(&a.swing_foot(&q), &b.swing_foot(&q), "swing foot");
+        close(
+            &a.ground_reaction(&q, &dq, &ddq),
+            &b.ground_reaction(&q, &dq, &ddq),
+            "ground reaction",
+        );
+        let (qi, dqi) = pre_impact_state(&mut rng);
+        let (ia, ib) = (a.impact(&qi, &dqi).unwrap(), b.impact(&qi, &dqi).unwrap());
+        close(&ia.q_plus, &ib.q_plus, "q+");
+        close(&ia.dq_plus, &ib.dq_plus, "dq+");
+        close(&ia.impulse, &ib.impulse, "impulse");
+        close(
+            &ia.trailing_foot_velocity,
+            &ib.trailing_foot_velocity,
+            "trailing foot",
+        );
+        if a.is_flat() {
+            let y = a.flat_derivatives(&q, &dq).unwrap();
+            close(
+                &y,
+                &b.flat_derivatives(&q, &dq).unwrap(),
+                "flat derivatives",
+            );
+            let yy = [y[0], y[1], (y[2] * 0.9).clamp(-0.9, 0.9), y[3], 0.3];
+            let (pa, pb) = (a.flat_inverse(&yy).unwrap(), b.flat_inverse(&yy).unwrap());
+            close(&pa.q, &pb.q, "flat q");
+            close(&pa.ddq, &pb.ddq, "flat ddq");
+            close(&pa.u, &pb.u, "flat u");
+        } else {
+            assert!(a.flat_inverse(&[0.0; 5]).is_err() && b.flat_inverse(&[0.0; 5]).is_err());
+        }
+    }
+}
+
+#[test]
+fn compiled_and_interpreted_agree() {
+    agree(
+        &models::Biped2::default(),
+        &interp(model_dsl::BIPED2_SOURCE),
+        7,
+    );
+    agree(
+        &models::Compass::default(),
+        &interp(model_dsl::COMPASS_SOURCE),
+        8,
+    );
+    // Parameters are live in both.
+    let mut a = models::Biped2::default();
+    let mut b = interp(model_dsl::BIPED2_SOURCE);
+    a.set_parameter("eps", 0.2).unwrap();
+    b.set_parameter("eps", 0.2).unwrap();
+    assert_eq!(a.mass_matrix(&[0.1, 2.0]), vec![1.0, 0.2, 0.2, 0.2]);
+    agree(&a, &b, 9);
+    assert!(a.set_parameter("nope", 1.0).is_err() && b.set_parameter("nope", 1.0).is_err());
+}
+
+#[test]
+fn dual_derivatives_through_generated_code_match_finite_differences() {
+    let m = models::Biped2::default();
+    let mut rng = Rng::new(10);
+    let fd = 1e-6;
+    for _ in 0..50 {
+        let (q, dq) = pre_impact_state(&mut rng);
+        for k in 0..2 {
+            let qd: Vec<Dual64> = q
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| {
+                    if i == k {
+                        Dual64::from(v).derivative()
+                    } else {
+                        Dual64::from(v)
+                    }
+                })
+                .collect();
+            let dqd: Vec<Dual64> = dq.iter().map(|&v| Dual64::from(v)).collect();
+            let shift = |s: f64| {
+                let mut p = q.clone();
+                p[k] += s;
+                p
+            };
+            let (qp, qm) = (shift(fd), shift(-fd));
+            // Impact map (solved numerically in dual arithmetic) and flat output derivatives.
+            let id = m.impact(&qd, &dqd).unwrap();
+            let (ip, imn) = (m.impact(&qp, &dq).unwrap(), m.impact(&qm, &dq).unwrap());
+            for i in 0..2 {
+                let num = (ip.dq_plus[i] - imn.dq_plus[i]) / (2.0 * fd);
+                assert!(
+                    (id.dq_plus[i].eps - num).abs() < 1e-6,
+                    "d dq+[{i}]/dq{k}: {} vs {num}",
+                    id.dq_plus[i].eps
+                );
+                let num = (ip.impulse[i] - imn.impulse[i]) / (2.0 * fd);
+                assert!((id.impulse[i].eps - num).abs() < 1e-6);
+            }
+            let yd = m.flat_derivatives(&qd, &dqd).unwrap();
+            let (yp, ym) = (
+                m.flat_derivatives(&qp, &dq).unwrap(),
+                m.flat_derivatives(&qm, &dq).unwrap(),
+            );
+            for i in 0..4 {
+                assert!((yd[i].eps - (yp[i] - ym[i]) / (2.0 * fd)).abs() < 1e-6);
+            }
+        }
+        // Flat inverse w.r.t. ÿ.
+        let y = [0.3, -0.2, rng.uniform(-0.8, 0.8), 0.4, -0.5];
+        let yd = [
+            Dual64::from(y[0]),
+            Dual64::from(y[1]),
+            Dual64::from(y[2]).derivative(),
+            Dual64::from(y[3]),
+            Dual64::from(y[4]),
+        ];
+        let pd = m.flat_inverse(&yd).unwrap();
+        let mut yp = y;
+        yp[2] += fd;
+        let mut ym = y;
+        ym[2] -= fd;
+        let (pp, pm) = (m.flat_inverse(&yp).unwrap(), m.flat_inverse(&ym).unwrap());
+        let num = (pp.u[0] - pm.u[0]) / (2.0 * fd);
+        assert!(
+            (pd.u[0].eps - num).abs() < 1e-5 * num.abs().max(1.0),
+            "du/dydd {} vs {num}",
+            pd.u[0].eps
+        );
+    }
+}
