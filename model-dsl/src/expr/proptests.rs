@@ -101,7 +101,7 @@ fn usable(v: f64) -> bool {
 #[test]
 fn print_parse_round_trip_and_idempotence() {
     let mut r = Rng::new(1);
-    for i in 0..400 {
+    for i in 0..1500 {
         let mut a = Arena::new();
         let e = random_expr(&mut a, &mut r, 4);
         let c = a.simplify(e);
@@ -122,7 +122,7 @@ fn print_parse_round_trip_and_idempotence() {
 fn simplify_preserves_values() {
     let mut r = Rng::new(2);
     let mut checked = 0;
-    for i in 0..400 {
+    for i in 0..1500 {
         let mut a = Arena::new();
         let e = random_expr(&mut a, &mut r, 4);
         let c = a.simplify(e);
@@ -140,14 +140,14 @@ fn simplify_preserves_values() {
             }
         }
     }
-    assert!(checked > 600, "only {checked} finite comparisons");
+    assert!(checked > 2000, "only {checked} finite comparisons");
 }
 
 #[test]
 fn derivatives_match_finite_differences_and_dual_numbers() {
     let mut r = Rng::new(3);
     let mut checked = 0;
-    for i in 0..300 {
+    for i in 0..1000 {
         let mut a = Arena::new();
         let e = random_expr(&mut a, &mut r, 3);
         let d = a.diff(e, "x");
@@ -180,7 +180,7 @@ fn derivatives_match_finite_differences_and_dual_numbers() {
             checked += 1;
         }
     }
-    assert!(checked > 150, "only {checked} comparisons");
+    assert!(checked > 500, "only {checked} comparisons");
 }
 
 #[test]
@@ -239,7 +239,7 @@ fn parser_fuzz_never_panics() {
 #[test]
 fn collect_preserves_canonical_form_and_round_trips() {
     let mut r = Rng::new(6);
-    for i in 0..300 {
+    for i in 0..1000 {
         let mut a = Arena::new();
         let e = random_expr(&mut a, &mut r, 4);
         let c = a.simplify(e);
@@ -255,7 +255,7 @@ fn collect_preserves_canonical_form_and_round_trips() {
 fn trig_expansion_preserves_values() {
     let mut r = Rng::new(7);
     let mut checked = 0;
-    for i in 0..300 {
+    for i in 0..1000 {
         let mut a = Arena::new();
         let e = random_expr(&mut a, &mut r, 3);
         let x = a.expand_trig(e);
@@ -276,5 +276,5 @@ fn trig_expansion_preserves_values() {
             checked += 1;
         }
     }
-    assert!(checked > 100);
+    assert!(checked > 300);
 }

@@ -138,6 +138,18 @@ impl Arena {
             return self.rf_nan();
         }
         if let Some(r) = self.as_rational(ck).cloned() {
+            // (x^m)^n = x^(m*n) for integers: keeps `1/(a + b)^2` factored
+            if let Some(n) = rat_as_i64(&r)
+                && n < 0
+                && let Node::Pow(inner, m) = self.node(b).clone()
+                && let Some(m) = self.as_rational(m).and_then(rat_as_i64)
+                && let Some(mn) = m.checked_mul(n)
+                && mn.abs() <= MAX_EXPONENT
+            {
+                let e = self.int(mn);
+                let p = self.insert(Node::Pow(inner, e));
+                return self.rf(p);
+            }
             if let Some(n) = rat_as_i64(&r)
                 && n < 0
                 && let Node::Mul(v) = self.node(b).clone()

@@ -164,3 +164,9 @@ fn division_by_zero_is_nan() {
     assert_eq!(s("0*(1/0)"), "(0/0)");
     assert_eq!(s("sin(0^(-1))"), "(0/0)");
 }
+
+#[test]
+fn powers_of_factors_stay_factored() {
+    assert_eq!(s("x/(2 + t^2)^2"), "x/(2 + t^2)^2");
+    assert_eq!(s("1/((1 - eps)*(1 - eps))"), "1/(1 - eps)^2");
+}
