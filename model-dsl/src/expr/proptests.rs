@@ -278,3 +278,43 @@ fn trig_expansion_preserves_values() {
     }
     assert!(checked > 300);
 }
+
+#[test]
+#[ignore = "extended search: cargo test --release -p model-dsl --lib extended -- --ignored"]
+fn extended_many_seeds() {
+    for seed in 100..140 {
+        let mut r = Rng::new(seed);
+        for i in 0..500 {
+            let mut a = Arena::new();
+            let e = random_expr(&mut a, &mut r, 5);
+            let c = a.simplify(e);
+            assert_eq!(a.simplify(c), c, "seed {seed} case {i}: not idempotent");
+            let text = a.to_text(c);
+            let back = parse_expr(&text, &mut a).unwrap();
+            let sb = a.simplify(back);
+            assert_eq!(
+                sb,
+                c,
+                "seed {seed} case {i}: `{text}` -> `{}`",
+                a.to_text(sb)
+            );
+            let g = a.collect(e, &["eps"]);
+            assert_eq!(
+                a.simplify(g),
+                c,
+                "seed {seed} case {i}: collect {}",
+                a.to_text(g)
+            );
+            let p = point(&mut r);
+            let (u, v) = (a.eval(e, &env(p)).unwrap(), a.eval(c, &env(p)).unwrap());
+            if usable(u) && usable(v) {
+                assert!(
+                    close(u, v, 1e-8),
+                    "seed {seed} case {i}: {} = {u} but {} = {v}",
+                    a.to_text(e),
+                    a.to_text(c)
+                );
+            }
+        }
+    }
+}

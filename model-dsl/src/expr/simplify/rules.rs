@@ -70,7 +70,7 @@ pub struct PowerRule {
 pub const POWER_RULES: &[PowerRule] = &[
     PowerRule {
         name: "pythagoras",
-        doc: "sin(x)^k = sin(x)^(k-2) * (1 - cos(x)^2) for k >= 2",
+        doc: "sin(x)^(2q + r) = sin(x)^r * (1 - cos(x)^2)^q with r in {0, 1}, also for q < 0",
     },
     PowerRule {
         name: "sqrt-power",
@@ -244,7 +244,7 @@ fn exp_ln(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
 /// Whether `atom^k` is reduced by a [`POWER_RULES`] entry.
 pub(crate) fn reducible(a: &Arena, x: Id, k: i32) -> bool {
     match a.node(x) {
-        Node::Func(Func::Sin, _) => k >= 2,
+        Node::Func(Func::Sin, _) => k >= 2 || k <= -1,
         Node::Func(Func::Sqrt, _) => k.abs() >= 2,
         Node::Pow(_, r) => a
             .as_rational(*r)
@@ -263,7 +263,7 @@ pub(crate) fn reduce_atom(a: &mut Arena, x: Id, k: i32) -> (i32, RatFun) {
             let c2 = a.rf_mul(&c, &c);
             let m = a.rf_mul(&c2, &RatFun::int(-1));
             let one_minus = a.rf_add(&RatFun::int(1), &m);
-            (k % 2, a.rf_powi(&one_minus, k / 2))
+            (k.rem_euclid(2), a.rf_powi(&one_minus, k.div_euclid(2)))
         }
         Node::Func(Func::Sqrt, arg) => {
             let r = a.rf(arg);

@@ -170,3 +170,9 @@ fn powers_of_factors_stay_factored() {
     assert_eq!(s("x/(2 + t^2)^2"), "x/(2 + t^2)^2");
     assert_eq!(s("1/((1 - eps)*(1 - eps))"), "1/(1 - eps)^2");
 }
+
+#[test]
+fn pythagoras_negative_powers() {
+    assert_eq!(s("1/sin(x)^2"), "1/(1 - cos(x)^2)");
+    assert_eq!(s("(a + sin(x)^2*b)/sin(x)^2 - a/sin(x)^2"), "b");
+}
