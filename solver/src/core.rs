@@ -11,6 +11,9 @@ use crate::layout::Layout;
 use crate::options::Options;
 use crate::solution::IterLog;
 
+/// Smallest distance to a bound used in barrier terms (relative).
+const SLACK_FLOOR: f64 = 1e-14;
+
 /// IPOPT's damping of one-sided bounds in the barrier function (`kappa_d`).
 pub(crate) const KAPPA_D: f64 = 1e-4;
 
@@ -187,16 +190,21 @@ impl Core {
     }
 
     /// Distances to the lower/upper bounds (meaningful where bounded).
+    ///
+    /// Distances are floored at `SLACK_FLOOR * max(1, |bound|)`: round-off
+    /// can otherwise make a slack zero, and `Σ = z/s` infinite (IPOPT moves
+    /// the bound by a similar amount, its `slack_move`).
     pub(crate) fn slacks(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let floor = |b: f64| SLACK_FLOOR * b.abs().max(1.0);
         let sl = w
             .iter()
             .zip(&self.lay.wl)
-            .map(|(w, l)| (w - l).max(1e-300))
+            .map(|(w, &l)| (w - l).max(floor(l)))
             .collect();
         let su = w
             .iter()
             .zip(&self.lay.wu)
-            .map(|(w, u)| (u - w).max(1e-300))
+            .map(|(w, &u)| (u - w).max(floor(u)))
             .collect();
         (sl, su)
     }

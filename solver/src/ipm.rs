@@ -228,7 +228,13 @@ pub(crate) fn run(
         };
         let reg = fac.as_ref().map_or(0.0, |(_, dw)| *dw);
         let Some(acc) = searched else {
-            // Line search failed: feasibility restoration.
+            // Line search failed: first leave the adaptive mode, then
+            // feasibility restoration.
+            if mu_up.leave_free_mode(&err) {
+                filter = Filter::new(theta_max);
+                last = (0.0, 0.0, 0.0, 0, reg);
+                continue;
+            }
             if target.is_some() {
                 return done(Outcome::Done(Status::RestorationFailed), point, mu);
             }

@@ -17,6 +17,8 @@ const ETA_PHI: f64 = 1e-8;
 const GAMMA_ALPHA: f64 = 0.05;
 const KAPPA_SOC: f64 = 0.99;
 const MAX_SOC: usize = 4;
+/// Backtracking steps before giving up (`α` has then shrunk by `2^-60`).
+const MAX_TRIALS: usize = 60;
 
 /// A search direction.
 pub(crate) struct Dir {
@@ -160,7 +162,7 @@ pub(crate) fn search(
             }
         }
         alpha *= 0.5;
-        if alpha < alpha_min {
+        if alpha < alpha_min || ls >= MAX_TRIALS {
             return Err(LsFailure::TooSmall);
         }
     }

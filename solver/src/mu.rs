@@ -99,6 +99,19 @@ impl BarrierUpdate {
         }
     }
 
+    /// Leave the adaptive (free) mode for monotone mode (IPOPT does this
+    /// before resorting to restoration); `false` if already monotone.
+    pub(crate) fn leave_free_mode(&mut self, err: &Errors) -> bool {
+        if !self.free {
+            return false;
+        }
+        self.free = false;
+        if let Some(avg) = err.average_compl() {
+            self.mu = (0.8 * avg).clamp(self.mu_min, MU_MAX);
+        }
+        true
+    }
+
     /// Update `mu`; `true` when it changed (the filter is then reset).
     pub(crate) fn update(
         &mut self,
@@ -134,6 +147,9 @@ impl BarrierUpdate {
             self.free = false;
         }
         let mut changed = false;
+        if !err.e0.is_finite() {
+            return false;
+        }
         while self.mu > self.mu_min && err.e_mu(self.mu) <= KAPPA_EPS * self.mu {
             self.mu = self
                 .mu_min
