@@ -10,7 +10,85 @@ use crate::expr::node::{Id, Node, Rational};
 use num_traits::One;
 use std::collections::BTreeMap;
 
+/// A numerator over denominator factors.
+type Part = (Poly, Vec<(Poly, u32)>);
+
 impl Arena {
+    /// `V*sqrt(A)/A` written `V/sqrt(A)`: terms with `sqrt(a)` over a
+    /// denominator factor equal to `a` (up to a constant) move to a part with
+    /// `1/sqrt(a)` and that factor's multiplicity lowered.
+    fn split_sqrt(&mut self, part: Part) -> Vec<Part> {
+        let (num, den) = part;
+        for (i, (f, k)) in den.iter().enumerate() {
+            let sqrt_atoms: Vec<Id> = num
+                .terms
+                .keys()
+                .flat_map(|m| m.iter().filter(|&&(_, e)| e == 1).map(|&(x, _)| x))
+                .filter(|&x| matches!(self.node(x), Node::Func(crate::expr::Func::Sqrt, _)))
+                .collect();
+            for s in sqrt_atoms {
+                let Node::Func(_, arg) = *self.node(s) else {
+                    continue;
+                };
+                let ra = self.rf(arg);
+                if !ra.den.is_empty() {
+                    continue;
+                }
+                let (c, m, g) = self.normalize_factor(&ra.num);
+                if !m.is_empty() || g != *f {
+                    continue;
+                }
+                let (mut with, mut rest) = (Poly::zero(), Poly::zero());
+                for (mo, co) in &num.terms {
+                    if mo.contains(&(s, 1)) {
+                        let mo2: Mono = mo
+                            .iter()
+                            .map(|&(x, e)| if x == s { (x, -1) } else { (x, e) })
+                            .collect();
+                        with.add_term(mo2, co * &c);
+                    } else {
+                        rest.add_term(mo.clone(), co.clone());
+                    }
+                }
+                let mut den2 = den.clone();
+                if *k == 1 {
+                    den2.remove(i);
+                } else {
+                    den2[i].1 -= 1;
+                }
+                let mut out = self.split_sqrt((with, den2));
+                if !rest.is_zero() {
+                    out.extend(self.split_sqrt((rest, den.clone())));
+                }
+                return out;
+            }
+        }
+        vec![(num, den)]
+    }
+
+    /// Split off the polynomial part of a numerator over each simple
+    /// denominator factor that depends on non-parameters.
+    fn split_state_den(&mut self, part: Part, params: &[&str]) -> Vec<Part> {
+        let (num, den) = part;
+        for (f, k) in &den {
+            if *k != 1 || self.poly_is_param(f, params) {
+                continue;
+            }
+            if let Some((q, rem)) = num.div_rem(f)
+                && !q.is_zero()
+                && q.len() + rem.len() <= num.len()
+            {
+                let rest: Vec<(Poly, u32)> = den.iter().filter(|(g, _)| g != f).cloned().collect();
+                let mut out = self.split_state_den((q, rest), params);
+                if !rem.is_zero() {
+                    out.push((rem, den.clone()));
+                }
+                return out;
+            }
+        }
+        vec![(num, den)]
+    }
+
     /// A display form of `e` (not canonical, but `simplify(collect(e)) ==
     /// simplify(e)`): terms grouped by the monomial in non-parameter atoms,
     /// each with its coefficient polynomial in the `params` factored
@@ -20,24 +98,12 @@ impl Arena {
     pub fn collect(&mut self, e: Id, params: &[&str]) -> Id {
         let c = self.simplify(e);
         let r = self.rf(c);
-        let mut parts: Vec<(Poly, Vec<(Poly, u32)>)> = vec![(r.num.clone(), r.den.clone())];
-        for (f, k) in &r.den {
-            if *k != 1 || self.poly_is_param(f, params) {
-                continue;
-            }
-            let (num, den) = parts.pop().unwrap_or_default();
-            match num.div_rem(f) {
-                Some((q, rem)) if !q.is_zero() && q.len() + rem.len() <= num.len() => {
-                    let rest: Vec<(Poly, u32)> =
-                        den.iter().filter(|(g, _)| g != f).cloned().collect();
-                    parts.insert(0, (q, rest));
-                    if !rem.is_zero() {
-                        parts.push((rem, den));
-                    }
-                }
-                _ => parts.push((num, den)),
-            }
-        }
+        let mut parts: Vec<Part> = vec![(r.num.clone(), r.den.clone())];
+        parts = parts.into_iter().flat_map(|p| self.split_sqrt(p)).collect();
+        parts = parts
+            .into_iter()
+            .flat_map(|p| self.split_state_den(p, params))
+            .collect();
         let mut terms = Vec::new();
         for (num, den) in parts {
             let n = self.grouped(&num, params);

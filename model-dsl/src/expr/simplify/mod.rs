@@ -16,6 +16,7 @@ mod expand;
 mod order;
 mod poly;
 pub(crate) mod rules;
+mod sqrt;
 mod trig;
 
 pub(crate) use order::cmp as structural_cmp;
@@ -319,6 +320,7 @@ impl Arena {
         if r.num.is_zero() {
             return RatFun::int(0);
         }
+        r.num = self.absorb_sqrt(r.num);
         for (f, k) in r.den.iter_mut() {
             while *k > 0 {
                 match r.num.div_exact(f) {

@@ -77,6 +77,10 @@ pub const POWER_RULES: &[PowerRule] = &[
         doc: "sqrt(a)^(2q + r) = a^q * sqrt(a)^r, |r| <= 1",
     },
     PowerRule {
+        name: "sqrt-absorb",
+        doc: "Q/sqrt(a) with Q = q*a + r becomes q*sqrt(a) + r/sqrt(a) (see simplify/sqrt.rs)",
+    },
+    PowerRule {
         name: "power-power",
         doc: "b^(n/q) = (b^(1/q))^n and (b^(1/q))^(q*m + r) = b^m * (b^(1/q))^r",
     },

@@ -176,3 +176,11 @@ fn pythagoras_negative_powers() {
     assert_eq!(s("1/sin(x)^2"), "1/(1 - cos(x)^2)");
     assert_eq!(s("(a + sin(x)^2*b)/sin(x)^2 - a/sin(x)^2"), "b");
 }
+
+#[test]
+fn sqrt_absorb() {
+    assert_eq!(s("x/sqrt(x) - sqrt(x)"), "0");
+    assert_eq!(s("(1 - y^2)/sqrt(1 - y^2)"), "sqrt(1 - y^2)");
+    assert_eq!(s("(a + sqrt(x)^2*b)/sqrt(x) - a/sqrt(x)"), "b*sqrt(x)");
+    assert_eq!(s("y3/sqrt(1 - y2^2)"), "y3/sqrt(1 - y2^2)");
+}
