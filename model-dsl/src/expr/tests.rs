@@ -216,3 +216,13 @@ fn hostile_inputs_give_errors_not_crashes() {
         a.to_text(big)
     );
 }
+
+#[test]
+fn print_options_validate() {
+    assert!(PrintOptions::default().validate().is_ok());
+    let bad = PrintOptions {
+        derivative_bases: vec!["y2".into()],
+        ..PrintOptions::default()
+    };
+    assert!(bad.validate().is_err());
+}

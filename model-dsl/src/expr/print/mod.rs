@@ -49,6 +49,18 @@ impl PrintOptions {
             ..Self::default()
         }
     }
+
+    /// Check the settings: every derivative base is an identifier without
+    /// digits (`y`, `theta`).
+    pub fn validate(&self) -> Result<(), String> {
+        for b in &self.derivative_bases {
+            let ok = !b.is_empty() && b.chars().all(|c| c.is_ascii_alphabetic() || c == '_');
+            if !ok {
+                return Err(format!("derivative base `{b}` must be letters or `_` only"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Display adapter returned by [`Arena::display`].
