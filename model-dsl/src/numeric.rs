@@ -181,3 +181,32 @@ pub fn impact_from_parts<D: Scalar>(
         trailing_foot_velocity: zdot,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::Dual64;
+
+    #[test]
+    fn solve_with_pivoting_and_duals() {
+        // [0 2; 1 1] x = [2; 3] needs a row swap; x = [2, 1].
+        let mut a = vec![0.0, 2.0, 1.0, 1.0];
+        let mut b = vec![2.0, 3.0];
+        solve(&mut a, &mut b, 2, "t").unwrap();
+        assert_eq!(b, vec![2.0, 1.0]);
+        // d/dt of the solution of [t 1; 1 1] x = [1; 0] at t = 2: x = [1/(t-1), -1/(t-1)].
+        let t = Dual64::from(2.0).derivative();
+        let one = Dual64::from(1.0);
+        let mut a = vec![t, one, one, one];
+        let mut b = vec![one, Dual64::from(0.0)];
+        solve(&mut a, &mut b, 2, "t").unwrap();
+        assert!((b[0].re - 1.0).abs() < 1e-15 && (b[0].eps + 1.0).abs() < 1e-15);
+        let mut s = vec![1.0, 2.0, 2.0, 4.0];
+        let mut r = vec![1.0, 1.0];
+        assert!(matches!(
+            solve(&mut s, &mut r, 2, "t"),
+            Err(ModelError::Singular { .. })
+        ));
+        assert_eq!(det_f64(&mut [1.0, 2.0, 3.0, 4.0], 2), -2.0);
+    }
+}

@@ -141,3 +141,40 @@ pub fn coord_deps(arena: &Arena, e: Id, coords: &[String]) -> Vec<String> {
         .cloned()
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expr::parse_expr;
+
+    #[test]
+    fn time_derivatives() {
+        let mut a = Arena::new();
+        let coords = vec!["q1".to_string()];
+        let e = parse_expr("sin(q1)", &mut a).unwrap();
+        let d = dt(&mut a, e, &coords);
+        let want = parse_expr("cos(q1)*dq1", &mut a).unwrap();
+        let want = a.simplify(want);
+        assert_eq!(a.to_text(d), a.to_text(want));
+        let names = flat_names("y");
+        let e = parse_expr("asin(y2)", &mut a).unwrap();
+        let d = dt_flat(&mut a, e, &names);
+        let want = parse_expr("y3/sqrt(1 - y2^2)", &mut a).unwrap();
+        let want = a.simplify(want);
+        assert_eq!(a.to_text(d), a.to_text(want));
+    }
+
+    #[test]
+    fn determinant_and_adjugate() {
+        let mut a = Arena::new();
+        let m: Vec<Id> = ["p", "q", "r", "s"].iter().map(|s| a.sym(s)).collect();
+        let d = det(&mut a, &m, 2);
+        let want = parse_expr("p*s - q*r", &mut a).unwrap();
+        let want = a.simplify(want);
+        assert_eq!(d, want);
+        let adj = adjugate(&mut a, &m, 2);
+        let prod = matmul(&mut a, &m, &adj, 2, 2, 2);
+        assert_eq!(prod[0], d);
+        assert!(a.is_zero(prod[1]) && a.is_zero(prod[2]));
+    }
+}

@@ -236,6 +236,15 @@ pub fn sections(d: &mut Derivation) -> Vec<Section> {
     match (&im.relabelled_velocity_map, &im.impulse_map, &im.trailing_map) {
         (Some(p), Some(f), Some(t)) => {
             impact.push(item("velocity_map", "dq+ = P dq-, relabelled (seed eq 18)", "P", "P", Value::Matrix(n, n, p.clone())));
+            let pr: Vec<Id> = p
+                .iter()
+                .zip(&im.relabel_jacobian)
+                .map(|(&x, &r)| {
+                    let e = a.sub(x, r);
+                    a.simplify(e)
+                })
+                .collect();
+            impact.push(item("velocity_map_minus_relabel", "P - R (seed eq 18: the second matrix)", "P - R", "P - R", Value::Matrix(n, n, pr)));
             impact.push(item("impulse_map", "impulse on the landing foot [F_T; F_N] = Phi dq-", "Phi", "\\Phi", Value::Matrix(2, n, f.clone())));
             impact.push(item("trailing_foot_map", "trailing-foot velocity after impact = Psi dq-", "Psi", "\\Psi", Value::Matrix(2, n, t.clone())));
         }
