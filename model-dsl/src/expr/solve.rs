@@ -48,10 +48,28 @@ impl Arena {
         match self.node(e).clone() {
             Node::Sym(_) => Some(rhs),
             Node::Add(v) => {
-                let (dep, rest) = self.split_dependent(&v, var)?;
+                let (dep, rest): (Vec<Id>, Vec<Id>) =
+                    v.iter().partition(|&&t| self.depends_on(t, var));
                 let others = self.add_all(&rest);
                 let r = self.sub(rhs, others);
-                self.solve_rec(dep, var, r, depth + 1)
+                // c1*g + c2*g + … = r  ⇒  g = r/(c1 + c2 + …)
+                let mut g = None;
+                let mut coeffs = Vec::with_capacity(dep.len());
+                for t in dep {
+                    let (d, c) = self.split_factor(t, var);
+                    if g.is_some_and(|g| g != d) {
+                        return None;
+                    }
+                    g = Some(d);
+                    coeffs.push(c);
+                }
+                let coeff = self.add_all(&coeffs);
+                let coeff = self.simplify(coeff);
+                if self.is_zero(coeff) {
+                    return None;
+                }
+                let r = self.div(r, coeff);
+                self.solve_rec(g?, var, r, depth + 1)
             }
             Node::Mul(v) => {
                 let (dep, rest) = self.split_dependent(&v, var)?;
@@ -96,6 +114,22 @@ impl Arena {
             }
             Node::Num(_) | Node::Float(_) => None,
         }
+    }
+
+    /// `t = c * d` with `d` the product of the factors that depend on
+    /// `var` and `c` of those that do not.
+    fn split_factor(&mut self, t: Id, var: &str) -> (Id, Id) {
+        let v = match self.node(t) {
+            Node::Mul(v) => v.clone(),
+            _ => vec![t],
+        };
+        let (d, c): (Vec<Id>, Vec<Id>) = v.iter().partition(|&&f| self.depends_on(f, var));
+        let d = if d.len() == 1 {
+            d[0]
+        } else {
+            self.insert(Node::Mul(d))
+        };
+        (d, self.mul_all(&c))
     }
 
     /// The single child that depends on `var` and the others; `None` if
@@ -153,6 +187,20 @@ mod tests {
     #[test]
     fn inverse_sqrt() {
         assert_eq!(solve("sqrt(x)", "x", "r").as_deref(), Some("r^2"))
+    }
+    #[test]
+    fn inverse_collects_coefficients() {
+        assert_eq!(
+            solve("(1 - eps)*q2 + q1", "q2", "y").as_deref(),
+            Some("(y - q1)/(1 - eps)")
+        )
+    }
+    #[test]
+    fn inverse_common_function() {
+        assert_eq!(
+            solve("a*sin(x) + b*sin(x)", "x", "r").as_deref(),
+            Some("asin(r/(a + b))")
+        )
     }
     #[test]
     fn not_invertible_square() {
