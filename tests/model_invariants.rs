@@ -38,6 +38,7 @@ fn swing_dynamics_conserve_energy_with_zero_input() {
     energy_is_conserved(&interp(model_dsl::BIPED2_SOURCE), 2);
     // Compass gait in SI units: shorter steps for the same accuracy.
     energy_is_conserved(&models::Compass::default(), 3);
+    energy_is_conserved(&models::Biped2Dim::default(), 15);
 }
 
 /// Angular momentum (counter-clockwise, in the x–z plane) about `o` of the bodies named
@@ -356,6 +357,46 @@ fn dual_derivatives_through_generated_code_match_finite_differences() {
             (pd.u[0].eps - num).abs() < 1e-5 * num.abs().max(1.0),
             "du/dydd {} vs {num}",
             pd.u[0].eps
+        );
+    }
+}
+
+#[test]
+fn dimensional_biped_matches_the_nondimensional_one() {
+    // Time scale sqrt((I + m l^2)/(m g l)), torque scale 2 m g l, eps = I/(2(I + m l^2)).
+    let dim = models::Biped2Dim::default();
+    let (m, l, i, g) = (dim.m, dim.l, dim.I, dim.g);
+    let eps = i / (2.0 * (i + m * l * l));
+    let mut nd = models::Biped2::default();
+    nd.set_parameter("eps", eps).unwrap();
+    let tau = ((i + m * l * l) / (m * g * l)).sqrt();
+    let mut rng = Rng::new(18);
+    for _ in 0..100 {
+        let (q, dq) = pre_impact_state(&mut rng);
+        let dq_dim = [dq[0] / tau, dq[1] / tau];
+        let (a, b) = (
+            nd.impact(&q, &dq).unwrap(),
+            dim.impact(&q, &dq_dim).unwrap(),
+        );
+        for k in 0..2 {
+            assert!((a.dq_plus[k] - b.dq_plus[k] * tau).abs() < 1e-12);
+        }
+        // Same flat inverse after scaling: y is the same function of q, time derivatives scale.
+        let y = nd.flat_derivatives(&q, &dq).unwrap();
+        let yd = dim.flat_derivatives(&q, &dq_dim).unwrap();
+        for k in 0..4 {
+            assert!(rel(y[k], yd[k] * tau.powi(k as i32)) < 1e-12, "y{k}");
+        }
+        let y4 = 0.2;
+        let p = nd.flat_inverse(&[y[0], y[1], y[2], y[3], y4]).unwrap();
+        let pd = dim
+            .flat_inverse(&[yd[0], yd[1], yd[2], yd[3], y4 / tau.powi(4)])
+            .unwrap();
+        assert!(
+            rel(p.u[0], pd.u[0] / (2.0 * m * g * l)) < 1e-10,
+            "{} vs {}",
+            p.u[0],
+            pd.u[0] / (2.0 * m * g * l)
         );
     }
 }

@@ -1,6 +1,8 @@
 //! The model files in this folder, compiled by the `codegen` proc-macro.
 //!
 //! * [`Biped2`] — `biped2.model`, the seed's two-link biped (default `eps = 0.07`).
+//! * [`Biped2Dim`] — `biped2_dim.model`, the same biped in SI units with
+//!   `eps = I/(2*(I + m*l^2))` as a derived parameter.
 //! * [`Compass`] — `compass.model`, the point-mass compass gait (derives dynamics and
 //!   impact; not flat).
 //!
@@ -13,3 +15,4 @@
 
 codegen::model!("biped2.model");
 codegen::model!("compass.model");
+codegen::model!("biped2_dim.model");
