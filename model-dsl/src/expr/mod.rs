@@ -2,6 +2,23 @@
 //! simplification, differentiation, solving for one variable, common
 //! subexpression elimination ([`Tape`]) and printers (text, LaTeX, Rust).
 //!
+//! * Build with [`parse_expr`] / [`parse_expr_at`] or the [`Arena`]
+//!   builders (`add`, `mul`, `div`, `pow`, `func`, …), which only fold
+//!   numbers and flatten.
+//! * [`Arena::simplify`] gives the canonical form: an expanded numerator over
+//!   primitive polynomial factors, exact cancellation, `sin² → 1 - cos²`,
+//!   `sqrt`/root normal forms, named function rules ([`SIMPLIFY_RULES`],
+//!   [`POWER_RULES`]) and angle-sum contraction. Equal ids mean equal
+//!   canonical forms; `simplify(parse(to_text(e))) == e` for canonical `e`.
+//!   [`Arena::is_identically_zero`] additionally expands angle sums.
+//! * [`Arena::diff`] ([`DIFF_RULES`]), [`Arena::subst`], [`Arena::solve_for`],
+//!   [`Arena::cancel`] return canonical results.
+//! * [`Arena::display`] prints text (the model language), LaTeX or Rust;
+//!   [`Arena::collect`] gives a display form grouped by parameters
+//!   (`(1 - 2*eps)*(1 + cos(q2))/(1 - eps)`).
+//! * [`Tape`] evaluates many roots at once from a flat op list (generic over
+//!   num-dual scalars) and prints them as Rust `let`s.
+//!
 //! ```
 //! use model_dsl::expr::{Arena, parse_expr};
 //! let mut a = Arena::new();
