@@ -18,6 +18,11 @@ use crate::solution::{IterLog, Status};
 /// `κ_Σ`: bound multipliers stay within `[μ/(κ_Σ s), κ_Σ μ/s]`.
 const KAPPA_SIGMA: f64 = 1e10;
 
+/// Successive filter-blocked iterations that trigger a filter reset.
+const FILTER_RESET_TRIGGER: usize = 5;
+/// Filter resets allowed per run.
+const MAX_FILTER_RESETS: usize = 5;
+
 /// How a run of the loop ended.
 pub(crate) enum Outcome {
     /// A final status.
@@ -107,6 +112,8 @@ pub(crate) fn run(
     };
     let mut delta_w_last = 0.0;
     let mut n_acceptable = 0;
+    // IPOPT's filter-reset heuristic (`filter_reset_trigger`, `max_filter_resets`).
+    let (mut filter_blocked, mut filter_resets) = (0usize, 0usize);
     let mut last = (0.0, 0.0, 0.0, 0usize, 0.0);
     let done = |outcome, point, _mu: f64| RunResult {
         outcome,
@@ -263,6 +270,16 @@ pub(crate) fn run(
                 }
             }
         };
+        if acc.filter_rejected {
+            filter_blocked += 1;
+            if filter_blocked >= FILTER_RESET_TRIGGER && filter_resets < MAX_FILTER_RESETS {
+                filter = Filter::new(theta_max);
+                filter_resets += 1;
+                filter_blocked = 0;
+            }
+        } else {
+            filter_blocked = 0;
+        }
         // Accept: primal, constraint multipliers, bound multipliers.
         let (sl, su) = core.slacks(&it.w);
         let dw = &acc.dir.dw;

@@ -35,6 +35,9 @@ pub(crate) struct Accepted {
     /// The direction actually taken (the SOC one after a correction).
     pub(crate) dir: Dir,
     pub(crate) ls: usize,
+    /// Whether the last rejected trial (if any) was rejected by the filter
+    /// rather than by the sufficient-decrease tests.
+    pub(crate) filter_rejected: bool,
 }
 
 /// Why the line search ended without a step.
@@ -75,7 +78,11 @@ fn accept(
         return None;
     }
     let switching = gphi_d < 0.0 && alpha * (-gphi_d).powf(S_PHI) > DELTA * theta.powf(S_THETA);
-    if theta <= theta_min && switching {
+    // Extension: at an essentially feasible point (θ <= 1e-2 θ_min) a descent
+    // direction must give Armijo decrease; a tiny θ reduction alone must not
+    // buy an arbitrary increase of the barrier objective.
+    let negligible = theta <= 1e-2 * theta_min && gphi_d < 0.0;
+    if (theta <= theta_min && switching) || negligible {
         (phi_t <= phi + ETA_PHI * alpha * gphi_d).then_some(true)
     } else if theta_t <= (1.0 - GAMMA_THETA) * theta || phi_t <= phi - GAMMA_PHI * theta {
         Some(false)
@@ -118,6 +125,7 @@ pub(crate) fn search(
             inp.phi
         );
     }
+    let mut filter_rejected = false;
     loop {
         ls += 1;
         let wt = trial_w(w, &dir.dw, alpha);
@@ -152,13 +160,20 @@ pub(crate) fn search(
                         alpha,
                         dir,
                         ls,
+                        filter_rejected,
                     });
                 }
-            } else if ls == 1
-                && pt.theta >= theta
-                && let Some(acc) = soc(ctx, core, inp, factor, filter, alpha, &pt, gphi_d, ls)
-            {
-                return Ok(acc);
+            } else {
+                filter_rejected = !filter.acceptable(pt.theta, phi_t);
+                if ls == 1
+                    && pt.theta >= theta
+                    && let Some(acc) = soc(ctx, core, inp, factor, filter, alpha, &pt, gphi_d, ls)
+                {
+                    return Ok(Accepted {
+                        filter_rejected,
+                        ..acc
+                    });
+                }
             }
         }
         alpha *= 0.5;
@@ -218,6 +233,7 @@ fn soc(
                 alpha: a_soc,
                 dir: Dir { dw, dlam },
                 ls,
+                filter_rejected: true,
             });
         }
         if pt.theta > KAPPA_SOC * theta_old {
