@@ -1,0 +1,69 @@
+//! `flatwalk derive` end to end: the binary prints the seed's equations, JSON parses, and
+//! bad arguments or model files give one clear message and exit code 1.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_flatwalk"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn text_prints_the_seed_equations() {
+    let (ok, out, _) = run(&["derive", "models/biped2.model"]);
+    assert!(ok);
+    for line in [
+        "D = [1, eps; eps, eps]",           // (4)
+        "D*ddq = [sin(q1); u]",             // (4)
+        "q+ = [q1 - pi + q2; 2*pi - q2]",   // (17)
+        "R = [1, 1; 0, -1]",                // (17)
+        "det(M_s) = eps - eps^2",           // (18)
+        "q1 = asin(y2)",                    // (21)
+        "dq1 = y3/sqrt(1 - y2^2)",          // (23)
+        "h_swing = cos(q1) + cos(q1 + q2)", // (27)
+    ] {
+        assert!(out.contains(line), "missing `{line}` in\n{out}");
+    }
+}
+
+#[test]
+fn json_and_latex_formats() {
+    let (ok, out, _) = run(&["derive", "models/biped2.model", "--format", "json"]);
+    assert!(ok);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["model"], "biped2");
+    assert_eq!(v["flat"], true);
+    let (ok, out, _) = run(&["derive", "--format=latex", "models/biped2.model"]);
+    assert!(ok);
+    assert!(
+        out.contains(
+            "\\begin{bmatrix} 1 & \\varepsilon \\\\ \\varepsilon & \\varepsilon \\end{bmatrix}"
+        ),
+        "{out}"
+    );
+}
+
+#[test]
+fn errors_are_one_message_and_exit_code_1() {
+    let (ok, _, err) = run(&["derive"]);
+    assert!(!ok && err.contains("missing MODEL"), "{err}");
+    let (ok, _, err) = run(&["derive", "models/biped2.model", "--format", "pdf"]);
+    assert!(!ok && err.contains("unknown format `pdf`"), "{err}");
+    let (ok, _, err) = run(&["derive", "models/nope.model"]);
+    assert!(
+        !ok && err.contains("models/nope.model: cannot read model file"),
+        "{err}"
+    );
+    // A non-flat model still derives; the flat failure is a located note.
+    let (ok, out, err) = run(&["derive", "models/compass.model"]);
+    assert!(ok && out.contains("not flat: "), "{out}");
+    assert!(err.starts_with("note: models/compass.model:"), "{err}");
+}
