@@ -1,0 +1,188 @@
+//! Renderers of a report: plain text, LaTeX, JSON.
+
+use super::{Format, Section, Value, sections};
+use crate::derive::Derivation;
+use std::fmt::Write;
+
+/// Render the report of a derivation.
+pub fn render(d: &mut Derivation, format: Format) -> String {
+    let secs = sections(d);
+    match format {
+        Format::Text => text(d, &secs),
+        Format::Latex => latex(d, &secs),
+        Format::Json => json(d, &secs),
+    }
+}
+
+fn header(d: &Derivation) -> (String, String, String) {
+    let m = &d.mechanism;
+    let inputs: Vec<String> = m
+        .inputs
+        .iter()
+        .map(|(u, i)| format!("{u} on {}", m.coords[*i]))
+        .collect();
+    let params: Vec<String> = m.params.iter().map(|(p, v)| format!("{p} = {v}")).collect();
+    (m.coords.join(", "), inputs.join(", "), params.join(", "))
+}
+
+fn text(d: &Derivation, secs: &[Section]) -> String {
+    let m = &d.mechanism;
+    let (c, i, p) = header(d);
+    let mut s = format!(
+        "model {} ({})\ncoordinates: {c}\ninputs: {i}\nparameters: {p}\n",
+        m.name, m.file
+    );
+    for sec in secs {
+        let _ = writeln!(s, "\n== {} ==", sec.title);
+        for it in &sec.items {
+            let _ = writeln!(s, "# {}", it.label);
+            match &it.value {
+                Value::Expr(e) => {
+                    let _ = writeln!(s, "{} = {}", it.lhs.0, d.text(*e));
+                }
+                Value::Matrix(r, c, v) => {
+                    let rows: Vec<String> = (0..*r)
+                        .map(|i| {
+                            (0..*c)
+                                .map(|j| d.text(v[i * c + j]))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        })
+                        .collect();
+                    let _ = writeln!(s, "{} = [{}]", it.lhs.0, rows.join("; "));
+                }
+                Value::Note(t) => {
+                    let _ = writeln!(s, "{t}");
+                }
+            }
+        }
+    }
+    s
+}
+
+fn latex(d: &Derivation, secs: &[Section]) -> String {
+    let m = &d.mechanism;
+    let (c, i, p) = header(d);
+    let mut s = format!(
+        "% model {} ({})\n% coordinates: {c}; inputs: {i}; parameters: {p}\n",
+        m.name, m.file
+    );
+    for sec in secs {
+        let _ = writeln!(s, "\n\\paragraph{{{}}}", sec.title);
+        let _ = writeln!(s, "\\begin{{align*}}");
+        for it in &sec.items {
+            let body = match &it.value {
+                Value::Expr(e) => d.latex(*e),
+                Value::Matrix(r, c, v) => {
+                    let rows: Vec<String> = (0..*r)
+                        .map(|i| {
+                            (0..*c)
+                                .map(|j| d.latex(v[i * c + j]))
+                                .collect::<Vec<_>>()
+                                .join(" & ")
+                        })
+                        .collect();
+                    format!(
+                        "\\begin{{bmatrix}} {} \\end{{bmatrix}}",
+                        rows.join(" \\\\ ")
+                    )
+                }
+                Value::Note(t) => format!("\\text{{{}}}", t.replace('_', "\\_")),
+            };
+            let lhs = latex_lhs(&it.lhs.1, d);
+            let _ = writeln!(
+                s,
+                "  {lhs} &= {body} && \\text{{{}}} \\\\",
+                it.label.replace('_', "\\_")
+            );
+        }
+        let _ = writeln!(s, "\\end{{align*}}");
+    }
+    s
+}
+
+/// LaTeX for a left-hand side: coordinate-like names through the expression printer.
+fn latex_lhs(lhs: &str, d: &Derivation) -> String {
+    let plain = lhs.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if plain && lhs.len() <= 6 && !lhs.contains('_') {
+        let mut a = d.arena.clone();
+        let e = a.sym(lhs);
+        let mut o = crate::expr::PrintOptions::mode(crate::expr::PrintMode::Latex);
+        if let Ok(f) = &d.flat {
+            o.derivative_bases = vec![f.names[0].clone()];
+        }
+        a.display(e, o).to_string()
+    } else {
+        lhs.to_string()
+    }
+}
+
+fn json_str(s: &str) -> String {
+    let mut o = String::with_capacity(s.len() + 2);
+    o.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            '\n' => o.push_str("\\n"),
+            c if (c as u32) < 0x20 => {
+                let _ = write!(o, "\\u{:04x}", c as u32);
+            }
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
+fn json(d: &Derivation, secs: &[Section]) -> String {
+    let m = &d.mechanism;
+    let strs = |v: &[String]| v.iter().map(|x| json_str(x)).collect::<Vec<_>>().join(", ");
+    let mut s = String::from("{\n");
+    let _ = writeln!(s, "  \"model\": {},", json_str(&m.name));
+    let _ = writeln!(s, "  \"coordinates\": [{}],", strs(&m.coords));
+    let inputs: Vec<String> = m.inputs.iter().map(|(u, _)| u.clone()).collect();
+    let _ = writeln!(s, "  \"inputs\": [{}],", strs(&inputs));
+    let params: Vec<String> = m
+        .params
+        .iter()
+        .map(|(p, v)| format!("{}: {v:?}", json_str(p)))
+        .collect();
+    let _ = writeln!(s, "  \"parameters\": {{{}}},", params.join(", "));
+    let _ = writeln!(s, "  \"flat\": {},", d.flat.is_ok());
+    let _ = writeln!(s, "  \"sections\": [");
+    for (si, sec) in secs.iter().enumerate() {
+        let _ = writeln!(s, "    {{\"title\": {}, \"items\": [", json_str(&sec.title));
+        for (ii, it) in sec.items.iter().enumerate() {
+            let value = match &it.value {
+                Value::Expr(e) => json_str(&d.text(*e)),
+                Value::Matrix(r, c, v) => {
+                    let rows: Vec<String> = (0..*r)
+                        .map(|i| {
+                            format!(
+                                "[{}]",
+                                (0..*c)
+                                    .map(|j| json_str(&d.text(v[i * c + j])))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            )
+                        })
+                        .collect();
+                    format!("[{}]", rows.join(", "))
+                }
+                Value::Note(t) => format!("{{\"note\": {}}}", json_str(t)),
+            };
+            let comma = if ii + 1 < sec.items.len() { "," } else { "" };
+            let _ = writeln!(
+                s,
+                "      {{\"key\": {}, \"label\": {}, \"value\": {value}}}{comma}",
+                json_str(&it.key),
+                json_str(&it.label)
+            );
+        }
+        let comma = if si + 1 < secs.len() { "," } else { "" };
+        let _ = writeln!(s, "    ]}}{comma}");
+    }
+    s.push_str("  ]\n}\n");
+    s
+}
