@@ -148,28 +148,51 @@ fn singular_mass_matrix() {
 
 #[test]
 fn parser_fuzz_finds_no_panic() {
-    let base = model_dsl::BIPED2_SOURCE.as_bytes();
-    let alphabet = b"[](){}=,;+-*/^#\n q1q2eps0.7e-3_pi sin body point model";
+    let alphabet: Vec<char> = "[](){}=,;+-*/^#\n q1q2eps0.7e-3_pi sin body point model é∂\t'\""
+        .chars()
+        .collect();
     let mut rng = common::Rng::new(99);
     let mut errors = 0;
-    for _ in 0..300 {
-        let mut s = base.to_vec();
+    for round in 0..1000 {
+        let base = if round % 2 == 0 {
+            model_dsl::BIPED2_SOURCE
+        } else {
+            model_dsl::COMPASS_SOURCE
+        };
+        let mut s: Vec<char> = base.chars().collect();
         for _ in 0..1 + rng.next_u64() % 6 {
             let i = (rng.next_u64() as usize) % s.len();
-            match rng.next_u64() % 3 {
-                0 => s[i] = alphabet[(rng.next_u64() as usize) % alphabet.len()],
+            let c = alphabet[(rng.next_u64() as usize) % alphabet.len()];
+            match rng.next_u64() % 4 {
+                0 => s[i] = c,
                 1 => {
                     s.remove(i);
                 }
-                _ => s.insert(i, alphabet[(rng.next_u64() as usize) % alphabet.len()]),
+                2 => s.insert(i, c),
+                _ => {
+                    // Cut a random chunk.
+                    let j = (i + (rng.next_u64() as usize) % 40).min(s.len());
+                    s.drain(i..j);
+                }
             }
         }
-        let text = String::from_utf8_lossy(&s);
+        let text: String = s.into_iter().collect();
         if let Err(e) = Derivation::from_source("fuzz.model", &text) {
             errors += 1;
             let msg = e.to_string();
             assert!(msg.starts_with("fuzz.model:"), "{msg}");
         }
     }
-    assert!(errors > 50, "the mutations should break most files");
+    assert!(
+        errors > 200,
+        "the mutations should break most files ({errors})"
+    );
+    // Pure noise.
+    for _ in 0..500 {
+        let n = (rng.next_u64() % 80) as usize;
+        let text: String = (0..n)
+            .map(|_| alphabet[(rng.next_u64() as usize) % alphabet.len()])
+            .collect();
+        let _ = Derivation::from_source("noise.model", &text);
+    }
 }
