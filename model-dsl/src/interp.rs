@@ -89,6 +89,9 @@ struct FlatTapes {
 }
 
 /// A model derived at run time from a model file and evaluated by interpretation.
+///
+/// The methods without a `Result` panic when given slices of the wrong length (a
+/// programming error); the others return [`ModelError::Arity`].
 #[derive(Clone, Debug)]
 pub struct Interpreted {
     derivation: Derivation,
