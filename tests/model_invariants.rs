@@ -76,6 +76,23 @@ fn angular_momentum(
     l
 }
 
+/// Linear momentum `Σ m v` of all bodies (see [`angular_momentum`]).
+fn linear_momentum(m: &Interpreted, q: &[f64], dq: &[f64], zdot: [f64; 2]) -> [f64; 2] {
+    let d = m.derivation();
+    let mut arena = d.arena.clone();
+    let mech = &d.mechanism;
+    let env = model_dsl::derive::env_f64(mech, q, dq, &[]);
+    let mut p = [0.0; 2];
+    for b in &mech.bodies {
+        let mass = arena.eval::<f64>(b.mass, &env).unwrap();
+        for k in 0..2 {
+            let v = dt(&mut arena, b.com[k], &mech.coords);
+            p[k] += mass * (arena.eval::<f64>(v, &env).unwrap() + zdot[k]);
+        }
+    }
+    p
+}
+
 fn impact_laws_hold(m: &Interpreted, seed: u64) {
     let mut rng = Rng::new(seed);
     let r = [1.0, 1.0, 0.0, -1.0]; // relabel matrix of both models (checked below)
@@ -126,6 +143,16 @@ fn impact_laws_hold(m: &Interpreted, seed: u64) {
             rel(l0, l1) < 1e-12,
             "angular momentum about the landing foot: {l0} -> {l1}"
         );
+        // The impulse is the jump of the linear momentum.
+        let p0 = linear_momentum(m, &q, &dq, [0.0, 0.0]);
+        let p1 = linear_momentum(m, &q, &dq_old, z);
+        for k in 0..2 {
+            assert!(
+                rel(p1[k] - p0[k], im.impulse[k]) < 1e-12,
+                "impulse {:?} vs momentum jump",
+                im.impulse
+            );
+        }
         // The trailing leg's angular momentum about the hip is conserved.
         let hip = {
             let d = m.derivation();
