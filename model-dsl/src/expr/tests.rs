@@ -215,6 +215,17 @@ fn hostile_inputs_give_errors_not_crashes() {
         "{}",
         a.to_text(big)
     );
+    let t = std::time::Instant::now();
+    let e = simp(
+        &mut a,
+        "sin(x)^1000000 + 1/(1 + x)^1000000 + 1 + sqrt(1 + x)^100000 + (x^(1/3))^999999",
+    );
+    assert!(a.free_symbols(e).contains("x"));
+    assert!(
+        t.elapsed().as_secs_f64() < 5.0,
+        "huge powers took {:?}",
+        t.elapsed()
+    );
 }
 
 #[test]

@@ -167,6 +167,9 @@ impl Arena {
             if let Some(n) = rat_as_i64(&r) {
                 let big = (rb.num.len() > 1 && n.abs() > MAX_EXPAND_POW)
                     || (rb.as_constant().is_some() && n.abs() > 1024)
+                    || ((!rb.den.is_empty() || n < 0) && rb.num.len() > 1 && n.abs() > 64)
+                    || (!rb.den.is_empty() && n.abs() > 64)
+                    || (n.abs() > 64 && self.has_reducible_atom(&rb))
                     || n.abs() > MAX_EXPONENT;
                 if !big {
                     return self.rf_powi(&rb, n as i32);
@@ -209,6 +212,17 @@ impl Arena {
                 .terms
                 .keys()
                 .all(|m| m.len() == 1 && self.is_nan(m[0].0))
+    }
+
+    /// Whether some atom of `r` is one that the power rules rewrite.
+    fn has_reducible_atom(&self, r: &RatFun) -> bool {
+        r.num.terms.keys().any(|m| {
+            m.iter().any(|&(x, _)| match self.node(x) {
+                Node::Func(super::node::Func::Sin | super::node::Func::Sqrt, _) => true,
+                Node::Pow(_, e) => self.as_rational(*e).is_some_and(|e| !e.is_integer()),
+                _ => false,
+            })
+        })
     }
 
     pub(crate) fn rf_add(&mut self, a: &RatFun, b: &RatFun) -> RatFun {

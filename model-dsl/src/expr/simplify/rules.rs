@@ -245,8 +245,15 @@ fn exp_ln(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
     }
 }
 
+/// Largest `|k|` for which `atom^k` is reduced.
+const MAX_REDUCED_POWER: i32 = 64;
+
 /// Whether `atom^k` is reduced by a [`POWER_RULES`] entry.
 pub(crate) fn reducible(a: &Arena, x: Id, k: i32) -> bool {
+    // Beyond this the reductions would expand huge powers; such powers stay as they are.
+    if k.abs() > MAX_REDUCED_POWER {
+        return false;
+    }
     match a.node(x) {
         Node::Func(Func::Sin, _) => k >= 2 || k <= -1,
         Node::Func(Func::Sqrt, _) => k.abs() >= 2,
