@@ -35,6 +35,8 @@ pub(crate) enum Outcome {
 pub(crate) struct RunResult {
     pub(crate) outcome: Outcome,
     pub(crate) point: Option<Point>,
+    /// Unscaled dual infeasibility at the last iterate.
+    pub(crate) dual_inf: f64,
 }
 
 fn reset_z(core: &Core, it: &mut Iterate, mu: f64) {
@@ -93,12 +95,14 @@ pub(crate) fn run(
         return RunResult {
             outcome: Outcome::Done(Status::EvaluationError),
             point: None,
+            dual_inf: f64::NAN,
         };
     };
     let Some(mut derivs) = core.eval_derivs(ctx, &it.w) else {
         return RunResult {
             outcome: Outcome::Done(Status::EvaluationError),
             point: Some(point),
+            dual_inf: f64::NAN,
         };
     };
     let theta0 = point.theta;
@@ -115,9 +119,10 @@ pub(crate) fn run(
     // IPOPT's filter-reset heuristic (`filter_reset_trigger`, `max_filter_resets`).
     let (mut filter_blocked, mut filter_resets) = (0usize, 0usize);
     let mut last = (0.0, 0.0, 0.0, 0usize, 0.0);
-    let done = |outcome, point, _mu: f64| RunResult {
+    let done = |outcome, point, dual_inf: f64| RunResult {
         outcome,
         point: Some(point),
+        dual_inf,
     };
     loop {
         let err = Errors::compute(core, it, &point, &derivs, ctx);
@@ -144,7 +149,7 @@ pub(crate) fn run(
         if let Some(t) = target
             && t.reached(ctx, &it.w, &point)
         {
-            return done(Outcome::Restored, point, mu_up.mu);
+            return done(Outcome::Restored, point, err.dual_unscaled);
         }
         // Termination tests.
         let converged = err.e0 <= opt.tol
@@ -152,7 +157,7 @@ pub(crate) fn run(
             && err.dual_unscaled <= opt.dual_inf_tol
             && err.compl_unscaled <= opt.compl_inf_tol;
         if converged {
-            return done(Outcome::Done(Status::Solved), point, mu_up.mu);
+            return done(Outcome::Done(Status::Solved), point, err.dual_unscaled);
         }
         if err.e0 <= opt.acceptable_tol {
             n_acceptable += 1;
@@ -160,7 +165,7 @@ pub(crate) fn run(
                 return done(
                     Outcome::Done(Status::SolvedToAcceptableLevel),
                     point,
-                    mu_up.mu,
+                    err.dual_unscaled,
                 );
             }
         } else {
@@ -170,13 +175,17 @@ pub(crate) fn run(
             .iter()
             .any(|v| v.abs() > opt.diverging_iterates_tol)
         {
-            return done(Outcome::Done(Status::Diverging), point, mu_up.mu);
+            return done(Outcome::Done(Status::Diverging), point, err.dual_unscaled);
         }
         if ctx.iter >= opt.max_iter {
-            return done(Outcome::Done(Status::MaxIterations), point, mu_up.mu);
+            return done(
+                Outcome::Done(Status::MaxIterations),
+                point,
+                err.dual_unscaled,
+            );
         }
         if ctx.start.elapsed() >= opt.max_wall_time {
-            return done(Outcome::Done(Status::MaxTime), point, mu_up.mu);
+            return done(Outcome::Done(Status::MaxTime), point, err.dual_unscaled);
         }
         // Barrier parameter.
         if mu_up.update(core, it, &point, &derivs, &err, ctx) {
@@ -188,7 +197,13 @@ pub(crate) fn run(
         let hess = match &lbfgs {
             None => match core.hessian(ctx, &it.w[..n], &it.lam) {
                 Some(h) => h,
-                None => return done(Outcome::Done(Status::EvaluationError), point, mu),
+                None => {
+                    return done(
+                        Outcome::Done(Status::EvaluationError),
+                        point,
+                        err.dual_unscaled,
+                    );
+                }
             },
             Some(l) => {
                 let mut b = l.matrix(n);
@@ -243,7 +258,11 @@ pub(crate) fn run(
                 continue;
             }
             if target.is_some() {
-                return done(Outcome::Done(Status::RestorationFailed), point, mu);
+                return done(
+                    Outcome::Done(Status::RestorationFailed),
+                    point,
+                    err.dual_unscaled,
+                );
             }
             linesearch::add_current(&mut filter, point.theta, phi);
             match restoration::restore(ctx, core, it, &point, mu, &filter) {
@@ -266,7 +285,7 @@ pub(crate) fn run(
                         p.theta = p.r.iter().map(|v| v.abs()).sum();
                         point = p;
                     }
-                    return done(Outcome::Done(status), point, mu);
+                    return done(Outcome::Done(status), point, err.dual_unscaled);
                 }
             }
         };

@@ -8,9 +8,9 @@
 //!
 //! Two ways in:
 //! * [`Problem`]: write `f` and `g` once, generically over num-dual scalars;
-//!   [`AutoDiff`] turns it into an [`Nlp`] with exact gradient, Jacobian and
-//!   Hessian of the Lagrangian.
-//! * [`Nlp`]: supply your own derivatives.
+//!   [`AutoDiff`](crate::AutoDiff) turns it into an [`Nlp`](crate::Nlp) with
+//!   exact gradient, Jacobian and Hessian of the Lagrangian.
+//! * [`Nlp`](crate::Nlp): supply your own derivatives.
 
 use num_dual::DualNum;
 

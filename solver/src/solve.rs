@@ -177,14 +177,16 @@ fn solve_dyn(nlp: &dyn Nlp, opt: &Options, warm: Option<&WarmStart>) -> Solution
         Outcome::Done(s) => s,
         Outcome::Restored => Status::RestorationFailed,
     };
-    finish(
+    let mut sol = finish(
         nlp,
         ctx,
         &core,
         &it,
         status,
         res.point.as_ref().map(|p| &p.r),
-    )
+    );
+    sol.stats.dual_infeasibility = res.dual_inf;
+    sol
 }
 
 fn finish(
@@ -215,9 +217,6 @@ fn finish(
             .iter()
             .zip(&ctx.ev.row_scale)
             .fold(0.0f64, |a, (r, s)| a.max(r.abs() / s));
-    }
-    if let Some(last) = ctx.log.last() {
-        stats.dual_infeasibility = last.inf_du;
     }
     let (sl, su) = core.slacks(&it.w);
     stats.complementarity = (0..it.w.len())
