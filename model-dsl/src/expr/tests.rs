@@ -221,6 +221,11 @@ fn hostile_inputs_give_errors_not_crashes() {
         "sin(x)^1000000 + 1/(1 + x)^1000000 + 1 + sqrt(1 + x)^100000 + (x^(1/3))^999999",
     );
     assert!(a.free_symbols(e).contains("x"));
+    let e = simp(
+        &mut a,
+        "(a+b+c+d+e+f+g+h)^16 + (a+b+c+d+e+f+g+h+i+j)^5*(k+l+m+n+o+p)^5",
+    );
+    assert!(a.free_symbols(e).contains("h"));
     assert!(
         t.elapsed().as_secs_f64() < 5.0,
         "huge powers took {:?}",

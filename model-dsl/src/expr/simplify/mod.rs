@@ -170,7 +170,8 @@ impl Arena {
                     || ((!rb.den.is_empty() || n < 0) && rb.num.len() > 1 && n.abs() > 64)
                     || (!rb.den.is_empty() && n.abs() > 64)
                     || (n.abs() > 64 && self.has_reducible_atom(&rb))
-                    || n.abs() > MAX_EXPONENT;
+                    || n.abs() > MAX_EXPONENT
+                    || expansion_size(rb.num.len(), n.unsigned_abs()) > MAX_TERMS;
                 if !big {
                     return self.rf_powi(&rb, n as i32);
                 }
@@ -282,6 +283,12 @@ impl Arena {
         if a.num.is_zero() || b.num.is_zero() {
             return RatFun::int(0);
         }
+        if a.num.len().saturating_mul(b.num.len()) > MAX_TERMS {
+            // too large to expand: keep the product as an opaque atom
+            let (x, y) = (self.build(a), self.build(b));
+            let id = self.insert(Node::Mul(vec![x, y]));
+            return RatFun::atom(id);
+        }
         let mut den = a.den.clone();
         merge(&mut den, &b.den);
         let r = self.reduce(a.num.mul(&b.num));
@@ -372,6 +379,25 @@ impl Arena {
         let first = self.first_mono(&r.num);
         r.num.coeff_of(&first).is_some_and(|c| c.is_negative())
     }
+}
+
+/// Expansions beyond this many terms are not carried out.
+const MAX_TERMS: usize = 20_000;
+
+/// Number of terms of a `t`-term sum raised to the `n`-th power (at most):
+/// `C(n + t - 1, t - 1)`, saturating.
+fn expansion_size(t: usize, n: u64) -> usize {
+    if t <= 1 {
+        return 1;
+    }
+    let (mut r, k) = (1u128, (t - 1) as u128);
+    for i in 1..=k {
+        r = r.saturating_mul(n as u128 + i) / i;
+        if r > MAX_TERMS as u128 {
+            return usize::MAX;
+        }
+    }
+    r as usize
 }
 
 fn merge(den: &mut Vec<(Poly, u32)>, other: &[(Poly, u32)]) {
