@@ -18,8 +18,25 @@ pub fn struct_name(model: &str) -> String {
             s.extend(cs);
         }
     }
-    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
-        s.insert_str(0, "Model");
+    if s.is_empty() {
+        s.push_str("Unnamed");
+    } else if s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert(0, 'M');
+    }
+    // Names the generated module imports.
+    if [
+        "FlatPoint",
+        "Impact",
+        "Model",
+        "ModelError",
+        "Scalar",
+        "DualNum",
+        "Default",
+        "Self",
+    ]
+    .contains(&s.as_str())
+    {
+        s.push_str("Model");
     }
     s
 }
@@ -347,5 +364,19 @@ fn rust_f64(c: f64) -> String {
         } else {
             format!("{s}.0")
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::struct_name;
+
+    #[test]
+    fn struct_names() {
+        assert_eq!(struct_name("biped2"), "Biped2");
+        assert_eq!(struct_name("compass_gait"), "CompassGait");
+        assert_eq!(struct_name("model"), "ModelModel");
+        assert_eq!(struct_name("_"), "Unnamed");
+        assert_eq!(struct_name("2link"), "M2link");
     }
 }

@@ -38,6 +38,29 @@ fn show(arena: &Arena, e: Id) -> String {
     arena.display(e, Default::default()).to_string()
 }
 
+/// A hint when `e` is symbolically not constant in `q` but numerically looks it (at the
+/// default parameters): then the simplifier, not the model, is the problem.
+fn numeric_hint(arena: &mut Arena, m: &Mechanism, e: Id) -> &'static str {
+    let n = m.coords.len();
+    let grads: Vec<Id> = m.coords.iter().map(|q| arena.diff(e, q)).collect();
+    for k in 0..4 {
+        let q: Vec<f64> = (0..n)
+            .map(|i| 0.29 + 0.77 * k as f64 - 0.51 * i as f64)
+            .collect();
+        let dq: Vec<f64> = (0..n)
+            .map(|i| -0.4 + 0.3 * k as f64 + 0.2 * i as f64)
+            .collect();
+        let env = super::env_f64(m, &q, &dq, &[]);
+        for &g in &grads {
+            match arena.eval::<f64>(g, &env) {
+                Ok(v) if v.abs() < 1e-12 => {}
+                _ => return "",
+            }
+        }
+    }
+    " (numerically it looks constant: the simplifier could not prove it)"
+}
+
 /// Check flatness of the declared output and derive the flat inverse; the error names the
 /// failing condition.
 pub fn flat(arena: &mut Arena, m: &Mechanism, dynamics: &Dynamics) -> Result<FlatMap, String> {
@@ -67,8 +90,9 @@ pub fn flat(arena: &mut Arena, m: &Mechanism, dynamics: &Dynamics) -> Result<Fla
         let d = dynamics.mass[k * n + j];
         let deps = coord_deps(arena, d, &m.coords);
         if !deps.is_empty() {
+            let hint = numeric_hint(arena, m, d);
             return Err(format!(
-                "the unactuated row of the mass matrix is not constant: D[{k}][{j}] = {} depends on {}",
+                "the unactuated row of the mass matrix is not constant: D[{k}][{j}] = {} depends on {}{hint}",
                 show(arena, d),
                 deps.join(", ")
             ));
