@@ -205,3 +205,47 @@ fn bad_input_is_an_error_status() {
     let s = solve(&AutoDiff::new(NanObjective), &opt, None);
     assert!(matches!(s.status, Status::InvalidInput(_)));
 }
+
+// Wächter & Biegler (2000)'s counter-example: Newton-type interior-point
+// steps from this start are blocked by x2, x3 >= 0 and stall at an
+// infeasible point (x1 ≈ -1.5). With the second row weighted by 3 the ℓ1
+// infeasibility decreases monotonically towards the feasible set, so the
+// restoration phase must carry the iterates over and the solve succeed.
+hs!(WaechterBiegler3, x0: [-2, 1, 1], xl: [-INF, 0, 0], xu: [INF, INF, INF], gl: [0, 0], gu: [0, 0],
+    f: |x| x[0],
+    g: |x, g| { g[0] = x[0] * x[0] - x[1] - 1.0; g[1] = (x[0] - x[2] - 0.5) * 3.0; });
+// The original weights: ‖c‖₁ has a local minimiser (x1 = -1, x2 = x3 = 0,
+// ‖c‖₁ = 1.5) between the stall and the feasible set, which is where any
+// local restoration ends: the right answer for a local method is
+// `LocallyInfeasible` there (or, if the iterates happen to pass it, Solved).
+hs!(WaechterBiegler, x0: [-2, 1, 1], xl: [-INF, 0, 0], xu: [INF, INF, INF], gl: [0, 0], gu: [0, 0],
+    f: |x| x[0],
+    g: |x, g| { g[0] = x[0] * x[0] - x[1] - 1.0; g[1] = x[0] - x[2] - 0.5; });
+
+#[test]
+fn waechter_biegler_recovers_through_restoration() {
+    let s = run(WaechterBiegler3);
+    assert!(s.status.is_success(), "{:?}", s.status);
+    assert!(
+        s.stats.restoration_iterations > 0,
+        "restoration was not needed"
+    );
+    assert!((s.objective - 1.0).abs() < 1e-6, "f = {}", s.objective);
+    assert!((s.x[0] - 1.0).abs() < 1e-6 && s.x[1].abs() < 1e-6 && (s.x[2] - 0.5).abs() < 1e-6);
+}
+
+#[test]
+fn waechter_biegler_original_ends_at_a_stationary_point() {
+    let s = run(WaechterBiegler);
+    match s.status {
+        Status::LocallyInfeasible => {
+            assert!(
+                (s.x[0] + 1.0).abs() < 1e-3 && s.x[1].abs() < 1e-3 && s.x[2].abs() < 1e-3,
+                "{:?}",
+                s.x
+            );
+        }
+        Status::Solved => assert!((s.x[0] - 1.0).abs() < 1e-6),
+        other => panic!("{other:?}"),
+    }
+}
