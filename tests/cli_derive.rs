@@ -41,6 +41,12 @@ fn json_and_latex_formats() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["model"], "biped2");
     assert_eq!(v["flat"], true);
+    let (ok, embedded, _) = run(&["derive", "biped2", "--format", "json"]);
+    assert!(ok);
+    assert_eq!(
+        embedded.replace("biped2.model", "models/biped2.model"),
+        out.replace("models/models/", "models/")
+    );
     let (ok, out, _) = run(&["derive", "--format=latex", "models/biped2.model"]);
     assert!(ok);
     assert!(

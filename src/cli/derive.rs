@@ -5,7 +5,7 @@
 use model_dsl::Derivation;
 use model_dsl::derive::report::{Format, render};
 
-const USAGE: &str = "usage: flatwalk derive MODEL [--format text|latex|json]";
+const USAGE: &str = "usage: flatwalk derive MODEL [--format text|latex|json]   (MODEL: a .model file, or biped2 / compass)";
 
 /// Run the subcommand.
 pub fn run(args: &[String]) -> Result<(), String> {
@@ -34,7 +34,19 @@ pub fn run(args: &[String]) -> Result<(), String> {
         }
     }
     let path = model.ok_or_else(|| format!("missing MODEL\n{USAGE}"))?;
-    let mut d = Derivation::from_file(path).map_err(|e| e.to_string())?;
+    // A bare name of an embedded model (`biped2`, `compass`) works from anywhere.
+    let embedded = match path {
+        "biped2" => Some(model_dsl::BIPED2_SOURCE),
+        "compass" => Some(model_dsl::COMPASS_SOURCE),
+        _ => None,
+    };
+    let mut d = match embedded {
+        Some(src) if !std::path::Path::new(path).exists() => {
+            Derivation::from_source(&format!("{path}.model"), src)
+        }
+        _ => Derivation::from_file(path),
+    }
+    .map_err(|e| e.to_string())?;
     print!("{}", render(&mut d, format));
     if let Some(e) = d.flat_error() {
         eprintln!("note: {e}");
