@@ -7,7 +7,7 @@
 //! construction. `s_r = t_r/T` is the swing-reversal time of the swing
 //! constraint (see `problem.rs`); stages without that constraint ignore it.
 
-use crate::seed_basis::SeedTrajectory;
+use crate::seed_basis::{FourierBasis, SeedTrajectory};
 use model_dsl::runtime::{Impact, Model, ModelError, Scalar};
 use std::f64::consts::PI;
 
@@ -33,13 +33,6 @@ pub const DQ2_MID: usize = 8;
 pub const S_REV: usize = 9;
 /// Index of the first Fourier coefficient.
 pub const FOURIER: usize = 10;
-
-/// How many Fourier coefficients of each kind a setting of `n` terms means:
-/// `n/2` cosines (`k = 0…`) and `n − n/2` sines (`k = 1…`) — the report's
-/// "10 terms (5 sines and 5 cosines)".
-pub fn fourier_split(n_terms: usize) -> (usize, usize) {
-    (n_terms / 2, n_terms - n_terms / 2)
-}
 
 /// Number of decision variables for `n_terms` Fourier terms.
 pub fn n_vars(n_terms: usize) -> usize {
@@ -69,9 +62,10 @@ pub struct Gait<D> {
 /// Decode `x` on `model` (impact map and flat derivatives of the model).
 pub fn decode<M: Model, D: Scalar>(
     model: &M,
+    basis: &FourierBasis,
     x: &[D],
-    n_terms: usize,
 ) -> Result<Gait<D>, ModelError> {
+    let n_terms = basis.len();
     if x.len() != n_vars(n_terms) {
         return Err(ModelError::Arity {
             what: "decision vector".into(),
@@ -85,10 +79,8 @@ pub fn decode<M: Model, D: Scalar>(
     let (qmid, dqmid) = mid_state(x);
     let mid = model.flat_derivatives(&qmid, &dqmid)?;
     let end = model.flat_derivatives(&qm, &dqm)?;
-    let (nc, _) = fourier_split(n_terms);
-    let cos = x[FOURIER..FOURIER + nc].to_vec();
-    let sin = x[FOURIER + nc..].to_vec();
-    let trajectory = SeedTrajectory::new(x[PERIOD], x[T_MID], start, mid, end, cos, sin);
+    let trajectory =
+        SeedTrajectory::new(x[PERIOD], x[T_MID], start, mid, end, basis, &x[FOURIER..]);
     Ok(Gait { trajectory, impact })
 }
 

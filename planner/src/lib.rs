@@ -14,6 +14,7 @@
 pub mod gait;
 pub mod jet;
 pub mod linalg;
+pub mod output;
 pub mod plan;
 pub mod problem;
 pub mod reference;

@@ -5,12 +5,13 @@
 use crate::gait;
 use crate::problem::GaitProblem;
 use crate::samples::Sample;
+use crate::settings::Hessian;
 use crate::settings::PlanSettings;
 use crate::simulate::SimResult;
 use crate::stage::Stage;
 use crate::verify::{self, Verification};
 use model_dsl::runtime::{Model, ModelError};
-use solver::{AutoDiff, Options, Status};
+use solver::{AutoDiff, HessianApprox, Options, Status, WarmStart};
 use std::time::{Duration, Instant};
 
 /// Why a plan could not run at all (a failed stage is a result, not an error).
@@ -54,6 +55,8 @@ pub struct StageResult {
     pub sim: SimResult,
     /// Verification.
     pub verification: Verification,
+    /// The solver's final primal-dual point (the next stage's warm start).
+    pub warm: WarmStart,
 }
 
 impl StageResult {
@@ -67,59 +70,169 @@ impl StageResult {
 pub fn solver_options(settings: &PlanSettings, stage: Stage) -> Options {
     Options {
         tol: settings.tol,
+        acceptable_tol: (settings.tol * 100.0).max(1e-4),
+        acceptable_iter: 5,
         max_iter: settings.max_iter,
         mu_init: if stage == Stage::Feasibility {
             0.1
         } else {
             1e-2
         },
+        hessian: match settings.hessian {
+            Hessian::Exact => HessianApprox::Exact,
+            Hessian::Lbfgs => HessianApprox::LimitedMemory { memory: 20 },
+        },
         log: false,
         ..Options::default()
     }
 }
 
-/// Run every stage of `stages` on `model`.
-pub fn plan<M: Model>(
+/// Solve and verify one stage from `x0` with explicit solver `options`,
+/// an optional primal-dual `warm` start and the swing relaxation (0 = exact).
+#[allow(clippy::too_many_arguments)] // each argument is one plain input of a solve
+pub fn run_stage<M: Model>(
     model: &M,
     settings: &PlanSettings,
-    stages: &[Stage],
-) -> Result<Vec<StageResult>, PlanError> {
-    settings.validate()?;
+    stage: Stage,
+    x0: &[f64],
+    guess: &[f64],
+    options: &Options,
+    warm: Option<&WarmStart>,
+    swing_relax: f64,
+) -> Result<StageResult, PlanError> {
+    let mut problem = GaitProblem::new(model, settings, stage, x0.to_vec(), guess.to_vec())
+        .map_err(|e| PlanError::Setup(e.to_string()))?;
+    problem.relax_swing(swing_relax);
+    let nlp = AutoDiff::new(problem);
+    let t0 = Instant::now();
+    let warm =
+        warm.filter(|w| w.lambda.len() == nlp.problem().rows().len() && w.x.len() == x0.len());
+    let sol = solver::solve(&nlp, options, warm);
+    let solve_time = t0.elapsed();
+    let x = if sol.x.iter().all(|v| v.is_finite()) {
+        sol.x.clone()
+    } else {
+        x0.to_vec()
+    };
+    let (samples, sim, verification) = verify::verify(model, settings, stage, &x)?;
+    Ok(StageResult {
+        stage,
+        status: sol.status.clone(),
+        iterations: sol.stats.iterations,
+        restoration_iterations: sol.stats.restoration_iterations,
+        solve_time,
+        eval_time: sol.stats.eval_time,
+        linalg_time: sol.stats.linalg_time,
+        objective: sol.objective,
+        x,
+        samples,
+        sim,
+        verification,
+        warm: sol.warm_start(),
+    })
+}
+
+/// The report's initial guess as a decision vector.
+pub fn guess_vector(settings: &PlanSettings) -> Vec<f64> {
     let gs = &settings.guess;
-    let guess = gait::initial_guess(
+    gait::initial_guess(
         gs.period,
         gs.t_mid,
         gs.q_minus,
         gs.q_mid,
         settings.fourier_terms,
-    );
+    )
+}
+
+/// Run every stage of `stages` on `model`, each from the last one's result.
+pub fn plan<M: Model>(
+    model: &M,
+    settings: &PlanSettings,
+    stages: &[Stage],
+) -> Result<Vec<StageResult>, PlanError> {
+    plan_with(model, settings, stages, |_| {})
+}
+
+/// [`plan`], calling `progress` after each stage.
+pub fn plan_with<M: Model>(
+    model: &M,
+    settings: &PlanSettings,
+    stages: &[Stage],
+    mut progress: impl FnMut(&StageResult),
+) -> Result<Vec<StageResult>, PlanError> {
+    settings.validate()?;
+    let guess = guess_vector(settings);
     let mut x = guess.clone();
     let mut out = Vec::new();
+    let mut warm: Option<WarmStart> = None;
     for &stage in stages {
-        let problem = GaitProblem::new(model, settings, stage, x.clone(), guess.clone())
-            .map_err(|e| PlanError::Setup(e.to_string()))?;
-        let nlp = AutoDiff::new(problem);
-        let t0 = Instant::now();
-        let sol = solver::solve(&nlp, &solver_options(settings, stage), None);
-        let solve_time = t0.elapsed();
-        if sol.x.iter().all(|v| v.is_finite()) {
-            x = sol.x.clone();
+        let mut opts = solver_options(settings, stage);
+        if warm.is_some() {
+            opts.mu_init = 1e-4;
         }
-        let (samples, sim, verification) = verify::verify(model, settings, stage, &x)?;
-        out.push(StageResult {
+        if stage.swing() && !out.iter().any(|r: &StageResult| r.stage.swing()) {
+            // Start t_r where the previous gait's swing first turns forward.
+            if let Some(prev) = out.last() {
+                let t = prev
+                    .samples
+                    .iter()
+                    .find(|s| s.swing_rate() >= 0.0)
+                    .map_or(0.3 * x[gait::PERIOD], |s| s.t);
+                x[gait::S_REV] = (t / x[gait::PERIOD]).clamp(0.05, 0.95);
+                if let Some(w) = warm.as_mut() {
+                    w.x[gait::S_REV] = x[gait::S_REV];
+                }
+            }
+        }
+        let (mut iters, mut resto, mut time) = (0, 0, Duration::ZERO);
+        if stage.swing()
+            && !out.iter().any(|r: &StageResult| r.stage.swing())
+            && settings.swing_homotopy > 0
+        {
+            // Homotopy on the swing constraint: from the violation the previous
+            // gait has down to zero, each solve warm-started.
+            let r0 = out.last().map_or(0.0, |p: &StageResult| {
+                -p.verification.metrics.min_swing_rate.min(0.0)
+            });
+            for k in 1..=settings.swing_homotopy {
+                let relax = r0 * (1.0 - k as f64 / (settings.swing_homotopy + 1) as f64);
+                let h = run_stage(
+                    model,
+                    settings,
+                    stage,
+                    &x,
+                    &guess,
+                    &opts,
+                    warm.as_ref(),
+                    relax,
+                )?;
+                iters += h.iterations;
+                resto += h.restoration_iterations;
+                time += h.solve_time;
+                if h.status.is_success() {
+                    x = h.x.clone();
+                    warm = Some(h.warm.clone());
+                }
+            }
+        }
+        let mut r = run_stage(
+            model,
+            settings,
             stage,
-            status: sol.status.clone(),
-            iterations: sol.stats.iterations,
-            restoration_iterations: sol.stats.restoration_iterations,
-            solve_time,
-            eval_time: sol.stats.eval_time,
-            linalg_time: sol.stats.linalg_time,
-            objective: sol.objective,
-            x: x.clone(),
-            samples,
-            sim,
-            verification,
-        });
+            &x,
+            &guess,
+            &opts,
+            warm.as_ref(),
+            0.0,
+        )?;
+        r.iterations += iters;
+        r.restoration_iterations += resto;
+        r.solve_time += time;
+        x = r.x.clone();
+        // Stage 0 has fewer rows: its multipliers do not carry over.
+        warm = (stage != Stage::Feasibility && r.status.is_success()).then(|| r.warm.clone());
+        progress(&r);
+        out.push(r);
     }
     Ok(out)
 }

@@ -8,6 +8,7 @@
 //! so that `t_r` enters smoothly.
 
 use crate::gait::{self, Gait};
+use crate::seed_basis::FourierBasis;
 use crate::settings::{Objective, PlanSettings};
 use crate::stage::Stage;
 use model_dsl::runtime::{Model, Scalar};
@@ -58,6 +59,7 @@ pub struct GaitProblem<'a, M: Model> {
     x0: Vec<f64>,
     guess: Vec<f64>,
     rows: Vec<(Row, f64, f64)>,
+    basis: FourierBasis,
 }
 
 /// Simpson weights for `n` (even) intervals on `[0, 1]`.
@@ -91,7 +93,9 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         x0: Vec<f64>,
         guess: Vec<f64>,
     ) -> Result<Self, EvalError> {
+        let basis = FourierBasis::new(settings.fourier_terms);
         let mut p = Self {
+            basis,
             model,
             settings,
             stage,
@@ -111,6 +115,21 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         Ok(p)
     }
 
+    /// Relax the swing constraint (41 as meant) by `r ≥ 0`: `φ̇ ≥ −r` after
+    /// `t_r`, `φ̇ ≤ r` before (a homotopy parameter; `0` is the constraint).
+    pub fn relax_swing(&mut self, r: f64) {
+        if !self.stage.swing() {
+            return;
+        }
+        for row in &mut self.rows {
+            match row.0 {
+                Row::SwingForward => row.1 = -r,
+                Row::SwingBack => row.2 = r,
+                _ => {}
+            }
+        }
+    }
+
     /// The rows, in order.
     pub fn rows(&self) -> &[(Row, f64, f64)] {
         &self.rows
@@ -121,7 +140,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
     }
 
     fn decode<D: Scalar>(&self, x: &[D]) -> Result<Gait<D>, EvalError> {
-        gait::decode(self.model, x, self.n_terms()).map_err(|e| EvalError(e.to_string()))
+        gait::decode(self.model, &self.basis, x).map_err(|e| EvalError(e.to_string()))
     }
 
     fn grid(&self) -> usize {
@@ -133,7 +152,12 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         let gait = self.decode(x)?;
         let tr = &gait.trajectory;
         let n = self.grid();
-        let lim = 1.0 - st.ydd_margin;
+        // Stage 0 keeps twice the margin: the dense grid then stays inside.
+        let lim = if self.stage == Stage::Feasibility {
+            1.0 - 2.0 * st.ydd_margin
+        } else {
+            1.0 - st.ydd_margin
+        };
         out.push(
             Row::MidFraction,
             x[gait::T_MID] / x[gait::PERIOD],
@@ -146,9 +170,6 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         for y in &points {
             out.push(Row::YddBound, y[2], -lim, lim);
         }
-        if self.stage == Stage::Feasibility {
-            return Ok(());
-        }
         if let Some(q) = st.q1_minus_fixed {
             out.push(Row::StepLength, x[gait::Q1_MINUS], q, q);
         }
@@ -160,83 +181,75 @@ impl<'a, M: Model> GaitProblem<'a, M> {
                 v,
             );
         }
+        if self.stage == Stage::Feasibility {
+            return Ok(());
+        }
         let inv: Vec<_> = points
             .iter()
             .map(|y| self.model.flat_inverse(y))
             .collect::<Result<_, _>>()
             .map_err(|e| EvalError(e.to_string()))?;
-        if self.stage.forward_stance() {
-            for p in &inv {
-                out.push(Row::StanceRate, p.dq[0], f64::NEG_INFINITY, 0.0);
-            }
+        // Stages 1–4 share one row set (so each warm-starts the next with its
+        // multipliers); a row a stage does not impose gets infinite bounds.
+        const INF: f64 = f64::INFINITY;
+        let b = |on: bool, lo: f64, hi: f64| if on { (lo, hi) } else { (-INF, INF) };
+        let (fw, sw, ct) = (
+            self.stage.forward_stance(),
+            self.stage.swing(),
+            self.stage.contact(),
+        );
+        for p in &inv {
+            let (lo, hi) = b(fw, -INF, 0.0);
+            out.push(Row::StanceRate, p.dq[0], lo, hi);
         }
-        if self.stage.swing() {
-            let s_r = x[gait::S_REV];
-            let nb = (n / 3).max(4);
-            for j in 1..=nb {
-                let s = s_r * (j as f64 / nb as f64);
-                let p = self
-                    .model
-                    .flat_inverse(&tr.eval(s))
-                    .map_err(|e| EvalError(e.to_string()))?;
-                out.push(Row::SwingBack, p.dq[0] + p.dq[1], f64::NEG_INFINITY, 0.0);
-            }
-            for j in 0..=n {
-                let s = s_r + (-s_r + 1.0) * (j as f64 / n as f64);
-                let p = self
-                    .model
-                    .flat_inverse(&tr.eval(s))
-                    .map_err(|e| EvalError(e.to_string()))?;
-                out.push(Row::SwingForward, p.dq[0] + p.dq[1], 0.0, f64::INFINITY);
-            }
+        let s_r = x[gait::S_REV];
+        let nb = (n / 3).max(4);
+        for j in 1..=nb {
+            let s = s_r * (j as f64 / nb as f64);
+            let p = self
+                .model
+                .flat_inverse(&tr.eval(s))
+                .map_err(|e| EvalError(e.to_string()))?;
+            let (lo, hi) = b(sw, -INF, 0.0);
+            out.push(Row::SwingBack, p.dq[0] + p.dq[1], lo, hi);
         }
-        if self.stage.contact() {
-            for (j, p) in inv.iter().enumerate() {
-                let f = self.model.ground_reaction(&p.q, &p.dq, &p.ddq);
-                out.push(Row::Normal, f[1], 0.0, f64::INFINITY);
-                if let Some(mu) = st.friction {
-                    out.push(Row::Friction, f[0] - f[1] * mu, f64::NEG_INFINITY, 0.0);
-                    out.push(Row::Friction, -f[0] - f[1] * mu, f64::NEG_INFINITY, 0.0);
-                }
-                if j > 0 && j < n {
-                    out.push(
-                        Row::Height,
-                        self.model.swing_foot(&p.q)[1],
-                        0.0,
-                        f64::INFINITY,
-                    );
-                }
-            }
-            out.push(Row::PinQ1, x[gait::Q1_MID], 0.0, 0.0);
-            out.push(Row::PinQ2, x[gait::Q2_MID], PI, PI);
-            out.push(
-                Row::Pass,
-                x[gait::DQ1_MID] * 2.0 + x[gait::DQ2_MID],
-                st.pass_margin,
-                f64::INFINITY,
-            );
-            let imp = &gait.impact;
-            out.push(Row::ImpactNormal, imp.impulse[1], 0.0, f64::INFINITY);
-            out.push(
-                Row::LiftOff,
-                imp.trailing_foot_velocity[1],
-                0.0,
-                f64::INFINITY,
-            );
+        for j in 0..=n {
+            let s = s_r + (-s_r + 1.0) * (j as f64 / n as f64);
+            let p = self
+                .model
+                .flat_inverse(&tr.eval(s))
+                .map_err(|e| EvalError(e.to_string()))?;
+            let (lo, hi) = b(sw, 0.0, INF);
+            out.push(Row::SwingForward, p.dq[0] + p.dq[1], lo, hi);
+        }
+        for (j, p) in inv.iter().enumerate() {
+            let f = self.model.ground_reaction(&p.q, &p.dq, &p.ddq);
+            let (lo, hi) = b(ct, 0.0, INF);
+            out.push(Row::Normal, f[1], lo, hi);
             if let Some(mu) = st.friction {
-                out.push(
-                    Row::Friction,
-                    imp.impulse[0] - imp.impulse[1] * mu,
-                    f64::NEG_INFINITY,
-                    0.0,
-                );
-                out.push(
-                    Row::Friction,
-                    -imp.impulse[0] - imp.impulse[1] * mu,
-                    f64::NEG_INFINITY,
-                    0.0,
-                );
+                let (lo, hi) = b(ct, -INF, 0.0);
+                out.push(Row::Friction, f[0] - f[1] * mu, lo, hi);
+                out.push(Row::Friction, -f[0] - f[1] * mu, lo, hi);
             }
+            if j > 0 && j < n {
+                let (lo, hi) = b(ct, 0.0, INF);
+                out.push(Row::Height, self.model.swing_foot(&p.q)[1], lo, hi);
+            }
+        }
+        let (lo, hi) = b(ct, 0.0, 0.0);
+        out.push(Row::PinQ1, x[gait::Q1_MID], lo, hi);
+        let (lo, hi) = b(ct, PI, PI);
+        out.push(Row::PinQ2, x[gait::Q2_MID], lo, hi);
+        let (lo, hi) = b(ct, st.pass_margin, INF);
+        out.push(Row::Pass, x[gait::DQ1_MID] * 2.0 + x[gait::DQ2_MID], lo, hi);
+        let imp = &gait.impact;
+        let (lo, hi) = b(ct, 0.0, INF);
+        out.push(Row::ImpactNormal, imp.impulse[1], lo, hi);
+        out.push(Row::LiftOff, imp.trailing_foot_velocity[1], lo, hi);
+        if let Some(mu) = st.friction {
+            let (lo, hi) = b(ct, -INF, 0.0);
+            out.push(Row::Friction, imp.impulse[0] - imp.impulse[1] * mu, lo, hi);
+            out.push(Row::Friction, -imp.impulse[0] - imp.impulse[1] * mu, lo, hi);
         }
         Ok(())
     }
@@ -302,6 +315,19 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
         hi[gait::Q1_MID] = PI / 2.0;
         lo[gait::S_REV] = 0.02;
         hi[gait::S_REV] = 0.98;
+        for i in [
+            gait::DQ1_MINUS,
+            gait::DQ2_MINUS,
+            gait::DQ1_MID,
+            gait::DQ2_MID,
+        ] {
+            lo[i] = -st.rate_max;
+            hi[i] = st.rate_max;
+        }
+        for i in gait::FOURIER..n {
+            lo[i] = -st.coefficient_max;
+            hi[i] = st.coefficient_max;
+        }
         (lo, hi)
     }
     fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
@@ -324,15 +350,24 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
         if self.stage.has_objective() {
             return Ok(self.cost(x)? + reg);
         }
-        // Feasibility: stay close to the guess (the Fourier part to zero).
-        let mut acc = reg;
-        for (i, (&xi, &gi)) in x.iter().zip(&self.guess).enumerate() {
+        // Feasibility: the small-angle proxy of ∫u² (finite everywhere:
+        // u ≈ ÿ − (1 − ε) y⁽⁴⁾ for small q1), plus a pull towards the guess.
+        let gait = self.decode(x)?;
+        let n = self.grid();
+        let mut acc = D::from(0.0);
+        for (j, wj) in simpson(n).iter().enumerate() {
+            let y = gait.trajectory.eval(D::from(j as f64 / n as f64));
+            let u = y[2] - y[4] * (1.0 - self.settings.eps);
+            acc += u * u * *wj;
+        }
+        acc *= x[gait::PERIOD];
+        for (i, (&xi, &gi)) in x.iter().zip(&self.guess).enumerate().take(gait::FOURIER) {
             if i != gait::S_REV {
                 let d = xi - gi;
-                acc += d * d * 1e-2;
+                acc += d * d * 1e-3;
             }
         }
-        Ok(acc)
+        Ok(acc + reg)
     }
     fn constraints<D: DualNum<Primitive = f64> + Copy>(
         &self,

@@ -99,7 +99,7 @@ pub fn dense<M: Model>(
     n_terms: usize,
     n: usize,
 ) -> Result<(Gait<f64>, Vec<Sample>), ModelError> {
-    let g = gait::decode(model, x, n_terms)?;
+    let g = gait::decode(model, &crate::seed_basis::FourierBasis::new(n_terms), x)?;
     let mut s: Vec<f64> = (0..=n).map(|j| j as f64 / n as f64).collect();
     s.push(g.trajectory.s_mid());
     s.sort_by(f64::total_cmp);

@@ -22,6 +22,58 @@ pub const MULTIPLIER_SCALE: f64 = 0.048_112_522_432_468_82;
 /// `y … y⁽³⁾` (time derivatives) at one node.
 pub type NodeData<D> = [D; 4];
 
+/// The Fourier part's shape: how many cosine and sine terms, and the scale of
+/// each coefficient. Term `k`'s coefficient is multiplied by
+/// `1 / max_s |d⁴/ds⁴ (w(s) b_k(s))|` (at `s_m = ½`), so that a unit
+/// coefficient changes `y⁽⁴⁾` (and so `u`) by O(1/T⁴) whatever `k`: without
+/// it the high harmonics are ~1e6 times more sensitive than the low ones.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FourierBasis {
+    /// Cosine terms `k = 0 … n_cos − 1`.
+    pub n_cos: usize,
+    /// Sine terms `k = 1 … n_sin`.
+    pub n_sin: usize,
+    /// Scale of every coefficient, cosines first.
+    pub scales: Vec<f64>,
+}
+
+impl FourierBasis {
+    /// `n_terms/2` cosines and the rest sines (the report's "5 sines and 5 cosines").
+    pub fn new(n_terms: usize) -> Self {
+        let (n_cos, n_sin) = (n_terms / 2, n_terms - n_terms / 2);
+        let mut scales = Vec::with_capacity(n_terms);
+        for i in 0..n_terms {
+            let mut cos = vec![0.0; n_cos];
+            let mut sin = vec![0.0; n_sin];
+            if i < n_cos {
+                cos[i] = 1.0
+            } else {
+                sin[i - n_cos] = 1.0
+            }
+            let tr = SeedTrajectory::raw(1.0, 0.5, [0.0; 4], [0.0; 4], [0.0; 4], cos, sin);
+            let m = (0..=400)
+                .map(|j| tr.eval(j as f64 / 400.0)[4].abs())
+                .fold(0.0, f64::max);
+            scales.push(if m > 0.0 { 1.0 / m } else { 1.0 });
+        }
+        Self {
+            n_cos,
+            n_sin,
+            scales,
+        }
+    }
+
+    /// Number of coefficients.
+    pub fn len(&self) -> usize {
+        self.scales.len()
+    }
+
+    /// Whether there are no terms.
+    pub fn is_empty(&self) -> bool {
+        self.scales.is_empty()
+    }
+}
+
 /// One member of the seed family, ready to evaluate.
 #[derive(Clone, Debug)]
 pub struct SeedTrajectory<D> {
@@ -35,8 +87,25 @@ pub struct SeedTrajectory<D> {
 
 impl<D: Scalar> SeedTrajectory<D> {
     /// Build from the period `T`, mid time `t_m`, the node data at `0`, `t_m`,
-    /// `T`, and the Fourier coefficients (`cos` for `k = 0..`, `sin` for `k = 1..`).
+    /// `T`, and the scaled Fourier coefficients `c` of `basis`.
     pub fn new(
+        period: D,
+        t_m: D,
+        start: NodeData<D>,
+        mid: NodeData<D>,
+        end: NodeData<D>,
+        basis: &FourierBasis,
+        c: &[D],
+    ) -> Self {
+        let scaled: Vec<D> = c.iter().zip(&basis.scales).map(|(&v, &s)| v * s).collect();
+        let sin = scaled[basis.n_cos..].to_vec();
+        let mut cos = scaled;
+        cos.truncate(basis.n_cos);
+        Self::raw(period, t_m, start, mid, end, cos, sin)
+    }
+
+    /// Build with unscaled coefficients (`cos` for `k = 0..`, `sin` for `k = 1..`).
+    pub fn raw(
         period: D,
         t_m: D,
         start: NodeData<D>,
@@ -164,7 +233,7 @@ mod tests {
     use super::*;
 
     fn sample() -> SeedTrajectory<f64> {
-        SeedTrajectory::new(
+        SeedTrajectory::raw(
             2.0,
             0.8,
             [0.1, -0.3, 0.2, 0.05],
@@ -212,8 +281,25 @@ mod tests {
     }
 
     #[test]
+    fn fourier_scales_equalise_the_fourth_derivative() {
+        let b = FourierBasis::new(14);
+        assert_eq!((b.n_cos, b.n_sin, b.len()), (7, 7, 14));
+        // High harmonics get much smaller scales than low ones.
+        assert!(b.scales[13] < 0.05 * b.scales[7], "{:?}", b.scales);
+        for i in 0..14 {
+            let mut c = vec![0.0; 14];
+            c[i] = 1.0;
+            let tr = SeedTrajectory::new(1.0, 0.5, [0.0; 4], [0.0; 4], [0.0; 4], &b, &c);
+            let m = (0..=400)
+                .map(|j| tr.eval(j as f64 / 400.0)[4].abs())
+                .fold(0.0, f64::max);
+            assert!((m - 1.0).abs() < 1e-9, "term {i}: {m}");
+        }
+    }
+
+    #[test]
     fn multiplier_is_scaled_to_one() {
-        let tr = SeedTrajectory::new(1.0, 0.5, [0.0; 4], [0.0; 4], [0.0; 4], vec![1.0], vec![]);
+        let tr = SeedTrajectory::raw(1.0, 0.5, [0.0; 4], [0.0; 4], [0.0; 4], vec![1.0], vec![]);
         let s = 0.5 - 0.5 / 3f64.sqrt();
         assert!((tr.eval(s)[0] - 1.0).abs() < 1e-12);
     }

@@ -15,6 +15,16 @@ pub enum Objective {
     CostOfTransport,
 }
 
+/// Which Hessian the solver uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Hessian {
+    /// Exact, from num-dual (`n(n+1)/2` hyper-dual sweeps per iteration).
+    Exact,
+    /// Limited-memory BFGS (first derivatives only; cheap iterations).
+    Lbfgs,
+}
+
 /// The report's initial guess (its eqs 28, 29; states as `(q1, q̇1, q2, q̇2)`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -75,12 +85,23 @@ pub struct PlanSettings {
     pub verify_factor: usize,
     /// Friction coefficient imposed in the final stage (ground and impact); `None`: only reported.
     pub friction: Option<f64>,
+    /// Warm-started solves with the swing constraint relaxed (from the
+    /// previous stage's violation down to zero) before stage 3 proper.
+    pub swing_homotopy: usize,
+    /// Hessian of the Lagrangian used by the solver.
+    pub hessian: Hessian,
     /// Solver iteration limit per stage.
     pub max_iter: usize,
     /// Solver tolerance.
     pub tol: f64,
     /// Verification tolerance on inequality constraints (absolute).
     pub verify_tol: f64,
+    /// Box on the (scaled) Fourier coefficients, `|c_k| ≤ coefficient_max`
+    /// (keeps the solver out of wild excursions; a unit coefficient moves
+    /// `y⁽⁴⁾` by O(1/T⁴)).
+    pub coefficient_max: f64,
+    /// Box on the velocity variables `|q̇⁻|, |q̇_m| ≤ rate_max`.
+    pub rate_max: f64,
     /// Margin of `2 q̇1 + q̇2 ≥ margin` at `t_m` (h'' > 0 as the feet pass).
     pub pass_margin: f64,
 }
@@ -100,13 +121,17 @@ impl Default for PlanSettings {
             ydd_margin: 0.02,
             q1_mid_max: 0.08,
             objective: Objective::Energy,
-            grid: 60,
+            grid: 40,
             verify_factor: 20,
             friction: None,
             max_iter: 500,
-            tol: 1e-8,
+            hessian: Hessian::Lbfgs,
+            swing_homotopy: 4,
+            tol: 1e-6,
             verify_tol: 1e-6,
             pass_margin: 0.02,
+            coefficient_max: 10.0,
+            rate_max: 10.0,
         }
     }
 }
@@ -143,6 +168,8 @@ impl PlanSettings {
     }
 
     /// Check every value; the first problem found is returned.
+    // `!(a > b)` on purpose: it also rejects NaN.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn validate(&self) -> Result<(), SettingsError> {
         let g = &self.guess;
         if !(self.eps > 0.0 && self.eps < 0.5) {
@@ -178,18 +205,18 @@ impl PlanSettings {
                 "need -π/2 ≤ q1_minus_min < q1_minus_max ≤ π/2",
             ));
         }
-        if let Some(q) = self.q1_minus_fixed {
-            if !(q >= self.q1_minus_min && q <= self.q1_minus_max) || q == 0.0 {
-                return Err(invalid(
-                    "q1_minus_fixed",
-                    format!("{q} is outside [q1_minus_min, q1_minus_max] or zero (no step)"),
-                ));
-            }
+        if let Some(q) = self.q1_minus_fixed
+            && (!(q >= self.q1_minus_min && q <= self.q1_minus_max) || q == 0.0)
+        {
+            return Err(invalid(
+                "q1_minus_fixed",
+                format!("{q} is outside [q1_minus_min, q1_minus_max] or zero (no step)"),
+            ));
         }
-        if let Some(v) = self.speed {
-            if !(v > 0.0) {
-                return Err(invalid("speed", "must be > 0"));
-            }
+        if let Some(v) = self.speed
+            && !(v > 0.0)
+        {
+            return Err(invalid("speed", "must be > 0"));
         }
         if !(self.ydd_margin > 0.0 && self.ydd_margin < 1.0) {
             return Err(invalid("ydd_margin", "must lie in (0, 1)"));
@@ -197,7 +224,7 @@ impl PlanSettings {
         if !(self.q1_mid_max > 0.0) {
             return Err(invalid("q1_mid_max", "must be > 0"));
         }
-        if self.grid < 8 || self.grid % 2 != 0 || self.grid > 2000 {
+        if self.grid < 8 || !self.grid.is_multiple_of(2) || self.grid > 2000 {
             return Err(invalid("grid", "must be even, 8 ≤ grid ≤ 2000"));
         }
         if self.verify_factor < 10 {
@@ -206,10 +233,10 @@ impl PlanSettings {
                 "must be ≥ 10 (the issue's verification grid)",
             ));
         }
-        if let Some(mu) = self.friction {
-            if !(mu > 0.0) {
-                return Err(invalid("friction", "must be > 0"));
-            }
+        if let Some(mu) = self.friction
+            && !(mu > 0.0)
+        {
+            return Err(invalid("friction", "must be > 0"));
         }
         if self.max_iter == 0
             || !(self.tol > 0.0)
@@ -219,6 +246,12 @@ impl PlanSettings {
             return Err(invalid(
                 "max_iter",
                 "max_iter, tol, verify_tol must be positive, pass_margin ≥ 0",
+            ));
+        }
+        if !(self.coefficient_max > 0.0) || !(self.rate_max > 0.0) {
+            return Err(invalid(
+                "coefficient_max",
+                "coefficient_max and rate_max must be > 0",
             ));
         }
         Ok(())

@@ -37,6 +37,9 @@ pub struct SimResult {
     pub path: Vec<(f64, [f64; 4])>,
     /// Time of the impact event (`None`: no impact before the time limit).
     pub impact_time: Option<f64>,
+    /// Swing-foot touch-downs (ahead of the stance foot) well before `T`:
+    /// the plan's foot goes through the ground there (stages without (37)).
+    pub early_contacts: Vec<f64>,
     /// Max over accepted steps of `|state − planned state|∞` (up to `min(t_impact, T)`).
     pub max_deviation: f64,
     /// `|t_impact − T|`.
@@ -171,6 +174,7 @@ pub fn simulate<M: Model>(
     let mut max_dev: f64 = 0.0;
     let mut impact_time = None;
     let mut pre = z0;
+    let mut early_contacts = Vec::new();
     while t < t_end {
         h = h.min(period / 50.0);
         let (zn, err) = dp_step(&f, t, &z, h);
@@ -205,11 +209,19 @@ pub fn simulate<M: Model>(
                 }
             }
             let (zi, _) = dp_step(&f, t, &z, hi);
-            t += hi;
-            pre = zi;
-            path.push((t, zi));
-            impact_time = Some(t);
-            break;
+            // The crossing nearest the planned impact is the impact; earlier
+            // ones are ground penetrations (reported, integration goes on).
+            let ti = t + hi;
+            if impact_time.is_none_or(|old: f64| (ti - period).abs() < (old - period).abs()) {
+                impact_time = Some(ti);
+                pre = zi;
+            }
+            if ti < 0.98 * period {
+                early_contacts.push(ti);
+            } else {
+                path.push((ti, zi));
+                break;
+            }
         }
         t += h;
         z = zn;
@@ -234,6 +246,7 @@ pub fn simulate<M: Model>(
     Ok(SimResult {
         path,
         impact_time,
+        early_contacts,
         max_deviation: max_dev,
         period_error,
         periodicity_error,

@@ -213,6 +213,13 @@ pub fn verify<M: Model>(
     }
     if stage.contact() {
         check(
+            sim.early_contacts.is_empty(),
+            format!(
+                "simulated swing foot touches down early at t = {:?}",
+                sim.early_contacts
+            ),
+        );
+        check(
             m.min_normal >= -tol,
             format!("(36) min N = {:.3e} < 0", m.min_normal),
         );
