@@ -427,3 +427,76 @@ fn dimensional_biped_matches_the_nondimensional_one() {
         );
     }
 }
+
+/// A three-link biped with a torso (point masses at the hip, mid-legs and torso top):
+/// three coordinates, two inputs. Not flat in the checked class, but everything else must
+/// derive and hold.
+const TORSO: &str = "
+model torso3
+coordinates q1, q2, q3      # stance leg, swing leg (relative), torso (relative to stance leg)
+param m = 1
+param mh = 2
+param mt = 1.5
+param r = 0.6
+param g = 1
+point hip = [sin(q1), cos(q1)]
+point swing_foot = hip + [sin(q1 + q2), cos(q1 + q2)]
+body hip_mass { mass = mh, com = hip }
+body stance_leg { mass = m, com = [sin(q1)/2, cos(q1)/2], inertia = m/12, angle = q1 }
+body swing_leg { mass = m, com = hip + [sin(q1 + q2)/2, cos(q1 + q2)/2], inertia = m/12, angle = q1 + q2 }
+body torso { mass = mt, com = hip + [r*sin(q1 + q3), r*cos(q1 + q3)], inertia = mt/20, angle = q1 + q3 }
+gravity g
+input u2 on q2
+input u3 on q3
+contact swing_foot
+relabel q1 = q1 + q2 - pi, q2 = 2*pi - q2, q3 = q3 - q2 + pi
+flat y = q1
+";
+
+#[test]
+fn three_link_biped_with_torso_derives_and_conserves() {
+    let m = interp(TORSO);
+    assert_eq!(m.dof(), 3);
+    assert!(!m.is_flat());
+    let mut rng = Rng::new(19);
+    for _ in 0..4 {
+        let mut q = vec![
+            rng.uniform(-0.5, 0.5),
+            rng.uniform(2.0, 4.0),
+            rng.uniform(-0.5, 0.5),
+        ];
+        let mut dq = vec![
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        ];
+        let e0 = total_energy(&m, &q, &dq);
+        for _ in 0..1000 {
+            rk4_step(&m, &mut q, &mut dq, 1e-3);
+        }
+        assert!(rel(e0, total_energy(&m, &q, &dq)) < 1e-9);
+    }
+    for _ in 0..100 {
+        let q1 = rng.uniform(-0.6, -0.05);
+        let q = vec![q1, std::f64::consts::PI - 2.0 * q1, rng.uniform(-0.5, 0.5)];
+        let dq = vec![
+            rng.uniform(-1.5, 0.5),
+            rng.uniform(-2.0, 2.0),
+            rng.uniform(-1.0, 1.0),
+        ];
+        let im = m.impact(&q, &dq).unwrap();
+        assert!(
+            m.kinetic_energy(&im.q_plus, &im.dq_plus) <= m.kinetic_energy(&q, &dq) * (1.0 + 1e-12)
+        );
+        assert!(m.swing_foot(&im.q_plus)[1].abs() < 1e-12);
+        // The torso's absolute angle q1 + q3 is unchanged by the relabelling.
+        assert!(((im.q_plus[0] + im.q_plus[2]) - (q[0] + q[2])).abs() < 1e-12);
+        // Whole-system angular momentum about the landing foot (old labels: R^-1 dq+).
+        let r_inv = |d: &[f64]| vec![d[0] + d[1], -d[1], d[2] - d[1]];
+        let dq_old = r_inv(&im.dq_plus);
+        let foot = m.swing_foot(&q);
+        let l0 = angular_momentum(&m, &[], &q, &dq, [0.0, 0.0], foot);
+        let l1 = angular_momentum(&m, &[], &q, &dq_old, im.trailing_foot_velocity, foot);
+        assert!(rel(l0, l1) < 1e-12, "{l0} vs {l1}");
+    }
+}
