@@ -3,7 +3,10 @@
 //! Gradient and Jacobian columns come from one `Dual64` sweep per variable;
 //! each lower-triangle Hessian entry of the Lagrangian from one
 //! `HyperDual64` sweep (seeds `e_i`, `e_j`). That is `n` and `n(n+1)/2`
-//! evaluations: fine for the few dozen variables of a gait problem.
+//! evaluations: fine for the few dozen variables of a gait problem. With a
+//! sparse [`Problem::jacobian_structure`], constraint sweeps are skipped for
+//! pairs `(i, j)` that share no Jacobian row (their constraint curvature is
+//! zero); the objective is treated as dense.
 
 use num_dual::{Dual64, HyperDual64};
 
@@ -15,6 +18,9 @@ use crate::problem::{EvalError, Problem};
 pub struct AutoDiff<P: Problem> {
     problem: P,
     jac: Vec<(usize, usize)>,
+    /// For each lower-triangle pair `(i, j)` (row-major), whether some
+    /// constraint depends on both `x_i` and `x_j`.
+    con_pair: Vec<bool>,
 }
 
 impl<P: Problem> AutoDiff<P> {
@@ -24,7 +30,27 @@ impl<P: Problem> AutoDiff<P> {
         let jac = problem
             .jacobian_structure()
             .unwrap_or_else(|| (0..m).flat_map(|i| (0..n).map(move |j| (i, j))).collect());
-        Self { problem, jac }
+        let mut cols = vec![Vec::new(); m];
+        for &(i, j) in &jac {
+            if i < m && j < n {
+                cols[i].push(j);
+            }
+        }
+        let mut con_pair = vec![false; n * (n + 1) / 2];
+        for c in &mut cols {
+            c.sort_unstable();
+            c.dedup();
+            for (a, &i) in c.iter().enumerate() {
+                for &j in &c[..=a] {
+                    con_pair[i * (i + 1) / 2 + j] = true;
+                }
+            }
+        }
+        Self {
+            problem,
+            jac,
+            con_pair,
+        }
     }
     /// The wrapped problem.
     pub fn problem(&self) -> &P {
@@ -128,7 +154,7 @@ impl<P: Problem> Nlp for AutoDiff<P> {
                 if obj_factor != 0.0 {
                     h += obj_factor * self.problem.objective(&xd)?.eps1eps2;
                 }
-                if active {
+                if active && self.con_pair[k] {
                     self.problem.constraints(&xd, &mut gd)?;
                     h += gd
                         .iter()

@@ -56,7 +56,11 @@ impl Errors {
             p.r.iter()
                 .zip(&ctx.ev.row_scale)
                 .fold(0.0f64, |a, (r, s)| a.max(r.abs() / s));
-        let os = ctx.ev.obj_scale;
+        // Restoration's objective is not the user's: no unscaling there.
+        let os = match core.obj {
+            crate::core::Obj::Original => ctx.ev.obj_scale,
+            crate::core::Obj::Proximal { .. } => 1.0,
+        };
         Errors {
             dual,
             primal,

@@ -257,3 +257,67 @@ fn multipliers_satisfy_stationarity() {
     // g_0 >= 25 is active at its lower bound: λ_0 <= 0 in this convention.
     assert!(s.lambda[0] < 0.0);
 }
+
+/// A chain whose rows touch two neighbours; `sparse` declares the pattern.
+struct Chain {
+    sparse: bool,
+}
+impl Problem for Chain {
+    fn n_vars(&self) -> usize {
+        6
+    }
+    fn n_cons(&self) -> usize {
+        5
+    }
+    fn var_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![-INF; 6], vec![INF; 6])
+    }
+    fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![1.0; 5], vec![1.0; 5])
+    }
+    fn initial_point(&self) -> Vec<f64> {
+        vec![1.5; 6]
+    }
+    fn objective<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        x: &[D],
+    ) -> Result<D, EvalError> {
+        Ok(x.iter().map(|&v| v * v).sum::<D>() + x[0] * x[5])
+    }
+    fn constraints<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        x: &[D],
+        g: &mut [D],
+    ) -> Result<(), EvalError> {
+        for i in 0..5 {
+            g[i] = x[i] * x[i] * x[i + 1] + x[i + 1].sin();
+        }
+        Ok(())
+    }
+    fn jacobian_structure(&self) -> Option<Vec<(usize, usize)>> {
+        self.sparse
+            .then(|| (0..5).flat_map(|i| [(i, i), (i, i + 1)]).collect())
+    }
+}
+
+/// Skipping constraint sweeps for pairs without a common row changes nothing.
+#[test]
+fn sparse_jacobian_pattern_gives_the_same_hessian() {
+    let (dense, sparse) = (
+        AutoDiff::new(Chain { sparse: false }),
+        AutoDiff::new(Chain { sparse: true }),
+    );
+    let x = [0.3, -1.2, 0.8, 2.0, -0.4, 1.1];
+    let lam = [0.5, -1.0, 2.0, 0.25, -0.75];
+    let (mut h1, mut h2) = ([0.0; 21], [0.0; 21]);
+    dense.eval_hess_lag(&x, 0.7, &lam, &mut h1).unwrap();
+    sparse.eval_hess_lag(&x, 0.7, &lam, &mut h2).unwrap();
+    assert_eq!(h1, h2);
+    assert_eq!(sparse.jacobian_structure().len(), 10);
+    let (s1, s2) = (
+        solve(&dense, &Options::default(), None),
+        solve(&sparse, &Options::default(), None),
+    );
+    assert!(s1.status.is_solved() && s2.status.is_solved());
+    assert!(close(s1.objective, s2.objective, 1e-10));
+}
