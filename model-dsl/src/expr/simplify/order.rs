@@ -17,8 +17,13 @@ fn rank(n: &Node) -> u8 {
     }
 }
 
-/// Compare names naturally: `q2 < q10`, then alphabetically.
+/// Compare names naturally: `q2 < q10`, then alphabetically; the constant
+/// `pi` after every other symbol (`q1 + q2 - pi`).
 fn natural(a: &str, b: &str) -> Ordering {
+    let pi = (a == "pi").cmp(&(b == "pi"));
+    if pi != Ordering::Equal {
+        return pi;
+    }
     let split = |s: &str| {
         let i = s.trim_end_matches(|c: char| c.is_ascii_digit()).len();
         let (base, digits) = s.split_at(i);

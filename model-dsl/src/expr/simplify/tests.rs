@@ -184,3 +184,9 @@ fn sqrt_absorb() {
     assert_eq!(s("(a + sqrt(x)^2*b)/sqrt(x) - a/sqrt(x)"), "b*sqrt(x)");
     assert_eq!(s("y3/sqrt(1 - y2^2)"), "y3/sqrt(1 - y2^2)");
 }
+
+#[test]
+fn pi_reads_last() {
+    assert_eq!(s("q1 + q2 - pi"), "q1 + q2 - pi");
+    assert_eq!(s("2*pi - q2"), "2*pi - q2");
+}
