@@ -23,7 +23,7 @@ fn text_prints_the_seed_equations() {
     for line in [
         "D = [1, eps; eps, eps]",           // (4)
         "D*ddq = [sin(q1); u]",             // (4)
-        "q+ = [q1 - pi + q2; 2*pi - q2]",   // (17)
+        "c = [-pi; 2*pi]",                  // (17)
         "R = [1, 1; 0, -1]",                // (17)
         "det(M_s) = eps - eps^2",           // (18)
         "q1 = asin(y2)",                    // (21)
