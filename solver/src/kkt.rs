@@ -24,6 +24,9 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::layout::Layout;
 
+/// Iterative-refinement steps at most.
+const MAX_REFINE: usize = 3;
+
 /// Reduced KKT data for one iterate (everything but `δw`, `δc`).
 pub(crate) struct Kkt<'a> {
     lay: &'a Layout,
@@ -37,6 +40,8 @@ pub(crate) struct Kkt<'a> {
     /// `h_e` of each elementary variable.
     h_e: Vec<f64>,
     jac: &'a DMatrix<f64>,
+    /// `W + Σ_x` (for residuals of the full system).
+    w_sig: DMatrix<f64>,
 }
 
 /// A factorised reduced KKT matrix.
@@ -45,6 +50,8 @@ pub(crate) struct Factor<'a, 'k> {
     lblt: nalgebra::linalg::LBLT<f64, nalgebra::Dyn>,
     /// `(positive, negative, zero)` eigenvalue counts.
     pub(crate) inertia: (usize, usize, usize),
+    dw: f64,
+    dc: f64,
 }
 
 impl<'a> Kkt<'a> {
@@ -72,6 +79,7 @@ impl<'a> Kkt<'a> {
         for j in 0..n {
             base[(j, j)] += sigma[j];
         }
+        let w_sig = base.clone();
         if !ineq.is_empty() {
             let mut js = DMatrix::zeros(ineq.len(), n);
             for (k, &i) in ineq.iter().enumerate() {
@@ -94,6 +102,7 @@ impl<'a> Kkt<'a> {
             d_inv,
             h_e,
             jac,
+            w_sig,
         }
     }
 
@@ -123,6 +132,8 @@ impl<'a> Kkt<'a> {
             kkt: self,
             lblt,
             inertia,
+            dw,
+            dc,
         }
     }
 }
@@ -166,9 +177,62 @@ fn inertia_of(d: &DMatrix<f64>, scale: f64) -> (usize, usize, usize) {
 }
 
 impl Factor<'_, '_> {
-    /// Solve for `(dw, dλ)` given `r_w` (length `nw`) and `r_λ` (length `m`).
-    /// `None` if the factor is singular or the result not finite.
+    /// Solve for `(dw, dλ)` given `r_w` (length `nw`) and `r_λ` (length `m`),
+    /// with iterative refinement on the full (unreduced) system: the
+    /// condensed matrix carries `z/s` weights that grow like `1/μ`, and
+    /// refinement recovers the accuracy the reduction costs. `None` if the
+    /// factor is singular or the result not finite.
     pub(crate) fn solve(&self, r_w: &[f64], r_l: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+        let (mut dw, mut dl) = self.solve_once(r_w, r_l)?;
+        let size = r_w.iter().chain(r_l).fold(1.0f64, |a, v| a.max(v.abs()));
+        let (mut res_w, mut res_l) = self.residual(r_w, r_l, &dw, &dl);
+        let mut err = res_w
+            .iter()
+            .chain(&res_l)
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        for _ in 0..MAX_REFINE {
+            if err <= 1e-12 * size {
+                break;
+            }
+            let (cw, cl) = self.solve_once(&res_w, &res_l)?;
+            let nw: Vec<f64> = dw.iter().zip(&cw).map(|(a, b)| a + b).collect();
+            let nl: Vec<f64> = dl.iter().zip(&cl).map(|(a, b)| a + b).collect();
+            let (rw2, rl2) = self.residual(r_w, r_l, &nw, &nl);
+            let err2 = rw2.iter().chain(&rl2).fold(0.0f64, |a, v| a.max(v.abs()));
+            if !(err2 < 0.5 * err) {
+                break;
+            }
+            (dw, dl, res_w, res_l, err) = (nw, nl, rw2, rl2, err2);
+        }
+        Some((dw, dl))
+    }
+
+    /// Residual `K [dw; dλ] + [r_w; r_λ]` of the full regularised system.
+    fn residual(&self, r_w: &[f64], r_l: &[f64], dw: &[f64], dl: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let kkt = self.kkt;
+        let lay = kkt.lay;
+        let n = lay.n;
+        let dx = DVector::from_column_slice(&dw[..n]);
+        let dlv = DVector::from_column_slice(dl);
+        let hx = &kkt.w_sig * &dx + kkt.jac.tr_mul(&dlv);
+        let jx = kkt.jac * &dx;
+        let mut res_w = r_w.to_vec();
+        for j in 0..n {
+            res_w[j] += hx[j] + self.dw * dw[j];
+        }
+        let mut res_l: Vec<f64> = (0..lay.m).map(|i| r_l[i] + jx[i]).collect();
+        for (k, &row) in lay.e_row.iter().enumerate() {
+            res_w[n + k] += kkt.h_e[k] * dw[n + k] + lay.e_coef[k] * dl[row];
+            res_l[row] += lay.e_coef[k] * dw[n + k];
+        }
+        for &i in &kkt.eq_rows {
+            res_l[i] -= self.dc * dl[i];
+        }
+        (res_w, res_l)
+    }
+
+    /// One solve with the factor (no refinement).
+    fn solve_once(&self, r_w: &[f64], r_l: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
         let kkt = self.kkt;
         let lay = kkt.lay;
         let n = lay.n;
