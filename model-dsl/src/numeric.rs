@@ -182,6 +182,38 @@ pub fn impact_from_parts<D: Scalar>(
     })
 }
 
+/// The impact map in closed form (used by generated code when `det M_s` does not depend
+/// on `q`): `dq⁺ = P dq⁻` (relabelled), impulse `Φ dq⁻`, trailing-foot velocity `Ψ dq⁻`;
+/// `det` is `det M_s`, checked for singularity. `p` is `n×n`, `phi` and `psi` are `2×n`.
+pub fn impact_closed_form<D: Scalar>(
+    q_plus: Vec<D>,
+    det: D,
+    p: &[D],
+    phi: &[D],
+    psi: &[D],
+    dq: &[D],
+) -> Result<Impact<D>, ModelError> {
+    let n = dq.len();
+    if det.re() == 0.0 || !det.re().is_finite() {
+        return Err(ModelError::Singular {
+            what: "impact system (mass matrix pinned at the landing foot)".into(),
+        });
+    }
+    let row = |m: &[D], i: usize| {
+        let mut s = D::from(0.0);
+        for j in 0..n {
+            s += m[i * n + j] * dq[j];
+        }
+        s
+    };
+    Ok(Impact {
+        q_plus,
+        dq_plus: (0..n).map(|i| row(p, i)).collect(),
+        impulse: [row(phi, 0), row(phi, 1)],
+        trailing_foot_velocity: [row(psi, 0), row(psi, 1)],
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -239,21 +239,47 @@ pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
         block(d, &d.contact.ground_reaction)
     );
     let ne = n + 2;
-    let _ = writeln!(
-        w,
-        "fn impact<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<Impact<D>, ModelError> {{ \
-         ::model_dsl::numeric::check_len(\"q\", q, {n})?; ::model_dsl::numeric::check_len(\"dq\", dq, {n})?; \
-         let v: [D; {}] = {}; \
-         ::model_dsl::numeric::impact_from_parts({n}, &v[..{}], &v[{}..{}], v[{}..{}].to_vec(), &v[{}..], dq) }}",
-        impact_roots.len(),
-        block(d, &impact_roots),
-        ne * ne,
-        ne * ne,
-        ne * ne + 2 * n,
-        ne * ne + 2 * n,
-        ne * ne + 3 * n,
-        ne * ne + 3 * n,
-    );
+    match (
+        &im.relabelled_velocity_map,
+        &im.impulse_map,
+        &im.trailing_map,
+    ) {
+        (Some(p), Some(phi), Some(psi)) => {
+            // det M_s is constant in q: the closed form adj(M_s) N / det (printed as P).
+            let mut roots = im.relabel.clone();
+            roots.push(im.det);
+            roots.extend(p);
+            roots.extend(phi);
+            roots.extend(psi);
+            let (a, b, c) = (n + 1, n + 1 + n * n, n + 1 + n * n + 2 * n);
+            let _ = writeln!(
+                w,
+                "fn impact<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<Impact<D>, ModelError> {{ \
+                 ::model_dsl::numeric::check_len(\"q\", q, {n})?; ::model_dsl::numeric::check_len(\"dq\", dq, {n})?; \
+                 let v: [D; {}] = {}; \
+                 ::model_dsl::numeric::impact_closed_form(v[..{n}].to_vec(), v[{n}], &v[{a}..{b}], &v[{b}..{c}], &v[{c}..], dq) }}",
+                roots.len(),
+                block(d, &roots),
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                w,
+                "fn impact<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<Impact<D>, ModelError> {{ \
+                 ::model_dsl::numeric::check_len(\"q\", q, {n})?; ::model_dsl::numeric::check_len(\"dq\", dq, {n})?; \
+                 let v: [D; {}] = {}; \
+                 ::model_dsl::numeric::impact_from_parts({n}, &v[..{}], &v[{}..{}], v[{}..{}].to_vec(), &v[{}..], dq) }}",
+                impact_roots.len(),
+                block(d, &impact_roots),
+                ne * ne,
+                ne * ne,
+                ne * ne + 2 * n,
+                ne * ne + 2 * n,
+                ne * ne + 3 * n,
+                ne * ne + 3 * n,
+            );
+        }
+    }
     match &d.flat {
         Ok(f) => {
             let mut inv = f.q.clone();
