@@ -199,7 +199,7 @@ impl Factor<'_, '_> {
             let nl: Vec<f64> = dl.iter().zip(&cl).map(|(a, b)| a + b).collect();
             let (rw2, rl2) = self.residual(r_w, r_l, &nw, &nl);
             let err2 = rw2.iter().chain(&rl2).fold(0.0f64, |a, v| a.max(v.abs()));
-            if !(err2 < 0.5 * err) {
+            if err2.is_nan() || err2 >= 0.5 * err {
                 break;
             }
             (dw, dl, res_w, res_l, err) = (nw, nl, rw2, rl2, err2);
