@@ -1,40 +1,53 @@
-//! Debug probe: stage 0 then stage 1 with the solver's log printed.
-use planner::plan::{guess_vector, run_stage, solver_options};
+//! Debug probe: stages 0–2 with L-BFGS, then stage 3 (homotopy) with the exact Hessian.
+use planner::settings::Hessian;
 use planner::{PlanSettings, ReferenceBiped2, Stage};
-use solver::Options;
 fn main() {
-    let settings = PlanSettings {
-        grid: 40,
-        ..PlanSettings::default()
-    };
+    let settings = PlanSettings::default();
     let model = ReferenceBiped2 { eps: settings.eps };
-    let g = guess_vector(&settings);
-    let r0 = run_stage(
+    let mut res = planner::plan(
         &model,
         &settings,
-        Stage::Feasibility,
-        &g,
-        &g,
-        &solver_options(&settings, Stage::Feasibility),
-        None,
-        0.0,
+        &[Stage::Feasibility, Stage::First, Stage::Second],
     )
     .unwrap();
-    println!(
-        "stage0 {:?} it {} {:?}",
-        r0.status, r0.iterations, r0.verification.failures
-    );
-    let o = Options {
-        print: true,
-        max_iter: 150,
-        ..solver_options(&settings, Stage::First)
+    let x2 = res.pop().unwrap().x;
+    println!("x2 = {x2:?}");
+    let exact = PlanSettings {
+        hessian: Hessian::Exact,
+        max_iter: 200,
+        guess: settings.guess.clone(),
+        ..settings.clone()
     };
-    let r1 = run_stage(&model, &settings, Stage::First, &r0.x, &g, &o, None, 0.0).unwrap();
-    println!(
-        "stage1 {:?} it {} {:?} {:.2}s",
-        r1.status,
-        r1.iterations,
-        r1.verification.failures,
-        r1.solve_time.as_secs_f64()
-    );
+    let mut warm = None;
+    let mut x = x2.clone();
+    let g = planner::plan::guess_vector(&settings);
+    for relax in [0.2, 0.1, 0.05, 0.0] {
+        let o = planner::plan::solver_options(&exact, Stage::Third);
+        let r = planner::plan::run_stage(
+            &model,
+            &exact,
+            Stage::Third,
+            &x,
+            &g,
+            &o,
+            warm.as_ref(),
+            relax,
+        )
+        .unwrap();
+        let m = &r.verification.metrics;
+        println!(
+            "relax {relax}: {:?} it={} {:.1}s obj={:.5} minswing={:.3e} maxback={:.3e} {:?}",
+            r.status,
+            r.iterations,
+            r.solve_time.as_secs_f64(),
+            r.objective,
+            m.min_swing_rate,
+            m.max_back_rate,
+            r.verification.failures
+        );
+        if r.status.is_success() {
+            x = r.x.clone();
+            warm = Some(r.warm.clone());
+        }
+    }
 }

@@ -213,8 +213,11 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             let (lo, hi) = b(sw, -INF, 0.0);
             out.push(Row::SwingBack, p.dq[0] + p.dq[1], lo, hi);
         }
-        for j in 0..=n {
-            let s = s_r + (-s_r + 1.0) * (j as f64 / n as f64);
+        // Forward part: 2n + 1 points clustered at both ends (Chebyshev–Lobatto),
+        // where retraction before impact hides between uniform points.
+        for j in 0..=2 * n {
+            let sigma = 0.5 * (1.0 - (PI * j as f64 / (2 * n) as f64).cos());
+            let s = s_r + (-s_r + 1.0) * sigma;
             let p = self
                 .model
                 .flat_inverse(&tr.eval(s))
@@ -234,6 +237,21 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             if j > 0 && j < n {
                 let (lo, hi) = b(ct, 0.0, INF);
                 out.push(Row::Height, self.model.swing_foot(&p.q)[1], lo, hi);
+            }
+        }
+        // h near the feet passing (h = O((t − t_m)²) there): n/2 extra points
+        // within ±0.1 of s_m (moving with it), s_m itself excluded.
+        let s_m = tr.s_mid();
+        let nh = n / 4;
+        for j in 1..=nh {
+            for sign in [-1.0, 1.0] {
+                let s = s_m + sign * 0.1 * (j as f64 / nh as f64);
+                let pt = self
+                    .model
+                    .flat_inverse(&tr.eval(s))
+                    .map_err(|e| EvalError(e.to_string()))?;
+                let (lo, hi) = b(ct, 0.0, INF);
+                out.push(Row::Height, self.model.swing_foot(&pt.q)[1], lo, hi);
             }
         }
         let (lo, hi) = b(ct, 0.0, 0.0);

@@ -1,0 +1,114 @@
+//! The staged plan from the report's guess, on the reference model
+//! (release mode: a few seconds).
+
+use model_dsl::runtime::Model;
+use planner::plan::{guess_vector, run_stage, solver_options};
+use planner::{GaitProblem, PlanSettings, ReferenceBiped2, Row, Stage};
+
+#[test]
+fn report_guess_is_nan_and_feasibility_makes_it_real() {
+    let s = PlanSettings::default();
+    let m = ReferenceBiped2::default();
+    let g = guess_vector(&s);
+    // At the report's guess the polynomial leaves |ÿ| < 1: states are NaN.
+    let (_, dense) = planner::samples::dense(&m, &g, s.fourier_terms, 400).unwrap();
+    let max_ydd = dense.iter().map(|p| p.y[2].abs()).fold(0.0, f64::max);
+    assert!(max_ydd > 1.5, "max |ydd| at the guess = {max_ydd}");
+    assert!(dense.iter().any(|p| p.q[0].is_nan()));
+    let r = run_stage(
+        &m,
+        &s,
+        Stage::Feasibility,
+        &g,
+        &g,
+        &solver_options(&s, Stage::Feasibility),
+        None,
+        0.0,
+    )
+    .unwrap();
+    assert!(r.status.is_success(), "{:?}", r.status);
+    assert!(r.verification.passed, "{:?}", r.verification.failures);
+    assert!(
+        r.samples
+            .iter()
+            .all(|p| p.q[0].is_finite() && p.u.is_finite())
+    );
+}
+
+#[test]
+fn stages_one_and_two_end_verified() {
+    let s = PlanSettings::default();
+    let m = ReferenceBiped2::default();
+    let res = planner::plan(&m, &s, &[Stage::Feasibility, Stage::First, Stage::Second]).unwrap();
+    for r in &res {
+        assert!(
+            r.feasible(),
+            "stage {}: {:?} {:?}",
+            r.stage.index(),
+            r.status,
+            r.verification.failures
+        );
+        let v = &r.verification.metrics;
+        assert!(
+            v.sim_max_deviation < 1e-6 && v.sim_periodicity_error < 1e-6,
+            "{v:?}"
+        );
+        assert!(v.dense_intervals >= 10 * s.grid);
+    }
+    // (38) is satisfied on the dense grid in stage 2.
+    assert!(res[2].verification.metrics.max_dq1 <= 0.0);
+}
+
+#[test]
+fn each_constraint_row_is_satisfied_or_active_at_stage_two() {
+    // Stage 2's own rows hold at its solution (satisfied, some active); the
+    // rows stage 2 does not impose are free (infinite bounds).
+    let s = PlanSettings::default();
+    let m = ReferenceBiped2::default();
+    let res = planner::plan(&m, &s, &[Stage::Feasibility, Stage::First, Stage::Second]).unwrap();
+    let x = &res[2].x;
+    let p = GaitProblem::new(&m, &s, Stage::Second, x.clone(), guess_vector(&s)).unwrap();
+    let mut g = vec![0.0; p.rows().len()];
+    solver::Problem::constraints(&p, x.as_slice(), &mut g).unwrap();
+    let mut imposed = std::collections::HashSet::new();
+    for ((row, lo, hi), v) in p.rows().iter().zip(&g) {
+        if lo.is_finite() || hi.is_finite() {
+            imposed.insert(*row);
+            assert!(
+                *v >= lo - 1e-6 && *v <= hi + 1e-6,
+                "{row:?}: {v} not in [{lo}, {hi}]"
+            );
+        }
+    }
+    for r in [
+        Row::YddBound,
+        Row::StanceRate,
+        Row::StepLength,
+        Row::MidFraction,
+    ] {
+        assert!(imposed.contains(&r), "{r:?} should be imposed in stage 2");
+    }
+    for r in [Row::SwingForward, Row::Normal, Row::Height, Row::PinQ1] {
+        assert!(!imposed.contains(&r), "{r:?} should be free in stage 2");
+    }
+    // The step-length equality is active by definition.
+    assert!((x[planner::gait::Q1_MINUS] - s.q1_minus_fixed.unwrap()).abs() < 1e-6);
+    // The model is the reference one.
+    assert_eq!(m.name(), "biped2");
+}
+
+#[test]
+fn bad_settings_are_errors_not_panics() {
+    let m = ReferenceBiped2::default();
+    let s = PlanSettings {
+        period_max: -1.0,
+        ..PlanSettings::default()
+    };
+    assert!(planner::plan(&m, &s, &Stage::ALL).is_err());
+    let e = PlanSettings::from_toml("[guess]\nperiod = 0.0\n").unwrap_err();
+    assert!(e.to_string().contains("guess.period"), "{e}");
+    let e = PlanSettings::from_toml("q1_minus_min = 0.2\nq1_minus_max = 0.1\n").unwrap_err();
+    assert!(e.to_string().contains("q1_minus_min"), "{e}");
+    let e = PlanSettings::from_toml("unknown = 1\n").unwrap_err();
+    assert!(e.to_string().contains("unknown"), "{e}");
+}
