@@ -17,6 +17,8 @@ const ETA_PHI: f64 = 1e-8;
 const GAMMA_ALPHA: f64 = 0.05;
 const KAPPA_SOC: f64 = 0.99;
 const MAX_SOC: usize = 4;
+/// `θ <= NEGLIGIBLE θ_min` counts as essentially feasible (see `accept`).
+const NEGLIGIBLE: f64 = 1e-2;
 /// Backtracking steps before giving up (`α` has then shrunk by `2^-60`).
 const MAX_TRIALS: usize = 60;
 
@@ -81,7 +83,7 @@ fn accept(
     // Extension: at an essentially feasible point (θ <= 1e-2 θ_min) a descent
     // direction must give Armijo decrease; a tiny θ reduction alone must not
     // buy an arbitrary increase of the barrier objective.
-    let negligible = theta <= 1e-2 * theta_min && gphi_d < 0.0;
+    let negligible = theta <= NEGLIGIBLE * theta_min && gphi_d < 0.0;
     if (theta <= theta_min && switching) || negligible {
         (phi_t <= phi + ETA_PHI * alpha * gphi_d).then_some(true)
     } else if theta_t <= (1.0 - GAMMA_THETA) * theta || phi_t <= phi - GAMMA_PHI * theta {
