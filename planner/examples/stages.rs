@@ -16,6 +16,9 @@ fn main() {
             "{:<18} {:?} it={} ({} resto) {:.3}s obj={:.5} T={:.4} L={:.4} minh={:.2e} minN={:.3} maxdq1={:.2e} minswing={:.2e} maxydd={:.4} sim dev={:.1e} per={:.1e} verified={}",
             r.stage.label(), r.status, r.iterations, r.restoration_iterations, r.solve_time.as_secs_f64(), r.objective, m.period, m.step_length, m.min_h, m.min_normal, m.max_dq1, m.min_swing_rate, m.max_ydd, m.sim_max_deviation, m.sim_periodicity_error, r.verification.passed
         );
+        for h in &r.homotopy {
+            println!("    homotopy {h:?}");
+        }
         for f in &r.verification.failures {
             println!("    fail: {f}");
         }

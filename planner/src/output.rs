@@ -179,6 +179,7 @@ pub fn write_stage(
         "eval_time_s": r.eval_time.as_secs_f64(),
         "linalg_time_s": r.linalg_time.as_secs_f64(),
         "objective": r.objective,
+        "homotopy": r.homotopy,
         "objective_kind": settings.objective,
         "variables": vars,
         "q2_minus": std::f64::consts::PI - 2.0 * r.x[gait::Q1_MINUS],

@@ -57,6 +57,8 @@ pub struct StageResult {
     pub verification: Verification,
     /// The solver's final primal-dual point (the next stage's warm start).
     pub warm: WarmStart,
+    /// Homotopy solves before the stage proper: `(relaxation, status, iterations)`.
+    pub homotopy: Vec<(f64, String, usize)>,
 }
 
 impl StageResult {
@@ -88,7 +90,8 @@ pub fn solver_options(settings: &PlanSettings, stage: Stage) -> Options {
 }
 
 /// Solve and verify one stage from `x0` with explicit solver `options`,
-/// an optional primal-dual `warm` start and the swing relaxation (0 = exact).
+/// an optional primal-dual `warm` start and a relaxation (0 = exact) of the
+/// stage's new rows (swing in stage 3, contact in the final stage).
 #[allow(clippy::too_many_arguments)] // each argument is one plain input of a solve
 pub fn run_stage<M: Model>(
     model: &M,
@@ -98,11 +101,15 @@ pub fn run_stage<M: Model>(
     guess: &[f64],
     options: &Options,
     warm: Option<&WarmStart>,
-    swing_relax: f64,
+    relax: f64,
 ) -> Result<StageResult, PlanError> {
     let mut problem = GaitProblem::new(model, settings, stage, x0.to_vec(), guess.to_vec())
         .map_err(|e| PlanError::Setup(e.to_string()))?;
-    problem.relax_swing(swing_relax);
+    if stage.contact() {
+        problem.relax_contact(relax);
+    } else {
+        problem.relax_swing(relax);
+    }
     let nlp = AutoDiff::new(problem);
     let t0 = Instant::now();
     let warm =
@@ -129,7 +136,23 @@ pub fn run_stage<M: Model>(
         sim,
         verification,
         warm: sol.warm_start(),
+        homotopy: Vec::new(),
     })
+}
+
+/// Whether a (not converged) homotopy iterate still satisfies, on the dense
+/// grid, everything the stages before `stage` imposed: then it is a safe
+/// start for the next, less relaxed solve.
+fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings) -> bool {
+    let m = &r.verification.metrics;
+    let tol = s.verify_tol;
+    let base = r.samples.iter().all(|p| p.u.is_finite())
+        && m.max_ydd <= 1.0 - s.ydd_margin + tol
+        && m.max_dq1 <= tol
+        && m.sim_max_deviation <= verify::SIM_TOL
+        && s.q1_minus_fixed
+            .is_none_or(|q| (r.x[gait::Q1_MINUS] - q).abs() <= tol);
+    base && (stage != Stage::Final || (m.min_swing_rate >= -tol && m.max_back_rate <= tol))
 }
 
 /// The report's initial guess as a decision vector.
@@ -185,17 +208,36 @@ pub fn plan_with<M: Model>(
             }
         }
         let (mut iters, mut resto, mut time) = (0, 0, Duration::ZERO);
-        if stage.swing()
-            && !out.iter().any(|r: &StageResult| r.stage.swing())
-            && settings.swing_homotopy > 0
-        {
-            // Homotopy on the swing constraint: from the violation the previous
-            // gait has down to zero, each solve warm-started.
-            let r0 = out.last().map_or(0.0, |p: &StageResult| {
-                -p.verification.metrics.min_swing_rate.min(0.0)
-            });
-            for k in 1..=settings.swing_homotopy {
-                let relax = r0 * (1.0 - k as f64 / (settings.swing_homotopy + 1) as f64);
+        let mut log = Vec::new();
+        // Homotopy on the stage's new rows (swing in stage 3, contact in the
+        // final stage): from the previous gait's violation down to zero, each
+        // solve warm-started from the last.
+        let r0 = out.last().map_or(0.0, |p: &StageResult| {
+            let m = &p.verification.metrics;
+            if stage == Stage::Third {
+                -m.min_swing_rate.min(0.0)
+            } else if stage.contact() {
+                let q = &p.x;
+                [
+                    -m.min_h,
+                    -m.min_normal,
+                    q[gait::Q1_MID].abs(),
+                    (q[gait::Q2_MID] - std::f64::consts::PI).abs(),
+                ]
+                .into_iter()
+                .fold(0.0, f64::max)
+            } else {
+                0.0
+            }
+        });
+        let steps = if stage == Stage::Third {
+            settings.swing_homotopy
+        } else {
+            settings.contact_homotopy
+        };
+        if r0 > 0.0 && (stage == Stage::Third || stage.contact()) {
+            for k in 1..=steps {
+                let relax = r0 * (1.0 - k as f64 / (steps + 1) as f64);
                 let h = run_stage(
                     model,
                     settings,
@@ -206,10 +248,15 @@ pub fn plan_with<M: Model>(
                     warm.as_ref(),
                     relax,
                 )?;
+                log.push((relax, format!("{:?}", h.status), h.iterations));
                 iters += h.iterations;
                 resto += h.restoration_iterations;
                 time += h.solve_time;
-                if h.status.is_success() {
+                if h.status.is_success()
+                    || (stage.contact()
+                        && h.status.is_limit()
+                        && keeps_earlier_rows(stage, &h, settings))
+                {
                     x = h.x.clone();
                     warm = Some(h.warm.clone());
                 }
@@ -225,12 +272,14 @@ pub fn plan_with<M: Model>(
             warm.as_ref(),
             0.0,
         )?;
+        r.homotopy = log;
         r.iterations += iters;
         r.restoration_iterations += resto;
         r.solve_time += time;
         x = r.x.clone();
         // Stage 0 has fewer rows: its multipliers do not carry over.
-        warm = (stage != Stage::Feasibility && r.status.is_success()).then(|| r.warm.clone());
+        warm = (stage != Stage::Feasibility && (r.status.is_success() || r.status.is_limit()))
+            .then(|| r.warm.clone());
         progress(&r);
         out.push(r);
     }

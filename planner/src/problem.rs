@@ -130,6 +130,24 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         }
     }
 
+    /// Relax the final stage's contact rows by `r ≥ 0` (homotopy parameter;
+    /// `0` is the constraint): `h, N, impulse, lift-off ≥ −r`,
+    /// `|q_m1| ≤ r`, `|q_m2 − π| ≤ r`, `2 q̇1 + q̇2 ≥ margin − r` at `t_m`.
+    pub fn relax_contact(&mut self, r: f64) {
+        if !self.stage.contact() {
+            return;
+        }
+        for row in &mut self.rows {
+            match row.0 {
+                Row::Height | Row::Normal | Row::ImpactNormal | Row::LiftOff => row.1 = -r,
+                Row::PinQ1 => (row.1, row.2) = (-r, r),
+                Row::PinQ2 => (row.1, row.2) = (PI - r, PI + r),
+                Row::Pass => row.1 = self.settings.pass_margin - r,
+                _ => {}
+            }
+        }
+    }
+
     /// The rows, in order.
     pub fn rows(&self) -> &[(Row, f64, f64)] {
         &self.rows
@@ -333,6 +351,16 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
         hi[gait::Q1_MID] = PI / 2.0;
         lo[gait::S_REV] = 0.02;
         hi[gait::S_REV] = 0.98;
+        if st.pin_mid_always {
+            // q_m = (0, π) in every stage: the mid state is the feet passing.
+            (lo[gait::Q1_MID], hi[gait::Q1_MID]) = (0.0, 0.0);
+            (lo[gait::Q2_MID], hi[gait::Q2_MID]) = (PI, PI);
+        }
+        if self.stage.swing() && !st.swing_reversal_free {
+            // t_r fixed where the previous gait's swing turned forward.
+            lo[gait::S_REV] = self.x0[gait::S_REV];
+            hi[gait::S_REV] = self.x0[gait::S_REV];
+        }
         for i in [
             gait::DQ1_MINUS,
             gait::DQ2_MINUS,

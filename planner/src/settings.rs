@@ -88,6 +88,16 @@ pub struct PlanSettings {
     /// Warm-started solves with the swing constraint relaxed (from the
     /// previous stage's violation down to zero) before stage 3 proper.
     pub swing_homotopy: usize,
+    /// Warm-started solves with the final stage's contact rows relaxed
+    /// (from the previous stage's violation down to zero) before it proper.
+    pub contact_homotopy: usize,
+    /// Pin the mid state's angles to `q_m = (0, π)` (the feet passing) in
+    /// every stage, not only in the final one (the guess's `q_m` angles are
+    /// then replaced; its velocities are kept).
+    pub pin_mid_always: bool,
+    /// Whether the swing-reversal time `t_r` is a decision variable (else it
+    /// stays where the previous stage's swing first turned forward).
+    pub swing_reversal_free: bool,
     /// Hessian of the Lagrangian used by the solver.
     pub hessian: Hessian,
     /// Solver iteration limit per stage.
@@ -127,6 +137,9 @@ impl Default for PlanSettings {
             max_iter: 500,
             hessian: Hessian::Lbfgs,
             swing_homotopy: 4,
+            swing_reversal_free: false,
+            contact_homotopy: 6,
+            pin_mid_always: false,
             tol: 1e-6,
             verify_tol: 1e-6,
             pass_margin: 0.02,

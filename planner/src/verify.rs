@@ -184,6 +184,19 @@ pub fn verify<M: Model>(
             1.0 - settings.ydd_margin
         ),
     );
+    if let Some(q) = settings.q1_minus_fixed {
+        let got = x[gait::Q1_MINUS];
+        check(
+            (got - q).abs() <= tol,
+            format!("step length: q1⁻ = {got:.6} ≠ {q}"),
+        );
+    }
+    if let Some(v) = settings.speed {
+        check(
+            (m.speed - v).abs() <= tol,
+            format!("speed: L/T = {:.6} ≠ {v}", m.speed),
+        );
+    }
     if stage.has_objective() {
         check(
             m.sim_max_deviation <= SIM_TOL

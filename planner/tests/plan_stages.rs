@@ -112,3 +112,39 @@ fn bad_settings_are_errors_not_panics() {
     let e = PlanSettings::from_toml("unknown = 1\n").unwrap_err();
     assert!(e.to_string().contains("unknown"), "{e}");
 }
+
+#[test]
+fn stage_three_from_the_report_guess_ends_verified() {
+    // Verified = every stage-3 row on the 20× dense grid, the re-simulation
+    // and the periodicity check; the solver itself may stop at its iteration
+    // limit (reported as such, never as converged).
+    let s = PlanSettings::default();
+    let m = ReferenceBiped2::default();
+    let res = planner::plan(
+        &m,
+        &s,
+        &[
+            Stage::Feasibility,
+            Stage::First,
+            Stage::Second,
+            Stage::Third,
+        ],
+    )
+    .unwrap();
+    let r = &res[3];
+    assert!(
+        r.verification.passed,
+        "{:?} {:?}",
+        r.status, r.verification.failures
+    );
+    let v = &r.verification.metrics;
+    assert!(
+        v.min_swing_rate >= -s.verify_tol && v.max_back_rate <= s.verify_tol,
+        "{v:?}"
+    );
+    assert!(
+        v.swing_rate_after_impact < 0.0,
+        "the swing leg starts backwards (momentum)"
+    );
+    assert!(v.back_swing >= 0.0);
+}
