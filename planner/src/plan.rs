@@ -208,6 +208,7 @@ pub fn plan_with<M: Model>(
             }
         }
         let (mut iters, mut resto, mut time) = (0, 0, Duration::ZERO);
+        let (mut ev, mut la) = (Duration::ZERO, Duration::ZERO);
         let mut log = Vec::new();
         // Homotopy on the stage's new rows (swing in stage 3, contact in the
         // final stage): from the previous gait's violation down to zero, each
@@ -252,6 +253,8 @@ pub fn plan_with<M: Model>(
                 iters += h.iterations;
                 resto += h.restoration_iterations;
                 time += h.solve_time;
+                ev += h.eval_time;
+                la += h.linalg_time;
                 if h.status.is_success()
                     || (stage.contact()
                         && h.status.is_limit()
@@ -276,6 +279,8 @@ pub fn plan_with<M: Model>(
         r.iterations += iters;
         r.restoration_iterations += resto;
         r.solve_time += time;
+        r.eval_time += ev;
+        r.linalg_time += la;
         x = r.x.clone();
         // Stage 0 has fewer rows: its multipliers do not carry over.
         warm = (stage != Stage::Feasibility && (r.status.is_success() || r.status.is_limit()))
