@@ -143,7 +143,7 @@ pub fn run_stage<M: Model>(
 /// Whether a (not converged) homotopy iterate still satisfies, on the dense
 /// grid, everything the stages before `stage` imposed: then it is a safe
 /// start for the next, less relaxed solve.
-fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings) -> bool {
+fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings, relax: f64) -> bool {
     let m = &r.verification.metrics;
     let tol = s.verify_tol;
     let base = r.samples.iter().all(|p| p.u.is_finite())
@@ -152,7 +152,13 @@ fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings) -> bool {
         && m.sim_max_deviation <= verify::SIM_TOL
         && s.q1_minus_fixed
             .is_none_or(|q| (r.x[gait::Q1_MINUS] - q).abs() <= tol);
-    base && (stage != Stage::Final || (m.min_swing_rate >= -tol && m.max_back_rate <= tol))
+    // Stage 3: its own (relaxed) swing rows must hold too.
+    let swing = if stage == Stage::Third {
+        relax + tol
+    } else {
+        tol
+    };
+    base && (!stage.swing() || (m.min_swing_rate >= -swing && m.max_back_rate <= swing))
 }
 
 /// The report's initial guess as a decision vector.
@@ -186,6 +192,10 @@ pub fn plan_with<M: Model>(
     settings.validate()?;
     let guess = guess_vector(settings);
     let mut x = guess.clone();
+    if let Some(q) = settings.q1_minus_fixed {
+        // The step length is a fixed variable: start on it.
+        x[gait::Q1_MINUS] = q;
+    }
     let mut out = Vec::new();
     let mut warm: Option<WarmStart> = None;
     for &stage in stages {
@@ -236,9 +246,16 @@ pub fn plan_with<M: Model>(
         } else {
             settings.contact_homotopy
         };
+        // Adaptive continuation: a failed solve halves the step (and is
+        // not accepted), a successful one lengthens it; the last accepted
+        // point at relaxation 0 is the stage's result.
+        let mut done: Option<StageResult> = None;
         if r0 > 0.0 && (stage == Stage::Third || stage.contact()) {
-            for k in 1..=steps {
-                let relax = r0 * (1.0 - k as f64 / (steps + 1) as f64);
+            let mut cur = r0;
+            let mut dr = r0 / (steps + 1) as f64;
+            let budget = 3 * steps;
+            for _ in 0..budget {
+                let relax = if cur - dr < 0.05 * r0 { 0.0 } else { cur - dr };
                 let h = run_stage(
                     model,
                     settings,
@@ -255,26 +272,41 @@ pub fn plan_with<M: Model>(
                 time += h.solve_time;
                 ev += h.eval_time;
                 la += h.linalg_time;
-                if h.status.is_success()
-                    || (stage.contact()
-                        && h.status.is_limit()
-                        && keeps_earlier_rows(stage, &h, settings))
-                {
+                // A limit iterate is accepted when it keeps, on the dense
+                // grid, every row of the earlier stages (and, in stage 3,
+                // its own relaxed swing rows): a feasible start for the next.
+                let accept = h.status.is_success()
+                    || (h.status.is_limit() && keeps_earlier_rows(stage, &h, settings, relax));
+                if accept {
                     x = h.x.clone();
                     warm = Some(h.warm.clone());
+                    cur = relax;
+                    dr *= 1.5;
+                    if relax == 0.0 {
+                        done = Some(h);
+                        break;
+                    }
+                } else {
+                    dr *= 0.5;
+                    if dr < 1e-3 * r0 {
+                        break;
+                    }
                 }
             }
         }
-        let mut r = run_stage(
-            model,
-            settings,
-            stage,
-            &x,
-            &guess,
-            &opts,
-            warm.as_ref(),
-            0.0,
-        )?;
+        let mut r = match done {
+            Some(h) if h.status.is_success() || h.verification.passed => h,
+            _ => run_stage(
+                model,
+                settings,
+                stage,
+                &x,
+                &guess,
+                &opts,
+                warm.as_ref(),
+                0.0,
+            )?,
+        };
         r.homotopy = log;
         r.iterations += iters;
         r.restoration_iterations += resto;

@@ -23,8 +23,6 @@ pub enum Row {
     MidFraction,
     /// (40) at a grid point.
     YddBound,
-    /// Fixed step length (`q1⁻ = value`).
-    StepLength,
     /// Fixed average speed `L/T`.
     Speed,
     /// (38) `q̇1 ≤ 0` at a grid point.
@@ -188,9 +186,6 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         for y in &points {
             out.push(Row::YddBound, y[2], -lim, lim);
         }
-        if let Some(q) = st.q1_minus_fixed {
-            out.push(Row::StepLength, x[gait::Q1_MINUS], q, q);
-        }
         if let Some(v) = st.speed {
             out.push(
                 Row::Speed,
@@ -347,6 +342,11 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
         hi[gait::T_MID] = st.period_max;
         lo[gait::Q1_MINUS] = st.q1_minus_min;
         hi[gait::Q1_MINUS] = st.q1_minus_max;
+        if let Some(q) = st.q1_minus_fixed {
+            // Fixed step length: a fixed variable (x_L = x_U), not an
+            // equality row the solver could drift off in restoration.
+            (lo[gait::Q1_MINUS], hi[gait::Q1_MINUS]) = (q, q);
+        }
         lo[gait::Q1_MID] = -PI / 2.0;
         hi[gait::Q1_MID] = PI / 2.0;
         lo[gait::S_REV] = 0.02;

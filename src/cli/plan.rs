@@ -69,7 +69,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let best = results
         .iter()
         .rev()
-        .find(|r| r.feasible())
+        .find(|r| r.verification.passed)
         .or(results.last());
     if let Some(r) = best {
         let gif =
@@ -108,9 +108,14 @@ fn describe_defaults(s: &PlanSettings) -> String {
         }
     };
     format!(
-        "  {step}; T <= {}; |ydd| <= {}; scuffing: q_m pinned to (0, pi) in the final stage, 2 dq1 + dq2 >= {} at t_m, h >= 0 elsewhere (dense tolerance {:.0e})",
+        "  {step}; T <= {}; |ydd| <= {}; swing: back until t_r, then forward (t_r {}); scuffing: q_m pinned to (0, pi) in the final stage, 2 dq1 + dq2 >= {} at t_m, h >= 0 elsewhere (dense tolerance {:.0e})",
         s.period_max,
         1.0 - s.ydd_margin,
+        if s.swing_reversal_free {
+            "a variable"
+        } else {
+            "fixed from the previous stage"
+        },
         s.pass_margin,
         s.verify_tol
     )
