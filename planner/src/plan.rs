@@ -5,13 +5,13 @@
 use crate::gait;
 use crate::problem::GaitProblem;
 use crate::samples::Sample;
-use crate::settings::Hessian;
 use crate::settings::PlanSettings;
+use crate::settings::{Barrier, Hessian};
 use crate::simulate::SimResult;
 use crate::stage::Stage;
 use crate::verify::{self, Verification};
 use model_dsl::runtime::{Model, ModelError};
-use solver::{AutoDiff, HessianApprox, Options, Status, WarmStart};
+use solver::{AutoDiff, HessianApprox, MuStrategy, Options, Status, WarmStart};
 use std::time::{Duration, Instant};
 
 /// Why a plan could not run at all (a failed stage is a result, not an error).
@@ -84,6 +84,14 @@ pub fn solver_options(settings: &PlanSettings, stage: Stage) -> Options {
             Hessian::Exact => HessianApprox::Exact,
             Hessian::Lbfgs => HessianApprox::LimitedMemory { memory: 20 },
         },
+        mu_strategy: match if stage == Stage::Final {
+            settings.barrier_final
+        } else {
+            settings.barrier
+        } {
+            Barrier::Monotone => MuStrategy::Monotone,
+            Barrier::Adaptive => MuStrategy::Adaptive,
+        },
         log: false,
         ..Options::default()
     }
@@ -130,7 +138,12 @@ pub fn run_stage<M: Model>(
         solve_time,
         eval_time: sol.stats.eval_time,
         linalg_time: sol.stats.linalg_time,
-        objective: sol.objective,
+        // Reported unscaled (the solver saw `objective_scale ×` it).
+        objective: if stage.has_objective() {
+            sol.objective / settings.objective_scale
+        } else {
+            sol.objective
+        },
         x,
         samples,
         sim,

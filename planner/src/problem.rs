@@ -394,7 +394,7 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
             d * d * 1e-6
         };
         if self.stage.has_objective() {
-            return Ok(self.cost(x)? + reg);
+            return Ok(self.cost(x)? * self.settings.objective_scale + reg);
         }
         // Feasibility: the small-angle proxy of ∫u² (finite everywhere:
         // u ≈ ÿ − (1 − ε) y⁽⁴⁾ for small q1), plus a pull towards the guess.

@@ -25,6 +25,16 @@ pub enum Hessian {
     Lbfgs,
 }
 
+/// Barrier-parameter rule of the solver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Barrier {
+    /// Fiacco–McCormick (monotone decrease).
+    Monotone,
+    /// Adaptive (centrality rule, monotone fallback).
+    Adaptive,
+}
+
 /// The report's initial guess (its eqs 28, 29; states as `(q1, q̇1, q2, q̇2)`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -114,6 +124,13 @@ pub struct PlanSettings {
     pub rate_max: f64,
     /// Margin of `2 q̇1 + q̇2 ≥ margin` at `t_m` (h'' > 0 as the feet pass).
     pub pass_margin: f64,
+    /// Constant factor on the objective of stages 1 and later (the solver's
+    /// view only; reported objectives are unscaled).
+    pub objective_scale: f64,
+    /// Barrier-parameter rule of the solver in stages 0–3.
+    pub barrier: Barrier,
+    /// Barrier-parameter rule of the solver in the final stage.
+    pub barrier_final: Barrier,
 }
 
 impl Default for PlanSettings {
@@ -145,6 +162,9 @@ impl Default for PlanSettings {
             pass_margin: 0.02,
             coefficient_max: 10.0,
             rate_max: 10.0,
+            objective_scale: 1.0,
+            barrier: Barrier::Adaptive,
+            barrier_final: Barrier::Monotone,
         }
     }
 }
@@ -261,6 +281,9 @@ impl PlanSettings {
                 "max_iter, tol, verify_tol must be positive, pass_margin ≥ 0",
             ));
         }
+        if !(self.objective_scale > 0.0 && self.objective_scale.is_finite()) {
+            return Err(invalid("objective_scale", "must be finite and > 0"));
+        }
         if !(self.coefficient_max > 0.0) || !(self.rate_max > 0.0) {
             return Err(invalid(
                 "coefficient_max",
@@ -293,5 +316,9 @@ mod tests {
         assert!(e.to_string().contains("period_max"), "{e}");
         let e = PlanSettings::from_toml("q1_minus_min = 0.3\nq1_minus_max = 0.1").unwrap_err();
         assert!(e.to_string().contains("q1_minus_min"), "{e}");
+        let e = PlanSettings::from_toml("objective_scale = 0.0").unwrap_err();
+        assert!(e.to_string().contains("objective_scale"), "{e}");
+        let e = PlanSettings::from_toml("barrier = \"fast\"").unwrap_err();
+        assert!(e.to_string().contains("fast"), "{e}");
     }
 }
