@@ -320,6 +320,44 @@ pub fn plan_with<M: Model>(
                 0.0,
             )?,
         };
+        // Polish: a stage that stopped at its iteration limit gets a short
+        // exact-Hessian solve from its own primal-dual point; kept only if it
+        // converges and verifies.
+        if settings.polish_iter > 0 && stage != Stage::Feasibility && !r.status.is_success() {
+            let popts = Options {
+                hessian: HessianApprox::Exact,
+                max_iter: settings.polish_iter,
+                ..opts.clone()
+            };
+            let p = run_stage(
+                model,
+                settings,
+                stage,
+                &r.x,
+                &guess,
+                &popts,
+                Some(&r.warm),
+                0.0,
+            )?;
+            log.push((
+                0.0,
+                format!("polish (exact Hessian): {:?}", p.status),
+                p.iterations,
+            ));
+            // The discarded solve's work is counted in the stage's totals.
+            let (keep, drop) =
+                if p.status.is_success() && (p.verification.passed || !r.verification.passed) {
+                    (p, r)
+                } else {
+                    (r, p)
+                };
+            iters += drop.iterations;
+            resto += drop.restoration_iterations;
+            time += drop.solve_time;
+            ev += drop.eval_time;
+            la += drop.linalg_time;
+            r = keep;
+        }
         r.homotopy = log;
         r.iterations += iters;
         r.restoration_iterations += resto;

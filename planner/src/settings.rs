@@ -131,6 +131,9 @@ pub struct PlanSettings {
     pub barrier: Barrier,
     /// Barrier-parameter rule of the solver in the final stage.
     pub barrier_final: Barrier,
+    /// Iteration limit of the exact-Hessian polish of a stage that stopped
+    /// at its iteration limit (`0`: no polish).
+    pub polish_iter: usize,
 }
 
 impl Default for PlanSettings {
@@ -165,6 +168,7 @@ impl Default for PlanSettings {
             objective_scale: 1.0,
             barrier: Barrier::Adaptive,
             barrier_final: Barrier::Monotone,
+            polish_iter: 40,
         }
     }
 }

@@ -150,7 +150,9 @@ fn stage_three_and_the_final_stage_end_verified_on_the_derived_model() {
         );
         assert!((r.x[planner::gait::Q1_MINUS] - s.q1_minus_fixed.unwrap()).abs() < 1e-6);
     }
-    // The final stage: all of (34)-(41) on the dense grid.
+    // The final stage: all of (34)-(41) on the dense grid, and converged
+    // (the exact-Hessian polish).
+    assert!(res[4].feasible(), "{:?}", res[4].status);
     let v = &res[4].verification.metrics;
     assert!(v.min_h >= -s.verify_tol, "{v:?}");
     assert!(v.min_normal >= 0.0, "{v:?}");
