@@ -72,7 +72,7 @@ impl StageResult {
 pub fn solver_options(settings: &PlanSettings, stage: Stage) -> Options {
     Options {
         tol: settings.tol,
-        acceptable_tol: (settings.tol * 100.0).max(1e-4),
+        acceptable_tol: settings.acceptable_tol,
         acceptable_iter: 5,
         max_iter: settings.max_iter,
         mu_init: if stage == Stage::Feasibility {

@@ -112,8 +112,10 @@ pub struct PlanSettings {
     pub hessian: Hessian,
     /// Solver iteration limit per stage.
     pub max_iter: usize,
-    /// Solver tolerance.
+    /// Solver tolerance (scaled KKT error for `Solved`).
     pub tol: f64,
+    /// Solver tolerance for `SolvedToAcceptableLevel` (≥ `tol`).
+    pub acceptable_tol: f64,
     /// Verification tolerance on inequality constraints (absolute).
     pub verify_tol: f64,
     /// Box on the (scaled) Fourier coefficients, `|c_k| ≤ coefficient_max`
@@ -160,7 +162,8 @@ impl Default for PlanSettings {
             swing_reversal_free: true,
             contact_homotopy: 6,
             pin_mid_always: false,
-            tol: 1e-6,
+            tol: 1e-5,
+            acceptable_tol: 1e-4,
             verify_tol: 1e-6,
             pass_margin: 0.02,
             coefficient_max: 10.0,
@@ -284,6 +287,9 @@ impl PlanSettings {
                 "max_iter",
                 "max_iter, tol, verify_tol must be positive, pass_margin ≥ 0",
             ));
+        }
+        if !(self.acceptable_tol >= self.tol) {
+            return Err(invalid("acceptable_tol", "must be ≥ tol"));
         }
         if !(self.objective_scale > 0.0 && self.objective_scale.is_finite()) {
             return Err(invalid("objective_scale", "must be finite and > 0"));

@@ -150,9 +150,10 @@ fn stage_three_and_the_final_stage_end_verified_on_the_derived_model() {
         );
         assert!((r.x[planner::gait::Q1_MINUS] - s.q1_minus_fixed.unwrap()).abs() < 1e-6);
     }
-    // The final stage: all of (34)-(41) on the dense grid, and converged
-    // (the exact-Hessian polish).
+    // Both converged (status Solved / SolvedToAcceptableLevel) and verified.
+    assert!(res[3].feasible(), "{:?}", res[3].status);
     assert!(res[4].feasible(), "{:?}", res[4].status);
+    // The final stage: all of (34)-(41) on the dense grid.
     let v = &res[4].verification.metrics;
     assert!(v.min_h >= -s.verify_tol, "{v:?}");
     assert!(v.min_normal >= 0.0, "{v:?}");
