@@ -313,37 +313,47 @@ impl Arena {
         }
     }
 
-    /// Rebuild `e` bottom-up, replacing each symbol for which `f` returns
-    /// `Some` (builders only, not simplified).
-    pub fn replace_symbols(&mut self, e: Id, f: &dyn Fn(&str) -> Option<Id>) -> Id {
+    /// Rebuild `e` bottom-up with the plain builders (not simplified). For
+    /// each node, with its children already rebuilt, `hook` may return a
+    /// replacement; otherwise the node is rebuilt as it was.
+    pub(crate) fn rebuild(
+        &mut self,
+        e: Id,
+        hook: &mut dyn FnMut(&mut Arena, &Node) -> Option<Id>,
+    ) -> Id {
         let order = self.reachable(&[e]);
         let mut new: HashMap<Id, Id> = HashMap::with_capacity(order.len());
         for id in order {
-            let node = self.node(id).clone();
             let m = |x: &Id| new[x];
-            let r = match node {
-                Node::Num(_) | Node::Float(_) => id,
-                Node::Sym(ref s) => f(s).unwrap_or(id),
-                Node::Add(v) => {
-                    let v: Vec<Id> = v.iter().map(m).collect();
-                    self.add_all(&v)
-                }
-                Node::Mul(v) => {
-                    let v: Vec<Id> = v.iter().map(m).collect();
-                    self.mul_all(&v)
-                }
-                Node::Pow(a, b) => {
-                    let (a, b) = (m(&a), m(&b));
-                    self.pow(a, b)
-                }
-                Node::Func(g, a) => {
-                    let a = m(&a);
-                    self.func(g, a)
-                }
+            let node = match self.node(id).clone() {
+                Node::Add(v) => Node::Add(v.iter().map(m).collect()),
+                Node::Mul(v) => Node::Mul(v.iter().map(m).collect()),
+                Node::Pow(a, b) => Node::Pow(m(&a), m(&b)),
+                Node::Func(g, a) => Node::Func(g, m(&a)),
+                leaf => leaf,
+            };
+            let r = match hook(self, &node) {
+                Some(r) => r,
+                None => match node {
+                    Node::Add(v) => self.add_all(&v),
+                    Node::Mul(v) => self.mul_all(&v),
+                    Node::Pow(a, b) => self.pow(a, b),
+                    Node::Func(g, a) => self.func(g, a),
+                    Node::Num(_) | Node::Float(_) | Node::Sym(_) => id,
+                },
             };
             new.insert(id, r);
         }
         new[&e]
+    }
+
+    /// Rebuild `e` bottom-up, replacing each symbol for which `f` returns
+    /// `Some` (builders only, not simplified).
+    pub fn replace_symbols(&mut self, e: Id, f: &dyn Fn(&str) -> Option<Id>) -> Id {
+        self.rebuild(e, &mut |_, node| match node {
+            Node::Sym(s) => f(s),
+            _ => None,
+        })
     }
 
     /// `e` with the symbol `var` replaced by `by`, simplified.

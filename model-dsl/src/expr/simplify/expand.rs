@@ -3,7 +3,6 @@
 
 use crate::expr::arena::Arena;
 use crate::expr::node::{Func, Id, Node, rat_as_i64};
-use std::collections::HashMap;
 
 /// Integer multiples up to this are expanded (`sin(3*x)`).
 const MAX_MULTIPLE: i64 = 8;
@@ -15,36 +14,10 @@ impl Arena {
     /// built with the plain builders; `simplify` would contract it again.
     pub fn expand_trig(&mut self, e: Id) -> Id {
         let e = self.simplify(e);
-        let order = self.reachable(&[e]);
-        let mut new: HashMap<Id, Id> = HashMap::with_capacity(order.len());
-        for id in order {
-            let m = |x: &Id| new[x];
-            let r = match self.node(id).clone() {
-                Node::Num(_) | Node::Float(_) | Node::Sym(_) => id,
-                Node::Add(v) => {
-                    let v: Vec<Id> = v.iter().map(m).collect();
-                    self.add_all(&v)
-                }
-                Node::Mul(v) => {
-                    let v: Vec<Id> = v.iter().map(m).collect();
-                    self.mul_all(&v)
-                }
-                Node::Pow(b, k) => {
-                    let (b, k) = (m(&b), m(&k));
-                    self.pow(b, k)
-                }
-                Node::Func(f @ (Func::Sin | Func::Cos), x) => {
-                    let x = m(&x);
-                    self.expand_angle(f, x, 0)
-                }
-                Node::Func(f, x) => {
-                    let x = m(&x);
-                    self.func(f, x)
-                }
-            };
-            new.insert(id, r);
-        }
-        new[&e]
+        self.rebuild(e, &mut |arena, node| match *node {
+            Node::Func(f @ (Func::Sin | Func::Cos), x) => Some(arena.expand_angle(f, x, 0)),
+            _ => None,
+        })
     }
 
     /// Whether `e` is identically zero after trigonometric expansion (a
