@@ -118,6 +118,20 @@ pub(crate) fn finite_runs(x: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
     runs
 }
 
+/// How many finite data points of `plot` fall inside the pixel rectangle `r` (edges included).
+fn points_inside(plot: &Plot, m: &Map, r: Rect) -> usize {
+    let inside = |&(a, b): &(f64, f64)| {
+        let (px, py) = (m.x(a), m.y(b));
+        px >= r.x && px <= r.x + r.w && py >= r.y && py <= r.y + r.h
+    };
+    plot.series
+        .iter()
+        .flat_map(|s| finite_runs(&s.x, &s.y))
+        .flatten()
+        .filter(inside)
+        .count()
+}
+
 fn panel(scene: &mut Scene, plot: &Plot, cell: Rect, fs: f32) {
     let ((x0, x1), (y0, y1)) = extents(plot);
     let tick = fs * 0.4;
@@ -181,18 +195,7 @@ fn panel(scene: &mut Scene, plot: &Plot, cell: Rect, fs: f32) {
     // Reference lines (dashed) with labels.
     let lw = (fs / 8.0).max(1.0);
     let small = fs * 0.85;
-    let crowd = |x: f32, y: f32, w: f32, h: f32| {
-        let inside = |&(a, b): &(f64, f64)| {
-            let (px, py) = (m.x(a), m.y(b));
-            px >= x && px <= x + w && py >= y && py <= y + h
-        };
-        plot.series
-            .iter()
-            .flat_map(|s| finite_runs(&s.x, &s.y))
-            .flatten()
-            .filter(inside)
-            .count()
-    };
+    let crowd = |x: f32, y: f32, w: f32, h: f32| points_inside(plot, &m, Rect { x, y, w, h });
     for (v, label) in &plot.hlines {
         if v.is_finite() {
             let py = m.y(*v);
@@ -313,18 +316,7 @@ fn legend(scene: &mut Scene, plot: &Plot, m: &Map, fs: f32, lw: f32) {
     let area = m.area;
     let (left, right) = (area.x + fs * 0.4, area.x + area.w - w - fs * 0.4);
     let (top, bottom) = (area.y + fs * 0.4, area.y + area.h - h - fs * 0.4);
-    let hidden = |x: f32, y: f32| {
-        let inside = |&(a, b): &(f64, f64)| {
-            let (px, py) = (m.x(a), m.y(b));
-            px >= x && px <= x + w && py >= y && py <= y + h
-        };
-        plot.series
-            .iter()
-            .flat_map(|s| finite_runs(&s.x, &s.y))
-            .flatten()
-            .filter(inside)
-            .count()
-    };
+    let hidden = |x: f32, y: f32| points_inside(plot, m, Rect { x, y, w, h });
     let corners = [(right, top), (left, top), (right, bottom), (left, bottom)];
     let (x, y) = corners
         .into_iter()
