@@ -16,33 +16,46 @@ pub(crate) struct Poly {
     pub terms: BTreeMap<Mono, Rational>,
 }
 
-/// Product of two monomials.
-pub(crate) fn mono_mul(a: &Mono, b: &Mono) -> Mono {
+/// Merges two monomials atom by atom, combining exponents with `f` (an absent
+/// atom has exponent 0) and dropping atoms whose combined exponent is 0.
+fn merge_exponents(a: &Mono, b: &Mono, f: impl Fn(i32, i32) -> i32) -> Mono {
     let mut out = Vec::with_capacity(a.len() + b.len());
     let (mut i, mut j) = (0, 0);
     while i < a.len() || j < b.len() {
-        if j == b.len() || (i < a.len() && a[i].0 < b[j].0) {
-            out.push(a[i]);
+        let (x, e) = if j == b.len() || (i < a.len() && a[i].0 < b[j].0) {
+            let (x, e) = a[i];
             i += 1;
+            (x, f(e, 0))
         } else if i == a.len() || b[j].0 < a[i].0 {
-            out.push(b[j]);
+            let (x, e) = b[j];
             j += 1;
+            (x, f(0, e))
         } else {
-            let e = a[i].1.saturating_add(b[j].1);
-            if e != 0 {
-                out.push((a[i].0, e));
-            }
+            let (x, e) = (a[i].0, f(a[i].1, b[j].1));
             i += 1;
             j += 1;
+            (x, e)
+        };
+        if e != 0 {
+            out.push((x, e));
         }
     }
     out
 }
 
+/// Product of two monomials.
+pub(crate) fn mono_mul(a: &Mono, b: &Mono) -> Mono {
+    merge_exponents(a, b, i32::saturating_add)
+}
+
+/// `1 / m` as a Laurent monomial.
+fn mono_recip(m: &Mono) -> Mono {
+    m.iter().map(|&(x, e)| (x, -e)).collect()
+}
+
 /// `a / b` as a Laurent monomial.
 pub(crate) fn mono_div(a: &Mono, b: &Mono) -> Mono {
-    let inv: Mono = b.iter().map(|&(x, e)| (x, -e)).collect();
-    mono_mul(a, &inv)
+    mono_mul(a, &mono_recip(b))
 }
 
 /// Lexicographic monomial order (smallest atom id most significant).
@@ -166,8 +179,19 @@ impl Poly {
         r
     }
 
-    fn leading(&self) -> Option<(&Mono, &Rational)> {
-        self.terms.iter().max_by(|a, b| lex(a.0, b.0))
+    /// The lex-leading term, cloned.
+    fn leading_term(&self) -> Option<(Mono, Rational)> {
+        let (m, c) = self.terms.iter().max_by(|a, b| lex(a.0, b.0))?;
+        Some((m.clone(), c.clone()))
+    }
+
+    /// The smallest monomial whose product with `self` has no negative exponents.
+    fn clearing_mono(&self) -> Mono {
+        self.mono_content()
+            .into_iter()
+            .filter(|&(_, e)| e < 0)
+            .map(|(x, e)| (x, -e))
+            .collect()
     }
 
     /// Monomial gcd: the smallest exponent of each atom over all terms
@@ -179,29 +203,7 @@ impl Poly {
         };
         let mut g: Mono = first.clone();
         for m in it {
-            let mut out = Vec::new();
-            let (mut i, mut j) = (0, 0);
-            while i < g.len() || j < m.len() {
-                if j == m.len() || (i < g.len() && g[i].0 < m[j].0) {
-                    if g[i].1 < 0 {
-                        out.push(g[i]);
-                    }
-                    i += 1;
-                } else if i == g.len() || m[j].0 < g[i].0 {
-                    if m[j].1 < 0 {
-                        out.push(m[j]);
-                    }
-                    j += 1;
-                } else {
-                    let e = g[i].1.min(m[j].1);
-                    if e != 0 {
-                        out.push((g[i].0, e));
-                    }
-                    i += 1;
-                    j += 1;
-                }
-            }
-            g = out;
+            g = merge_exponents(&g, m, i32::min);
         }
         g
     }
@@ -232,17 +234,12 @@ impl Poly {
             return (!c.is_zero()).then(|| self.scale(&c.recip()));
         }
         // Clear negative exponents so the dividend is a proper polynomial.
-        let clear: Mono = self
-            .mono_content()
-            .into_iter()
-            .filter(|&(_, e)| e < 0)
-            .map(|(x, e)| (x, -e))
-            .collect();
+        let clear = self.clearing_mono();
         let mut r = self.mul_mono(&clear, &Rational::one());
-        let (lm, lc) = d.leading().map(|(m, c)| (m.clone(), c.clone()))?;
+        let (lm, lc) = d.leading_term()?;
         let mut q = Poly::zero();
         let mut steps = 0usize;
-        while let Some((rm, rc)) = r.leading().map(|(m, c)| (m.clone(), c.clone())) {
+        while let Some((rm, rc)) = r.leading_term() {
             steps += 1;
             if steps > 20_000 {
                 return None;
@@ -255,7 +252,7 @@ impl Poly {
             r = r.add(&d.mul_mono(&m, &(-c.clone())));
             q.add_term(m, c);
         }
-        let unclear: Mono = clear.iter().map(|&(x, e)| (x, -e)).collect();
+        let unclear = mono_recip(&clear);
         Some(q.mul_mono(&unclear, &Rational::one()))
     }
 
@@ -268,17 +265,12 @@ impl Poly {
     /// `self = q * d + r` where no term of `r` is divisible by the leading
     /// monomial of `d` (a proper polynomial). `None` if `d` is zero.
     pub fn div_rem(&self, d: &Poly) -> Option<(Poly, Poly)> {
-        let (lm, lc) = d.leading().map(|(m, c)| (m.clone(), c.clone()))?;
-        let clear: Mono = self
-            .mono_content()
-            .into_iter()
-            .filter(|&(_, e)| e < 0)
-            .map(|(x, e)| (x, -e))
-            .collect();
+        let (lm, lc) = d.leading_term()?;
+        let clear = self.clearing_mono();
         let mut p = self.mul_mono(&clear, &Rational::one());
         let (mut q, mut r) = (Poly::zero(), Poly::zero());
         let mut steps = 0usize;
-        while let Some((pm, pc)) = p.leading().map(|(m, c)| (m.clone(), c.clone())) {
+        while let Some((pm, pc)) = p.leading_term() {
             steps += 1;
             if steps > 20_000 {
                 return None;
@@ -293,7 +285,7 @@ impl Poly {
                 q.add_term(m, c);
             }
         }
-        let unclear: Mono = clear.iter().map(|&(x, e)| (x, -e)).collect();
+        let unclear = mono_recip(&clear);
         Some((
             q.mul_mono(&unclear, &Rational::one()),
             r.mul_mono(&unclear, &Rational::one()),

@@ -41,29 +41,7 @@ fn candidates(a: &mut Arena, p: &Poly) -> Vec<Pair> {
                 let rest = mono_div(m, &vec_sorted(&[(sa, 1), (sb, 1)]));
                 let (ca, cb) = (cos_atom(a, xa), cos_atom(a, xb));
                 let partner = mono_mul(&rest, &vec_sorted(&[(ca, 1), (cb, 1)]));
-                if let Some(d) = p.terms.get(&partner) {
-                    if d == c {
-                        out.push(Pair {
-                            drop: [m.clone(), partner],
-                            rest,
-                            coeff: c.clone(),
-                            func: Func::Cos,
-                            a: xa,
-                            b: xb,
-                            minus: true,
-                        });
-                    } else if *d == -c.clone() {
-                        out.push(Pair {
-                            drop: [m.clone(), partner],
-                            rest,
-                            coeff: -c.clone(),
-                            func: Func::Cos,
-                            a: xa,
-                            b: xb,
-                            minus: false,
-                        });
-                    }
-                }
+                out.extend(pair_with(p, m, c, partner, rest, Func::Cos, (xa, xb)));
             }
         }
         // sin a · cos b  with partner cos a · sin b
@@ -76,33 +54,47 @@ fn candidates(a: &mut Arena, p: &Poly) -> Vec<Pair> {
                 let ca = cos_atom(a, xa);
                 let sb = sin_atom(a, xb);
                 let partner = mono_mul(&rest, &vec_sorted(&[(ca, 1), (sb, 1)]));
-                if let Some(d) = p.terms.get(&partner) {
-                    if d == c {
-                        out.push(Pair {
-                            drop: [m.clone(), partner],
-                            rest,
-                            coeff: c.clone(),
-                            func: Func::Sin,
-                            a: xa,
-                            b: xb,
-                            minus: false,
-                        });
-                    } else if *d == -c.clone() {
-                        out.push(Pair {
-                            drop: [m.clone(), partner],
-                            rest,
-                            coeff: c.clone(),
-                            func: Func::Sin,
-                            a: xa,
-                            b: xb,
-                            minus: true,
-                        });
-                    }
-                }
+                out.extend(pair_with(p, m, c, partner, rest, Func::Sin, (xa, xb)));
             }
         }
     }
     out
+}
+
+/// The pair contracting the term `c·m` with `partner` into `func` of `a ± b`,
+/// if `p` holds `partner` with coefficient `c` or `-c`.
+fn pair_with(
+    p: &Poly,
+    m: &Mono,
+    c: &Rational,
+    partner: Mono,
+    rest: Mono,
+    func: Func,
+    (a, b): (Id, Id),
+) -> Option<Pair> {
+    let d = p.terms.get(&partner)?;
+    let same = if d == c {
+        true
+    } else if *d == -c.clone() {
+        false
+    } else {
+        return None;
+    };
+    // sin a·sin b ± cos a·cos b = ±cos(a ∓ b);  sin a·cos b ± cos a·sin b = sin(a ± b).
+    let (coeff, minus) = match func {
+        Func::Cos if same => (c.clone(), true),
+        Func::Cos => (-c.clone(), false),
+        _ => (c.clone(), !same),
+    };
+    Some(Pair {
+        drop: [m.clone(), partner],
+        rest,
+        coeff,
+        func,
+        a,
+        b,
+        minus,
+    })
 }
 
 fn vec_sorted(v: &[(Id, i32)]) -> Mono {
