@@ -53,7 +53,10 @@ pub struct FlatPoint<D> {
 }
 
 /// A derived planar walking model with a pinned stance foot.
-pub trait Model {
+///
+/// `Sync` so that a solver may evaluate one model from several threads
+/// (the derivative sweeps of `solver::AutoDiff` do).
+pub trait Model: Sync {
     /// Model name as written in the model file.
     fn name(&self) -> &str;
     /// Names of the generalised coordinates, in order.

@@ -48,12 +48,12 @@ macro_rules! hs {
 }
 
 /// Solve from the standard start with default options.
-pub fn run<P: Problem>(p: P) -> Solution {
+pub fn run<P: Problem + Sync>(p: P) -> Solution {
     solve(&AutoDiff::new(p), &Options::default(), None)
 }
 
 /// Solve from the primal point `x0` (multipliers left to the solver).
-pub fn run_from<P: Problem>(p: P, x0: &[f64]) -> Solution {
+pub fn run_from<P: Problem + Sync>(p: P, x0: &[f64]) -> Solution {
     let (n, m) = (p.n_vars(), p.n_cons());
     let warm = WarmStart {
         x: x0.to_vec(),
@@ -70,7 +70,7 @@ pub fn run_from<P: Problem>(p: P, x0: &[f64]) -> Solution {
 
 /// Solve and check status, feasibility and the literature optimum `f_star`
 /// (relative `1e-6`), and `x_star` when given (absolute `1e-4`).
-pub fn check<P: Problem + Clone>(p: P, f_star: f64, x_star: Option<&[f64]>) -> Solution {
+pub fn check<P: Problem + Clone + Sync>(p: P, f_star: f64, x_star: Option<&[f64]>) -> Solution {
     let (xl, xu) = p.var_bounds();
     let (gl, gu) = p.con_bounds();
     let sol = run(p);
