@@ -174,6 +174,71 @@ fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings, relax: f6
     base && (!stage.swing() || (m.min_swing_rate >= -swing && m.max_back_rate <= swing))
 }
 
+/// Exact-Hessian polish of a solve `r` that stopped at its iteration limit,
+/// from its own primal-dual point at relaxation `relax` (logged in `log`).
+/// Returns the result to keep first (the polish if it converges and
+/// verifies at least as well as `r`) and the discarded one second, whose
+/// work still counts.
+#[allow(clippy::too_many_arguments)] // the inputs of one run_stage call
+fn polish<M: Model>(
+    model: &M,
+    settings: &PlanSettings,
+    stage: Stage,
+    r: StageResult,
+    guess: &[f64],
+    opts: &Options,
+    relax: f64,
+    log: &mut Vec<(f64, String, usize)>,
+) -> Result<(StageResult, StageResult), PlanError> {
+    let popts = Options {
+        hessian: HessianApprox::Exact,
+        max_iter: settings.polish_iter,
+        ..opts.clone()
+    };
+    let p = run_stage(
+        model,
+        settings,
+        stage,
+        &r.x,
+        guess,
+        &popts,
+        Some(&r.warm),
+        relax,
+    )?;
+    log.push((
+        relax,
+        format!("polish (exact Hessian): {:?}", p.status),
+        p.iterations,
+    ));
+    Ok(
+        if p.status.is_success() && (p.verification.passed || !r.verification.passed) {
+            (p, r)
+        } else {
+            (r, p)
+        },
+    )
+}
+
+/// Work done by solves whose results were not kept, added to a stage's totals.
+#[derive(Default)]
+struct Work {
+    iterations: usize,
+    restoration: usize,
+    solve: Duration,
+    eval: Duration,
+    linalg: Duration,
+}
+
+impl Work {
+    fn add(&mut self, r: &StageResult) {
+        self.iterations += r.iterations;
+        self.restoration += r.restoration_iterations;
+        self.solve += r.solve_time;
+        self.eval += r.eval_time;
+        self.linalg += r.linalg_time;
+    }
+}
+
 /// The report's initial guess as a decision vector.
 pub fn guess_vector(settings: &PlanSettings) -> Vec<f64> {
     let gs = &settings.guess;
@@ -230,8 +295,7 @@ pub fn plan_with<M: Model>(
                 }
             }
         }
-        let (mut iters, mut resto, mut time) = (0, 0, Duration::ZERO);
-        let (mut ev, mut la) = (Duration::ZERO, Duration::ZERO);
+        let mut work = Work::default();
         let mut log = Vec::new();
         // Homotopy on the stage's new rows (swing in stage 3, contact in the
         // final stage): from the previous gait's violation down to zero, each
@@ -269,7 +333,7 @@ pub fn plan_with<M: Model>(
             let budget = 3 * steps;
             for _ in 0..budget {
                 let relax = if cur - dr < 0.05 * r0 { 0.0 } else { cur - dr };
-                let h = run_stage(
+                let mut h = run_stage(
                     model,
                     settings,
                     stage,
@@ -280,11 +344,12 @@ pub fn plan_with<M: Model>(
                     relax,
                 )?;
                 log.push((relax, format!("{:?}", h.status), h.iterations));
-                iters += h.iterations;
-                resto += h.restoration_iterations;
-                time += h.solve_time;
-                ev += h.eval_time;
-                la += h.linalg_time;
+                if settings.polish_steps && settings.polish_iter > 0 && h.status.is_limit() {
+                    let (keep, drop) =
+                        polish(model, settings, stage, h, &guess, &opts, relax, &mut log)?;
+                    work.add(&drop);
+                    h = keep;
+                }
                 // A limit iterate is accepted when it keeps, on the dense
                 // grid, every row of the earlier stages (and, in stage 3,
                 // its own relaxed swing rows): a feasible start for the next.
@@ -299,7 +364,9 @@ pub fn plan_with<M: Model>(
                         done = Some(h);
                         break;
                     }
+                    work.add(&h);
                 } else {
+                    work.add(&h);
                     dr *= 0.5;
                     if dr < 1e-3 * r0 {
                         break;
@@ -309,61 +376,36 @@ pub fn plan_with<M: Model>(
         }
         let mut r = match done {
             Some(h) if h.status.is_success() || h.verification.passed => h,
-            _ => run_stage(
-                model,
-                settings,
-                stage,
-                &x,
-                &guess,
-                &opts,
-                warm.as_ref(),
-                0.0,
-            )?,
+            other => {
+                if let Some(h) = &other {
+                    work.add(h);
+                }
+                run_stage(
+                    model,
+                    settings,
+                    stage,
+                    &x,
+                    &guess,
+                    &opts,
+                    warm.as_ref(),
+                    0.0,
+                )?
+            }
         };
         // Polish: a stage that stopped at its iteration limit gets a short
         // exact-Hessian solve from its own primal-dual point; kept only if it
         // converges and verifies.
         if settings.polish_iter > 0 && stage != Stage::Feasibility && !r.status.is_success() {
-            let popts = Options {
-                hessian: HessianApprox::Exact,
-                max_iter: settings.polish_iter,
-                ..opts.clone()
-            };
-            let p = run_stage(
-                model,
-                settings,
-                stage,
-                &r.x,
-                &guess,
-                &popts,
-                Some(&r.warm),
-                0.0,
-            )?;
-            log.push((
-                0.0,
-                format!("polish (exact Hessian): {:?}", p.status),
-                p.iterations,
-            ));
-            // The discarded solve's work is counted in the stage's totals.
-            let (keep, drop) =
-                if p.status.is_success() && (p.verification.passed || !r.verification.passed) {
-                    (p, r)
-                } else {
-                    (r, p)
-                };
-            iters += drop.iterations;
-            resto += drop.restoration_iterations;
-            time += drop.solve_time;
-            ev += drop.eval_time;
-            la += drop.linalg_time;
+            let (keep, drop) = polish(model, settings, stage, r, &guess, &opts, 0.0, &mut log)?;
+            work.add(&drop);
             r = keep;
         }
         r.homotopy = log;
-        r.iterations += iters;
-        r.restoration_iterations += resto;
-        r.solve_time += time;
-        r.eval_time += ev;
-        r.linalg_time += la;
+        r.iterations += work.iterations;
+        r.restoration_iterations += work.restoration;
+        r.solve_time += work.solve;
+        r.eval_time += work.eval;
+        r.linalg_time += work.linalg;
         x = r.x.clone();
         // Stage 0 has fewer rows: its multipliers do not carry over.
         warm = (stage != Stage::Feasibility && (r.status.is_success() || r.status.is_limit()))

@@ -96,10 +96,13 @@ pub struct PlanSettings {
     /// Friction coefficient imposed in the final stage (ground and impact); `None`: only reported.
     pub friction: Option<f64>,
     /// Warm-started solves with the swing constraint relaxed (from the
-    /// previous stage's violation down to zero) before stage 3 proper.
+    /// previous stage's violation down to zero) before stage 3 proper
+    /// (`0`, the default: none; measured slower on the default gait, see
+    /// the README's Planning section).
     pub swing_homotopy: usize,
     /// Warm-started solves with the final stage's contact rows relaxed
-    /// (from the previous stage's violation down to zero) before it proper.
+    /// (from the previous stage's violation down to zero) before it proper
+    /// (`0`, the default: none).
     pub contact_homotopy: usize,
     /// Pin the mid state's angles to `q_m = (0, π)` (the feet passing) in
     /// every stage, not only in the final one (the guess's `q_m` angles are
@@ -136,6 +139,9 @@ pub struct PlanSettings {
     /// Iteration limit of the exact-Hessian polish of a stage that stopped
     /// at its iteration limit (`0`: no polish).
     pub polish_iter: usize,
+    /// Also polish each continuation step that stops at its iteration limit
+    /// (else only the stage's last solve is polished).
+    pub polish_steps: bool,
 }
 
 impl Default for PlanSettings {
@@ -158,9 +164,9 @@ impl Default for PlanSettings {
             friction: None,
             max_iter: 500,
             hessian: Hessian::Lbfgs,
-            swing_homotopy: 4,
+            swing_homotopy: 0,
             swing_reversal_free: true,
-            contact_homotopy: 6,
+            contact_homotopy: 0,
             pin_mid_always: false,
             tol: 1e-5,
             acceptable_tol: 1e-4,
@@ -171,7 +177,8 @@ impl Default for PlanSettings {
             objective_scale: 1.0,
             barrier: Barrier::Adaptive,
             barrier_final: Barrier::Monotone,
-            polish_iter: 40,
+            polish_iter: 150,
+            polish_steps: false,
         }
     }
 }

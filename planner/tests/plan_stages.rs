@@ -160,3 +160,26 @@ fn stage_three_and_the_final_stage_end_verified_on_the_derived_model() {
     assert!(v.max_dq1 <= s.verify_tol, "{v:?}");
     assert!(v.impulse[1] > 0.0 && v.lift_off_velocity >= 0.0, "{v:?}");
 }
+
+#[test]
+fn swing_continuation_when_asked_ends_at_zero_relaxation_verified() {
+    // The continuation is off by default (slower on the default gait); when
+    // asked for it must relax the swing rows and end at the rows themselves.
+    let s = PlanSettings {
+        swing_homotopy: 3,
+        ..PlanSettings::default()
+    };
+    let m = ReferenceBiped2::default();
+    let res = planner::plan(&m, &s, &Stage::ALL[..4]).unwrap();
+    let third = &res[3];
+    assert_eq!(third.stage, Stage::Third);
+    let log = &third.homotopy;
+    assert!(log.len() >= 2, "{log:?}");
+    assert!(log[0].0 > 0.0, "first solve is relaxed: {log:?}");
+    assert!(log.iter().any(|h| h.0 == 0.0), "reaches zero: {log:?}");
+    assert!(
+        third.verification.passed,
+        "{:?}",
+        third.verification.failures
+    );
+}
