@@ -90,16 +90,20 @@ impl<P: Problem> AutoDiff<P> {
         }
         let chunk = items.div_ceil(workers);
         let sweep = &sweep;
+        // The calling thread takes the first chunk; the others get a thread each.
         std::thread::scope(|scope| {
-            let handles: Vec<_> = (0..items)
+            let handles: Vec<_> = (chunk..items)
                 .step_by(chunk)
                 .map(|a| scope.spawn(move || sweep(a..items.min(a + chunk))))
                 .collect();
-            let mut out = Vec::with_capacity(items);
+            let mut out = sweep(0..chunk);
             for h in handles {
-                out.extend(h.join().expect("derivative sweep thread panicked")?);
+                let part = h.join().expect("derivative sweep thread panicked");
+                if let Ok(v) = out.as_mut() {
+                    v.extend(part?);
+                }
             }
-            Ok(out)
+            out
         })
     }
     /// The wrapped problem.
