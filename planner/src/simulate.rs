@@ -18,6 +18,10 @@ pub struct SimOptions {
     pub atol: f64,
     /// Give up after this multiple of the planned period.
     pub max_time_factor: f64,
+    /// Give up after this many step attempts (accepted or rejected).
+    pub max_steps: usize,
+    /// Give up when the step falls below this fraction of the period.
+    pub min_step_factor: f64,
 }
 
 impl Default for SimOptions {
@@ -26,6 +30,8 @@ impl Default for SimOptions {
             rtol: 1e-10,
             atol: 1e-12,
             max_time_factor: 1.5,
+            max_steps: 200_000,
+            min_step_factor: 1e-12,
         }
     }
 }
@@ -46,6 +52,10 @@ pub struct SimResult {
     pub period_error: f64,
     /// `|impact(simulated pre-impact state) − planned post-impact state|∞`.
     pub periodicity_error: f64,
+    /// Why the integration stopped early, with the time it reached
+    /// (step below `min_step_factor · T` or `max_steps` used up): the
+    /// dynamics under the planned input are too stiff or singular there.
+    pub stopped: Option<(f64, String)>,
 }
 
 fn rhs<M: Model>(model: &M, z: &[f64; 4], u: f64) -> [f64; 4] {
@@ -175,7 +185,19 @@ pub fn simulate<M: Model>(
     let mut impact_time = None;
     let mut pre = z0;
     let mut early_contacts = Vec::new();
+    let mut stopped = None;
+    let h_min = opts.min_step_factor * period;
+    let mut attempts = 0;
     while t < t_end {
+        attempts += 1;
+        if attempts > opts.max_steps {
+            stopped = Some((t, format!("{} step attempts used up", opts.max_steps)));
+            break;
+        }
+        if h < h_min {
+            stopped = Some((t, format!("step {h:.1e} below {h_min:.1e}")));
+            break;
+        }
         h = h.min(period / 50.0);
         let (zn, err) = dp_step(&f, t, &z, h);
         let scale = opts.atol
@@ -185,9 +207,6 @@ pub fn simulate<M: Model>(
                     .fold(0.0f64, |a, v| a.max(v.abs()));
         if !err.is_finite() || zn.iter().any(|v| !v.is_finite()) {
             h *= 0.25;
-            if h < 1e-12 {
-                break;
-            }
             continue;
         }
         if err > scale {
@@ -250,5 +269,6 @@ pub fn simulate<M: Model>(
         max_deviation: max_dev,
         period_error,
         periodicity_error,
+        stopped,
     })
 }

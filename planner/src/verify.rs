@@ -214,6 +214,9 @@ pub fn verify<M: Model>(
             format!("(38) max q̇1 = {:.3e} > 0", m.max_dq1),
         );
     }
+    if let Some((t, why)) = &sim.stopped {
+        check(false, format!("re-simulation stopped at t = {t:.4}: {why}"));
+    }
     if stage.swing() {
         check(
             m.min_swing_rate >= -tol,

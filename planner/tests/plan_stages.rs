@@ -183,3 +183,26 @@ fn swing_continuation_when_asked_ends_at_zero_relaxation_verified() {
         third.verification.failures
     );
 }
+
+#[test]
+fn a_plan_the_dynamics_cannot_follow_stops_the_simulation_with_a_reason() {
+    // At the report's guess the states are not real for part of the step
+    // (|ÿ| > 1): the planned input is NaN there and the integrator cannot
+    // go on. It must stop and say where, not shrink its step forever.
+    use planner::seed_basis::FourierBasis;
+    use planner::{SimOptions, simulate};
+    let s = PlanSettings::default();
+    let m = ReferenceBiped2::default();
+    let g = guess_vector(&s);
+    let gait = planner::gait::decode(&m, &FourierBasis::new(s.fourier_terms), &g).unwrap();
+    let r = simulate(&m, &gait, &SimOptions::default()).unwrap();
+    let (t, why) = r.stopped.clone().expect("the simulation must stop early");
+    assert!(t > 0.0 && t < gait.trajectory.period(), "t = {t}");
+    assert!(why.contains("below"), "{why}");
+    let few = SimOptions {
+        max_steps: 3,
+        ..SimOptions::default()
+    };
+    let r = simulate(&m, &gait, &few).unwrap();
+    assert!(r.stopped.expect("budget").1.contains("attempts"));
+}
