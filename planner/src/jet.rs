@@ -39,6 +39,14 @@ impl<D: Scalar> Jet<D> {
             s
         }))
     }
+    /// Product with the linear jet `a + (s − s₀)`, i.e. `[a, 1, 0, 0, 0]`:
+    /// `(f·g)_k = a f_k + f_{k−1}` (5 products instead of the 15 of [`Jet::mul`]).
+    pub fn mul_linear(&self, a: D) -> Self {
+        Jet(std::array::from_fn(|k| {
+            let v = self.0[k] * a;
+            if k == 0 { v } else { v + self.0[k - 1] }
+        }))
+    }
     /// Sum.
     pub fn add(&self, o: &Self) -> Self {
         Jet(std::array::from_fn(|k| self.0[k] + o.0[k]))
@@ -52,6 +60,17 @@ impl<D: Scalar> Jet<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn linear_product_is_the_full_product() {
+        let f = Jet([0.3f64, -1.2, 0.7, 2.5, -0.4]);
+        let a = -0.8f64;
+        let want = f.mul(&Jet([a, 1.0, 0.0, 0.0, 0.0]));
+        let got = f.mul_linear(a);
+        for k in 0..5 {
+            assert!((got.0[k] - want.0[k]).abs() < 1e-15, "k={k}");
+        }
+    }
 
     #[test]
     fn product_rule_matches_closed_form() {

@@ -159,48 +159,61 @@ impl<D: Scalar> SeedTrajectory<D> {
         self.s_m
     }
 
-    /// The polynomial part `y₁` as a jet in `s`.
+    /// The polynomial part `y₁` as a jet in `s` (Horner on the Newton form;
+    /// each factor `s − node_i` is a linear jet).
     fn polynomial(&self, s: D) -> Jet<D> {
-        let x = Jet::variable(s);
         let mut p = Jet::constant(self.newton[11]);
         for i in (0..11).rev() {
-            let shift = x.add(&Jet::constant(-self.nodes[i]));
-            p = p.mul(&shift).add(&Jet::constant(self.newton[i]));
+            p = p
+                .mul_linear(s - self.nodes[i])
+                .add(&Jet::constant(self.newton[i]));
         }
         p
     }
 
     /// The scaled multiplier `w(s)` as a jet.
     fn multiplier(&self, s: D) -> Jet<D> {
-        let x = Jet::variable(s);
-        let cubic = x
-            .mul(&x.add(&Jet::constant(-self.s_m)))
-            .mul(&x.add(&Jet::constant(D::from(-1.0))))
-            .scale(D::from(1.0 / MULTIPLIER_SCALE));
+        let cubic = Jet::constant(D::from(1.0 / MULTIPLIER_SCALE))
+            .mul_linear(s)
+            .mul_linear(s - self.s_m)
+            .mul_linear(s - 1.0);
         let sq = cubic.mul(&cubic);
         sq.mul(&sq)
     }
 
-    /// The Fourier series `F(s)` as a jet.
+    /// The Fourier series `F(s)` as a jet. The harmonics come from one
+    /// `sin_cos` by the angle-addition recurrence
+    /// `(cos, sin)((k+1)θ) = (cos kθ cos θ − sin kθ sin θ, sin kθ cos θ + cos kθ sin θ)`,
+    /// `θ = 2πs`, and term `k`'s jet is `[c, −ω s, −ω² c/2, ω³ s/6, ω⁴ c/24]`
+    /// (cosine; sine alike) with `ω = 2πk`.
     fn fourier(&self, s: D) -> Jet<D> {
-        let mut f = Jet::constant(D::from(0.0));
-        for (k, &a) in self.cos.iter().enumerate() {
+        let zero = D::from(0.0);
+        let mut f = [zero; 5];
+        let (s1, c1) = (s * (2.0 * PI)).sin_cos();
+        let (mut sk, mut ck) = (zero, D::from(1.0));
+        let n = self.cos.len().max(self.sin.len() + 1);
+        for k in 0..n {
             let w = 2.0 * PI * k as f64;
-            let (sn, cs) = (s * w).sin_cos();
-            f = f.add(
-                &Jet::from_derivatives([cs, -sn * w, -cs * w * w, sn * w.powi(3), cs * w.powi(4)])
-                    .scale(a),
-            );
+            let wk = [1.0, w, w * w / 2.0, w.powi(3) / 6.0, w.powi(4) / 24.0];
+            if let Some(&a) = self.cos.get(k) {
+                let (ac, as_) = (a * ck, a * sk);
+                f[0] += ac;
+                f[1] -= as_ * wk[1];
+                f[2] -= ac * wk[2];
+                f[3] += as_ * wk[3];
+                f[4] += ac * wk[4];
+            }
+            if let Some(&b) = k.checked_sub(1).and_then(|j| self.sin.get(j)) {
+                let (bs, bc) = (b * sk, b * ck);
+                f[0] += bs;
+                f[1] += bc * wk[1];
+                f[2] -= bs * wk[2];
+                f[3] -= bc * wk[3];
+                f[4] += bs * wk[4];
+            }
+            (sk, ck) = (sk * c1 + ck * s1, ck * c1 - sk * s1);
         }
-        for (j, &b) in self.sin.iter().enumerate() {
-            let w = 2.0 * PI * (j + 1) as f64;
-            let (sn, cs) = (s * w).sin_cos();
-            f = f.add(
-                &Jet::from_derivatives([sn, cs * w, -sn * w * w, -cs * w.powi(3), sn * w.powi(4)])
-                    .scale(b),
-            );
-        }
-        f
+        Jet(f)
     }
 
     /// `[y, ẏ, ÿ, y⁽³⁾, y⁽⁴⁾]` (time derivatives) at normalised time `s`.
@@ -294,6 +307,47 @@ mod tests {
                 .map(|j| tr.eval(j as f64 / 400.0)[4].abs())
                 .fold(0.0, f64::max);
             assert!((m - 1.0).abs() < 1e-9, "term {i}: {m}");
+        }
+    }
+
+    #[test]
+    fn fourier_recurrence_matches_direct_sums() {
+        // 16 cosines, 15 sines: the recurrence runs to k = 15.
+        let cos: Vec<f64> = (0..16).map(|k| 0.3 - 0.05 * k as f64).collect();
+        let sin: Vec<f64> = (1..=15).map(|k| 0.1 + 0.02 * k as f64).collect();
+        let tr = SeedTrajectory::raw(
+            1.0,
+            0.5,
+            [0.0; 4],
+            [0.0; 4],
+            [0.0; 4],
+            cos.clone(),
+            sin.clone(),
+        );
+        for s in [0.0, 0.137, 0.5, 0.8711, 1.0] {
+            let got = tr.fourier(s).derivatives();
+            let mut want = [0.0; 5];
+            for (k, a) in cos.iter().enumerate() {
+                let w = 2.0 * PI * k as f64;
+                let (sn, cs) = (w * s).sin_cos();
+                let d = [cs, -w * sn, -w * w * cs, w.powi(3) * sn, w.powi(4) * cs];
+                (0..5).for_each(|i| want[i] += a * d[i]);
+            }
+            for (j, b) in sin.iter().enumerate() {
+                let w = 2.0 * PI * (j + 1) as f64;
+                let (sn, cs) = (w * s).sin_cos();
+                let d = [sn, w * cs, -w * w * sn, -w.powi(3) * cs, w.powi(4) * sn];
+                (0..5).for_each(|i| want[i] += b * d[i]);
+            }
+            for i in 0..5 {
+                let scale = (2.0 * PI * 15.0f64).powi(i as i32);
+                assert!(
+                    (got[i] - want[i]).abs() < 1e-12 * scale,
+                    "s={s} d{i}: {} vs {}",
+                    got[i],
+                    want[i]
+                );
+            }
         }
     }
 

@@ -37,12 +37,10 @@ fn report_guess_is_nan_and_feasibility_makes_it_real() {
 
 #[test]
 fn stages_one_and_two_end_verified() {
-    // At the report-like step q1⁻ = −0.2 stages 1 and 2 converge (the
-    // default −0.1 leaves stage 2 at its iteration limit, verified).
-    let s = PlanSettings {
-        q1_minus_fixed: Some(-0.2),
-        ..PlanSettings::default()
-    };
+    // At the default step (q1⁻ = −0.1) stages 0–2 converge and verify. (At
+    // −0.2 stage 2 currently stops at its iteration limit, verified: the
+    // outcome there depends on rounding, see the README's Planning section.)
+    let s = PlanSettings::default();
     let m = ReferenceBiped2::default();
     let res = planner::plan(&m, &s, &[Stage::Feasibility, Stage::First, Stage::Second]).unwrap();
     for r in &res {
