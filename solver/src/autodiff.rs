@@ -98,7 +98,8 @@ impl<P: Problem> AutoDiff<P> {
                 .collect();
             let mut out = sweep(0..chunk);
             for h in handles {
-                let part = h.join().expect("derivative sweep thread panicked");
+                // A panic in the user's problem is re-raised on this thread as is.
+                let part = h.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
                 if let Ok(v) = out.as_mut() {
                     v.extend(part?);
                 }
