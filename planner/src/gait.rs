@@ -1,13 +1,17 @@
 //! The decision vector of the gait NLP and the trajectory it stands for.
 //!
 //! Layout (the report's variables, §3.2): `T, t_m, q1⁻, q̇1⁻, q̇2⁻,
-//! q_m = (q1, q2, q̇1, q̇2), s_r`, then the Fourier coefficients
-//! (`a_0 … a_{n_c−1}`, `b_1 … b_{n_s}`). `q2⁻ = π − 2 q1⁻` puts the
+//! q_m = (q1, q2, q̇1, q̇2), s_r`, then the trajectory's coefficients: the
+//! Fourier coefficients (`a_0 … a_{n_c−1}`, `b_1 … b_{n_s}`) of the seed
+//! family, or the B-spline coefficients `c_0 … c_{m+4}` (`basis =
+//! "bspline"`, see [`Basis`]). `q2⁻ = π − 2 q1⁻` puts the
 //! pre-impact state on the switching surface `2 q1 + q2 = π` by
 //! construction. `s_r = t_r/T` is the swing-reversal time of the swing
 //! constraint (see `problem.rs`); stages without that constraint ignore it.
 
-use crate::seed_basis::{FourierBasis, SeedTrajectory};
+use crate::bspline::{SplineBasis, SplineTrajectory};
+use crate::seed_basis::{FourierBasis, NodeData, SeedTrajectory};
+use crate::settings::{BasisKind, PlanSettings};
 use model_dsl::runtime::{Impact, Model, ModelError, Scalar};
 use std::f64::consts::PI;
 
@@ -31,12 +35,86 @@ pub const DQ1_MID: usize = 7;
 pub const DQ2_MID: usize = 8;
 /// Index of `s_r`.
 pub const S_REV: usize = 9;
-/// Index of the first Fourier coefficient.
+/// Index of the first trajectory coefficient (Fourier or B-spline).
 pub const FOURIER: usize = 10;
 
-/// Number of decision variables for `n_terms` Fourier terms.
+/// Number of decision variables for `n_terms` trajectory coefficients.
 pub fn n_vars(n_terms: usize) -> usize {
     FOURIER + n_terms
+}
+
+/// Which trajectory family the coefficients after [`S_REV`] parametrise.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Basis {
+    /// The seed report's family `y₁ + w F` (node data built in).
+    Fourier(FourierBasis),
+    /// `Σ c_i B_i(s)`, clamped uniform quintic B-splines (node data as
+    /// equality rows of the NLP).
+    Spline(SplineBasis),
+}
+
+impl Basis {
+    /// The basis the settings ask for (`basis`, `fourier_terms`, `spline_segments`).
+    pub fn from_settings(settings: &PlanSettings) -> Self {
+        match settings.basis {
+            BasisKind::Fourier => Basis::Fourier(FourierBasis::new(settings.fourier_terms)),
+            BasisKind::Bspline => Basis::Spline(SplineBasis::new(settings.spline_segments)),
+        }
+    }
+
+    /// Number of coefficients.
+    pub fn len(&self) -> usize {
+        match self {
+            Basis::Fourier(b) => b.len(),
+            Basis::Spline(b) => b.len(),
+        }
+    }
+
+    /// Whether there are no coefficients.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Whether the node conditions are rows of the NLP (not built in).
+    pub fn has_node_rows(&self) -> bool {
+        matches!(self, Basis::Spline(_))
+    }
+}
+
+/// A flat-output trajectory over one step, in either basis; every user
+/// (rows, objective, samples, simulation) reads it through [`Trajectory::eval`].
+#[derive(Clone, Debug)]
+pub enum Trajectory<D> {
+    /// The seed report's family.
+    Seed(SeedTrajectory<D>),
+    /// The B-spline basis.
+    Spline(SplineTrajectory<D>),
+}
+
+impl<D: Scalar> Trajectory<D> {
+    /// `[y, ẏ, ÿ, y⁽³⁾, y⁽⁴⁾]` (time derivatives) at normalised time `s = t/T`.
+    pub fn eval(&self, s: D) -> [D; 5] {
+        match self {
+            Trajectory::Seed(t) => t.eval(s),
+            Trajectory::Spline(t) => t.eval(s),
+        }
+    }
+
+    /// Step period `T`.
+    pub fn period(&self) -> D {
+        match self {
+            Trajectory::Seed(t) => t.period(),
+            Trajectory::Spline(t) => t.period(),
+        }
+    }
+
+    /// Normalised mid time `s_m = t_m / T`.
+    pub fn s_mid(&self) -> D {
+        match self {
+            Trajectory::Seed(t) => t.s_mid(),
+            Trajectory::Spline(t) => t.s_mid(),
+        }
+    }
 }
 
 /// Pre-impact state `(q⁻, q̇⁻)` from the decision vector.
@@ -54,15 +132,30 @@ pub fn mid_state<D: Scalar>(x: &[D]) -> ([D; 2], [D; 2]) {
 #[derive(Clone, Debug)]
 pub struct Gait<D> {
     /// The flat-output trajectory over one step.
-    pub trajectory: SeedTrajectory<D>,
+    pub trajectory: Trajectory<D>,
     /// The impact map at the pre-impact state (its post-impact state is `t = 0`).
     pub impact: Impact<D>,
+    /// Node data `y … y⁽³⁾` (time derivatives, from the states) at `t = 0`
+    /// (post-impact), `t_m` and `T` (pre-impact).
+    pub nodes: [NodeData<D>; 3],
+}
+
+impl<D: Scalar> Gait<D> {
+    /// The 12 node conditions as residuals `y⁽ᵏ⁾(s) − node data`, `k = 0 … 3`
+    /// at `s = 0, s_m, 1` (in that order). Zero up to rounding for the seed
+    /// family; equality rows of the NLP for the B-spline basis.
+    pub fn node_residuals(&self) -> [D; 12] {
+        let tr = &self.trajectory;
+        let at = [D::from(0.0), tr.s_mid(), D::from(1.0)];
+        let y = at.map(|s| tr.eval(s));
+        std::array::from_fn(|i| y[i / 4][i % 4] - self.nodes[i / 4][i % 4])
+    }
 }
 
 /// Decode `x` on `model` (impact map and flat derivatives of the model).
 pub fn decode<M: Model, D: Scalar>(
     model: &M,
-    basis: &FourierBasis,
+    basis: &Basis,
     x: &[D],
 ) -> Result<Gait<D>, ModelError> {
     let n_terms = basis.len();
@@ -79,9 +172,54 @@ pub fn decode<M: Model, D: Scalar>(
     let (qmid, dqmid) = mid_state(x);
     let mid = model.flat_derivatives(&qmid, &dqmid)?;
     let end = model.flat_derivatives(&qm, &dqm)?;
-    let trajectory =
-        SeedTrajectory::new(x[PERIOD], x[T_MID], start, mid, end, basis, &x[FOURIER..]);
-    Ok(Gait { trajectory, impact })
+    let trajectory = match basis {
+        Basis::Fourier(b) => Trajectory::Seed(SeedTrajectory::new(
+            x[PERIOD],
+            x[T_MID],
+            start,
+            mid,
+            end,
+            b,
+            &x[FOURIER..],
+        )),
+        Basis::Spline(b) => Trajectory::Spline(SplineTrajectory::new(
+            x[PERIOD],
+            x[T_MID],
+            *b,
+            &x[FOURIER..],
+        )),
+    };
+    Ok(Gait {
+        trajectory,
+        impact,
+        nodes: [start, mid, end],
+    })
+}
+
+/// The decision vector `x` of the seed family (`fourier`) carried over to
+/// `spline`: the first [`FOURIER`] entries kept, the B-spline coefficients a
+/// least-squares fit (values and derivatives up to order 4, see
+/// [`SplineBasis::fit`]) of `x`'s trajectory, so both start from the same curve.
+pub fn fit_spline<M: Model>(
+    model: &M,
+    fourier: &FourierBasis,
+    spline: &SplineBasis,
+    x: &[f64],
+) -> Result<Vec<f64>, ModelError> {
+    let g = decode(model, &Basis::Fourier(fourier.clone()), x)?;
+    let period = x[PERIOD];
+    // s-derivatives: dᵏy/dsᵏ = Tᵏ y⁽ᵏ⁾.
+    let c = spline
+        .fit(|s| {
+            let y = g.trajectory.eval(s);
+            std::array::from_fn(|k| y[k] * period.powi(k as i32))
+        })
+        .ok_or_else(|| ModelError::Singular {
+            what: "B-spline least-squares fit".into(),
+        })?;
+    let mut out = x[..FOURIER].to_vec();
+    out.extend(c);
+    Ok(out)
 }
 
 /// The report's initial guess (eqs 28, 29) in flatwalk's layout: states are

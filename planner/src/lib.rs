@@ -11,6 +11,7 @@
 //! model.
 #![warn(missing_docs)]
 
+pub mod bspline;
 pub mod gait;
 pub mod jet;
 pub mod linalg;
@@ -25,12 +26,14 @@ pub mod simulate;
 pub mod stage;
 pub mod verify;
 
+pub use bspline::{SplineBasis, SplineTrajectory};
+pub use gait::{Basis, Trajectory};
 pub use plan::{PlanError, StageResult, plan};
 pub use problem::{GaitProblem, Row};
 pub use reference::ReferenceBiped2;
 pub use samples::Sample;
 pub use seed_basis::SeedTrajectory;
-pub use settings::{Guess, Objective, PlanSettings, SettingsError};
+pub use settings::{BasisKind, Guess, Objective, PlanSettings, SettingsError};
 pub use simulate::{SimOptions, SimResult, simulate};
 pub use stage::Stage;
 pub use verify::{Metrics, Verification, verify};

@@ -35,7 +35,22 @@ fn write(path: PathBuf, bytes: &[u8]) -> Result<(), OutputError> {
 
 /// Names of the decision variables, in order.
 pub fn variable_names(n_terms: usize) -> Vec<String> {
-    let mut v: Vec<String> = [
+    let mut v = variable_names_head();
+    let nc = n_terms / 2;
+    v.extend((0..nc).map(|k| format!("a{k}")));
+    v.extend((1..=n_terms - nc).map(|k| format!("b{k}")));
+    v
+}
+
+/// Names of the decision variables with `n` B-spline coefficients `c0 …`.
+pub fn spline_variable_names(n: usize) -> Vec<String> {
+    let mut v = variable_names_head();
+    v.extend((0..n).map(|k| format!("c{k}")));
+    v
+}
+
+fn variable_names_head() -> Vec<String> {
+    [
         "T",
         "t_m",
         "q1_minus",
@@ -49,11 +64,7 @@ pub fn variable_names(n_terms: usize) -> Vec<String> {
     ]
     .iter()
     .map(|s| s.to_string())
-    .collect();
-    let nc = n_terms / 2;
-    v.extend((0..nc).map(|k| format!("a{k}")));
-    v.extend((1..=n_terms - nc).map(|k| format!("b{k}")));
-    v
+    .collect()
 }
 
 fn series(name: &str, s: &[Sample], f: impl Fn(&Sample) -> f64) -> Series {
@@ -160,7 +171,10 @@ pub fn write_stage(
         figs.push(format!("{stem}.svg"));
         figs.push(format!("{stem}.png"));
     }
-    let names = variable_names(settings.fourier_terms);
+    let names = match crate::gait::Basis::from_settings(settings) {
+        crate::gait::Basis::Fourier(b) => variable_names(b.len()),
+        crate::gait::Basis::Spline(b) => spline_variable_names(b.len()),
+    };
     let vars: serde_json::Map<String, serde_json::Value> = names
         .iter()
         .zip(&r.x)

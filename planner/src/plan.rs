@@ -239,7 +239,8 @@ impl Work {
     }
 }
 
-/// The report's initial guess as a decision vector.
+/// The report's initial guess as a decision vector of the seed family
+/// (Fourier coefficients zero, whatever `settings.basis`; see [`start_vector`]).
 pub fn guess_vector(settings: &PlanSettings) -> Vec<f64> {
     let gs = &settings.guess;
     gait::initial_guess(
@@ -249,6 +250,23 @@ pub fn guess_vector(settings: &PlanSettings) -> Vec<f64> {
         gs.q_mid,
         settings.fourier_terms,
     )
+}
+
+/// The report's initial guess in the layout of `settings.basis`: the
+/// [`guess_vector`] itself for `fourier`; for `bspline` the same first
+/// entries and the least-squares B-spline fit of its curve (the polynomial
+/// `y₁`), so both bases start stage 0 from the same trajectory.
+pub fn start_vector<M: Model>(model: &M, settings: &PlanSettings) -> Result<Vec<f64>, ModelError> {
+    let x = guess_vector(settings);
+    match gait::Basis::from_settings(settings) {
+        gait::Basis::Fourier(_) => Ok(x),
+        gait::Basis::Spline(b) => gait::fit_spline(
+            model,
+            &crate::seed_basis::FourierBasis::new(settings.fourier_terms),
+            &b,
+            &x,
+        ),
+    }
 }
 
 /// Run every stage of `stages` on `model`, each from the last one's result.
@@ -268,7 +286,7 @@ pub fn plan_with<M: Model>(
     mut progress: impl FnMut(&StageResult),
 ) -> Result<Vec<StageResult>, PlanError> {
     settings.validate()?;
-    let guess = guess_vector(settings);
+    let guess = start_vector(model, settings)?;
     let mut x = guess.clone();
     if let Some(q) = settings.q1_minus_fixed {
         // The step length is a fixed variable: start on it.

@@ -6,9 +6,14 @@
 //! constraint (41 as meant) on a grid of its own that moves with `s_r`:
 //! `s = s_r σ` (backward part) and `s = s_r + (1 − s_r) σ` (forward part),
 //! so that `t_r` enters smoothly.
+//!
+//! With the B-spline basis (`basis = "bspline"`) the node data are not built
+//! into the trajectory: the 12 conditions `y⁽ᵏ⁾ = node data`, `k = 0 … 3`
+//! at `s = 0, s_m, 1` are equality rows ([`Row::Node`], every stage, right
+//! after [`Row::MidFraction`]). `s_m = t_m/T` is a variable, so the middle
+//! conditions move with it. The seed family has no such rows.
 
-use crate::gait::{self, Gait};
-use crate::seed_basis::FourierBasis;
+use crate::gait::{self, Basis, Gait};
 use crate::settings::{Objective, PlanSettings};
 use crate::stage::Stage;
 use model_dsl::runtime::{Model, Scalar};
@@ -21,6 +26,8 @@ use std::f64::consts::PI;
 pub enum Row {
     /// `t_m / T` inside `[0.15, 0.85]`.
     MidFraction,
+    /// `y⁽ᵏ⁾ = node data` at `s = 0, s_m, 1`, `k = 0 … 3` (B-spline basis only).
+    Node,
     /// (40) at a grid point.
     YddBound,
     /// Fixed average speed `L/T`.
@@ -57,7 +64,7 @@ pub struct GaitProblem<'a, M: Model> {
     x0: Vec<f64>,
     guess: Vec<f64>,
     rows: Vec<(Row, f64, f64)>,
-    basis: FourierBasis,
+    basis: Basis,
 }
 
 /// Simpson weights for `n` (even) intervals on `[0, 1]`.
@@ -91,7 +98,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         x0: Vec<f64>,
         guess: Vec<f64>,
     ) -> Result<Self, EvalError> {
-        let basis = FourierBasis::new(settings.fourier_terms);
+        let basis = Basis::from_settings(settings);
         let mut p = Self {
             basis,
             model,
@@ -152,7 +159,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
     }
 
     fn n_terms(&self) -> usize {
-        self.settings.fourier_terms
+        self.basis.len()
     }
 
     fn decode<D: Scalar>(&self, x: &[D]) -> Result<Gait<D>, EvalError> {
@@ -180,6 +187,11 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             0.15,
             0.85,
         );
+        if self.basis.has_node_rows() {
+            for r in gait.node_residuals() {
+                out.push(Row::Node, r, 0.0, 0.0);
+            }
+        }
         let points: Vec<[D; 5]> = (0..=n)
             .map(|j| tr.eval(D::from(j as f64 / n as f64)))
             .collect();

@@ -1,7 +1,7 @@
 //! Dense samples of a planned step: everything the CSV, the figures and the
 //! verification need, from the model's flat inverse.
 
-use crate::gait::{self, Gait};
+use crate::gait::{self, Basis, Gait};
 use model_dsl::runtime::{Model, ModelError};
 
 /// One dense sample.
@@ -95,11 +95,11 @@ pub fn sample_at<M: Model>(model: &M, g: &Gait<f64>, s: f64) -> Result<Sample, M
 /// `n + 1` uniform samples over the step, plus the exact nodes `t_m`.
 pub fn dense<M: Model>(
     model: &M,
+    basis: &Basis,
     x: &[f64],
-    n_terms: usize,
     n: usize,
 ) -> Result<(Gait<f64>, Vec<Sample>), ModelError> {
-    let g = gait::decode(model, &crate::seed_basis::FourierBasis::new(n_terms), x)?;
+    let g = gait::decode(model, basis, x)?;
     let mut s: Vec<f64> = (0..=n).map(|j| j as f64 / n as f64).collect();
     s.push(g.trajectory.s_mid());
     s.sort_by(f64::total_cmp);

@@ -15,6 +15,18 @@ pub enum Objective {
     CostOfTransport,
 }
 
+/// Which trajectory family the planner optimises over.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BasisKind {
+    /// The seed report's `y₁ + w F` (Hermite part and Fourier series,
+    /// `fourier_terms` coefficients; node data built in).
+    Fourier,
+    /// Clamped uniform quintic B-splines, `spline_segments` segments
+    /// (`spline_segments + 5` coefficients; node data as 12 equality rows).
+    Bspline,
+}
+
 /// Which Hessian the solver uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -66,8 +78,15 @@ impl Default for Guess {
 pub struct PlanSettings {
     /// Model parameter ε.
     pub eps: f64,
-    /// Number of Fourier terms (report: 10, then 14).
+    /// Trajectory basis (`"fourier"`, the default, or `"bspline"`).
+    pub basis: BasisKind,
+    /// Number of Fourier terms (report: 10, then 14); `basis = "fourier"`.
     pub fourier_terms: usize,
+    /// Number of B-spline segments `m` (`m + 5` coefficients); `basis =
+    /// "bspline"`. At least [`MIN_SPLINE_SEGMENTS`]: the four conditions at
+    /// `s_m` need two whole segments between `s_m` and either end for every
+    /// `s_m` the `t_m/T ∈ [0.15, 0.85]` row allows.
+    pub spline_segments: usize,
     /// Initial guess.
     pub guess: Guess,
     /// (34): `T ≤ period_max`.
@@ -148,7 +167,9 @@ impl Default for PlanSettings {
     fn default() -> Self {
         Self {
             eps: 0.07,
+            basis: BasisKind::Fourier,
             fourier_terms: 14,
+            spline_segments: 16,
             guess: Guess::default(),
             period_max: 3.0,
             period_min: 0.5,
@@ -182,6 +203,12 @@ impl Default for PlanSettings {
         }
     }
 }
+
+/// Fewest B-spline segments `m`: with `0.15 ≤ s_m ≤ 0.85`, `0.15 m ≥ 2`.
+/// (Fewer leave the four `s_m` conditions only three free coefficients
+/// when `s_m` lies within two segments of an end, where the end conditions
+/// fix four: no spline then meets the node data.)
+pub const MIN_SPLINE_SEGMENTS: usize = 14;
 
 /// A setting that cannot work, with the reason.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -224,6 +251,17 @@ impl PlanSettings {
         }
         if self.fourier_terms > 60 {
             return Err(invalid("fourier_terms", "at most 60"));
+        }
+        if self.spline_segments < MIN_SPLINE_SEGMENTS || self.spline_segments > 200 {
+            return Err(invalid(
+                "spline_segments",
+                format!(
+                    "need {MIN_SPLINE_SEGMENTS} ≤ spline_segments ≤ 200, got {} (the four \
+                     conditions at s_m need two whole segments to either end for every \
+                     t_m/T in [0.15, 0.85])",
+                    self.spline_segments
+                ),
+            ));
         }
         if !(self.period_min > 0.0) || !(self.period_max >= self.period_min) {
             return Err(invalid(
@@ -337,5 +375,28 @@ mod tests {
         assert!(e.to_string().contains("objective_scale"), "{e}");
         let e = PlanSettings::from_toml("barrier = \"fast\"").unwrap_err();
         assert!(e.to_string().contains("fast"), "{e}");
+        let e = PlanSettings::from_toml("basis = \"chebyshev\"").unwrap_err();
+        assert!(e.to_string().contains("chebyshev"), "{e}");
+    }
+
+    #[test]
+    fn too_few_spline_segments_are_a_clear_error() {
+        for m in [0, 2, MIN_SPLINE_SEGMENTS - 1] {
+            let text = format!("basis = \"bspline\"\nspline_segments = {m}");
+            let e = PlanSettings::from_toml(&text).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    SettingsError::Invalid {
+                        name: "spline_segments",
+                        ..
+                    }
+                ),
+                "{e}"
+            );
+            assert!(e.to_string().contains("spline_segments"), "{e}");
+        }
+        let s = PlanSettings::from_toml("basis = \"bspline\"\nspline_segments = 14").unwrap();
+        assert_eq!((s.basis, s.spline_segments), (BasisKind::Bspline, 14));
     }
 }

@@ -61,6 +61,10 @@ pub struct Metrics {
     pub cost_of_transport: f64,
     /// `max |u|`.
     pub max_u: f64,
+    /// `max |y⁽ᵏ⁾ − node data|` over the 12 node conditions (`k = 0 … 3` at
+    /// `0, t_m, T`): rounding for the seed family, the equality rows' residual
+    /// for the B-spline basis.
+    pub node_residual: f64,
     /// Simulation: max deviation from the plan.
     pub sim_max_deviation: f64,
     /// Simulation: `|t_impact − T|`.
@@ -88,7 +92,8 @@ pub fn verify<M: Model>(
     x: &[f64],
 ) -> Result<(Vec<Sample>, SimResult, Verification), ModelError> {
     let n = settings.grid * settings.verify_factor;
-    let (g, dense) = samples::dense(model, x, settings.fourier_terms, n)?;
+    let basis = gait::Basis::from_settings(settings);
+    let (g, dense) = samples::dense(model, &basis, x, n)?;
     let sim = simulate::simulate(model, &g, &SimOptions::default())?;
     let period = x[gait::PERIOD];
     let t_mid = x[gait::T_MID];
@@ -162,6 +167,7 @@ pub fn verify<M: Model>(
         energy,
         cost_of_transport: energy / l,
         max_u: fold(&mut dense.iter().map(|s| s.u.abs()), true),
+        node_residual: fold(&mut g.node_residuals().iter().map(|r| r.abs()), true),
         sim_max_deviation: sim.max_deviation,
         sim_period_error: sim.period_error,
         sim_periodicity_error: sim.periodicity_error,
@@ -182,6 +188,13 @@ pub fn verify<M: Model>(
             "(40) max|ÿ| = {:.6} > {:.6}",
             m.max_ydd,
             1.0 - settings.ydd_margin
+        ),
+    );
+    check(
+        m.node_residual <= tol,
+        format!(
+            "node conditions: max |y⁽ᵏ⁾ − node data| = {:.3e} > {tol:.0e}",
+            m.node_residual
         ),
     );
     if let Some(q) = settings.q1_minus_fixed {

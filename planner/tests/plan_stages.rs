@@ -11,7 +11,8 @@ fn report_guess_is_nan_and_feasibility_makes_it_real() {
     let m = ReferenceBiped2::default();
     let g = guess_vector(&s);
     // At the report's guess the polynomial leaves |ÿ| < 1: states are NaN.
-    let (_, dense) = planner::samples::dense(&m, &g, s.fourier_terms, 400).unwrap();
+    let (_, dense) =
+        planner::samples::dense(&m, &planner::Basis::from_settings(&s), &g, 400).unwrap();
     let max_ydd = dense.iter().map(|p| p.y[2].abs()).fold(0.0, f64::max);
     assert!(max_ydd > 1.5, "max |ydd| at the guess = {max_ydd}");
     assert!(dense.iter().any(|p| p.q[0].is_nan()));
@@ -187,12 +188,11 @@ fn a_plan_the_dynamics_cannot_follow_stops_the_simulation_with_a_reason() {
     // At the report's guess the states are not real for part of the step
     // (|ÿ| > 1): the planned input is NaN there and the integrator cannot
     // go on. It must stop and say where, not shrink its step forever.
-    use planner::seed_basis::FourierBasis;
     use planner::{SimOptions, simulate};
     let s = PlanSettings::default();
     let m = ReferenceBiped2::default();
     let g = guess_vector(&s);
-    let gait = planner::gait::decode(&m, &FourierBasis::new(s.fourier_terms), &g).unwrap();
+    let gait = planner::gait::decode(&m, &planner::Basis::from_settings(&s), &g).unwrap();
     let r = simulate(&m, &gait, &SimOptions::default()).unwrap();
     let (t, why) = r.stopped.clone().expect("the simulation must stop early");
     assert!(t > 0.0 && t < gait.trajectory.period(), "t = {t}");

@@ -38,10 +38,16 @@ pub fn run(args: &[String]) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
     println!(
-        "flatwalk plan: model {} (eps = {}), {} Fourier terms, grid {} (verification {}x), objective {:?}",
+        "flatwalk plan: model {} (eps = {}), {}, grid {} (verification {}x), objective {:?}",
         model.name(),
         settings.eps,
-        settings.fourier_terms,
+        match settings.basis {
+            planner::BasisKind::Fourier => format!("{} Fourier terms", settings.fourier_terms),
+            planner::BasisKind::Bspline => format!(
+                "B-spline basis ({} quintic segments, node data as 12 equality rows)",
+                settings.spline_segments
+            ),
+        },
         settings.grid,
         settings.verify_factor,
         settings.objective
