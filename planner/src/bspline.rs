@@ -173,31 +173,50 @@ impl SplineBasis {
     /// (`s`-derivatives): values and derivatives up to order 4 at 16 points
     /// per segment, order `k` weighted by `hᵏ`, `h = 1/m` the segment length
     /// (each basis function's `hᵏ`-scaled derivatives are O(1), so all orders
-    /// count alike and the normal equations stay well conditioned). `None`
-    /// if they are singular (they are not for a finite `f`).
-    pub fn fit(&self, f: impl Fn(f64) -> [f64; ND + 1]) -> Option<Vec<f64>> {
+    /// count alike and the normal equations stay well conditioned), subject
+    /// to `f`'s orders 0–3 holding exactly at each of `exact` (the node
+    /// conditions; a KKT system). `None` if that system is singular (too
+    /// few segments for the conditions).
+    pub fn fit(&self, f: impl Fn(f64) -> [f64; ND + 1], exact: &[f64]) -> Option<Vec<f64>> {
         let n = self.len();
+        let nk = n + 4 * exact.len();
         let pts = 16 * self.segments;
-        let ss: Vec<f64> = (0..=pts).map(|j| j as f64 / pts as f64).collect();
-        let targets: Vec<[f64; ND + 1]> = ss.iter().map(|&s| f(s)).collect();
         let h = 1.0 / self.segments as f64;
         let weights: [f64; ND + 1] = std::array::from_fn(|k| h.powi(k as i32));
-        let mut ata = vec![0.0; n * n];
-        let mut atb = vec![0.0; n];
-        for (&s, t) in ss.iter().zip(&targets) {
-            let b = self.local(s);
+        // [AᵀA Cᵀ; C 0] [c; λ] = [Aᵀb; d], row-major nk × nk.
+        let mut kkt = vec![0.0; nk * nk];
+        let mut rhs = vec![0.0; nk];
+        for j in 0..=pts {
+            let s = j as f64 / pts as f64;
+            let (b, t) = (self.local(s), f(s));
             for k in 0..=ND {
                 let w2 = weights[k] * weights[k];
                 for i in 0..=P {
                     let (gi, bi) = (b.first + i, b.d[k][i]);
-                    atb[gi] += w2 * bi * t[k];
-                    for j in 0..=P {
-                        ata[gi * n + b.first + j] += w2 * bi * b.d[k][j];
+                    rhs[gi] += w2 * bi * t[k];
+                    for l in 0..=P {
+                        kkt[gi * nk + b.first + l] += w2 * bi * b.d[k][l];
                     }
                 }
             }
         }
-        linalg::solve(n, ata, atb)
+        for (e, &s) in exact.iter().enumerate() {
+            let (b, t) = (self.local(s), f(s));
+            for k in 0..4 {
+                let row = n + 4 * e + k;
+                rhs[row] = t[k];
+                for i in 0..=P {
+                    let gi = b.first + i;
+                    // Scaled by h^k like the least-squares rows.
+                    kkt[row * nk + gi] = b.d[k][i] * weights[k];
+                    kkt[gi * nk + row] = b.d[k][i] * weights[k];
+                }
+                rhs[row] *= weights[k];
+            }
+        }
+        let mut sol = linalg::solve(nk, kkt, rhs)?;
+        sol.truncate(n);
+        Some(sol)
     }
 }
 
@@ -314,7 +333,7 @@ mod tests {
         };
         for m in [1, 3, 12] {
             let b = SplineBasis::new(m);
-            let c = b.fit(p).unwrap();
+            let c = b.fit(p, &[]).unwrap();
             for j in 0..=200 {
                 let s = j as f64 / 200.0;
                 let (got, want) = (b.eval(&c, s), p(s));
@@ -331,19 +350,45 @@ mod tests {
     }
 
     #[test]
+    fn constrained_fit_meets_the_node_conditions() {
+        // A curve outside the space: the fit is not exact, but orders 0–3
+        // hold at the nodes to rounding.
+        let f = |s: f64| {
+            let w = 7.0;
+            let (sn, cs) = (w * s).sin_cos();
+            [sn, w * cs, -w * w * sn, -w.powi(3) * cs, w.powi(4) * sn]
+        };
+        let b = SplineBasis::new(14);
+        let nodes = [0.0, 0.37, 1.0];
+        let c = b.fit(f, &nodes).unwrap();
+        for &s in &nodes {
+            let (got, want) = (b.eval(&c, s), f(s));
+            for k in 0..4 {
+                let scale = 7f64.powi(k as i32);
+                assert!((got[k] - want[k]).abs() < 1e-9 * scale, "s={s} k={k}");
+            }
+        }
+        let off = (b.eval(&c, 0.2)[4] - f(0.2)[4]).abs();
+        assert!(off > 1e-8, "not an interpolant everywhere: {off}");
+    }
+
+    #[test]
     fn a_sixth_degree_term_is_not_reproduced() {
         // The test above can fail: s⁶ is not in the space.
         let b = SplineBasis::new(4);
         let c = b
-            .fit(|s| {
-                [
-                    s.powi(6),
-                    6.0 * s.powi(5),
-                    30.0 * s.powi(4),
-                    120.0 * s.powi(3),
-                    360.0 * s * s,
-                ]
-            })
+            .fit(
+                |s| {
+                    [
+                        s.powi(6),
+                        6.0 * s.powi(5),
+                        30.0 * s.powi(4),
+                        120.0 * s.powi(3),
+                        360.0 * s * s,
+                    ]
+                },
+                &[],
+            )
             .unwrap();
         let err = (0..=100)
             .map(|j| {

@@ -199,7 +199,8 @@ pub fn decode<M: Model, D: Scalar>(
 /// The decision vector `x` of the seed family (`fourier`) carried over to
 /// `spline`: the first [`FOURIER`] entries kept, the B-spline coefficients a
 /// least-squares fit (values and derivatives up to order 4, see
-/// [`SplineBasis::fit`]) of `x`'s trajectory, so both start from the same curve.
+/// [`SplineBasis::fit`]) of `x`'s trajectory with the node conditions at
+/// `0, s_m, 1` exact, so both start from the same curve and on the node rows.
 pub fn fit_spline<M: Model>(
     model: &M,
     fourier: &FourierBasis,
@@ -209,11 +210,15 @@ pub fn fit_spline<M: Model>(
     let g = decode(model, &Basis::Fourier(fourier.clone()), x)?;
     let period = x[PERIOD];
     // s-derivatives: dᵏy/dsᵏ = Tᵏ y⁽ᵏ⁾.
+    let nodes = [0.0, x[T_MID] / period, 1.0];
     let c = spline
-        .fit(|s| {
-            let y = g.trajectory.eval(s);
-            std::array::from_fn(|k| y[k] * period.powi(k as i32))
-        })
+        .fit(
+            |s| {
+                let y = g.trajectory.eval(s);
+                std::array::from_fn(|k| y[k] * period.powi(k as i32))
+            },
+            &nodes,
+        )
         .ok_or_else(|| ModelError::Singular {
             what: "B-spline least-squares fit".into(),
         })?;
