@@ -163,6 +163,7 @@ fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings, relax: f6
         && m.max_ydd <= 1.0 - s.ydd_margin + tol
         && m.max_dq1 <= tol
         && m.sim_max_deviation <= verify::SIM_TOL
+        && m.node_residual <= tol
         && s.q1_minus_fixed
             .is_none_or(|q| (r.x[gait::Q1_MINUS] - q).abs() <= tol);
     // Stage 3: its own (relaxed) swing rows must hold too.

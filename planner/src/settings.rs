@@ -142,7 +142,9 @@ pub struct PlanSettings {
     pub verify_tol: f64,
     /// Box on the (scaled) Fourier coefficients, `|c_k| ≤ coefficient_max`
     /// (keeps the solver out of wild excursions; a unit coefficient moves
-    /// `y⁽⁴⁾` by O(1/T⁴)).
+    /// `y⁽⁴⁾` by O(1/T⁴)). With `basis = "bspline"` the same box on the
+    /// (unscaled) B-spline coefficients, in the units of `y` (inactive in
+    /// practice: the control polygon stays near the curve, `|y| < 1`).
     pub coefficient_max: f64,
     /// Box on the velocity variables `|q̇⁻|, |q̇_m| ≤ rate_max`.
     pub rate_max: f64,
