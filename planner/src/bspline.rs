@@ -256,14 +256,7 @@ impl<D: Scalar> SplineTrajectory<D> {
     /// `[y, ẏ, ÿ, y⁽³⁾, y⁽⁴⁾]` (time derivatives) at normalised time `s`:
     /// `y⁽ᵏ⁾ = T⁻ᵏ dᵏy/dsᵏ`.
     pub fn eval(&self, s: D) -> [D; 5] {
-        let d = self.basis.eval(&self.coef, s);
-        let inv = self.period.recip();
-        let mut f = D::from(1.0);
-        std::array::from_fn(|k| {
-            let v = d[k] * f;
-            f *= inv;
-            v
-        })
+        crate::jet::to_time(self.basis.eval(&self.coef, s), self.period)
     }
 }
 

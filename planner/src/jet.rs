@@ -57,6 +57,18 @@ impl<D: Scalar> Jet<D> {
     }
 }
 
+/// Derivatives in normalised time `s = t/T` to derivatives in time:
+/// `dᵏy/dtᵏ = T⁻ᵏ dᵏy/dsᵏ`.
+pub fn to_time<D: Scalar>(d: [D; 5], period: D) -> [D; 5] {
+    let inv = period.recip();
+    let mut f = D::from(1.0);
+    std::array::from_fn(|k| {
+        let v = d[k] * f;
+        f *= inv;
+        v
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

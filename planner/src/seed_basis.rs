@@ -230,14 +230,7 @@ impl<D: Scalar> SeedTrajectory<D> {
     }
 
     fn to_time(&self, jet: Jet<D>) -> [D; 5] {
-        let d = jet.derivatives();
-        let inv = self.period.recip();
-        let mut f = D::from(1.0);
-        std::array::from_fn(|k| {
-            let v = d[k] * f;
-            f *= inv;
-            v
-        })
+        crate::jet::to_time(jet.derivatives(), self.period)
     }
 }
 
