@@ -175,12 +175,11 @@ fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings, relax: f6
     base && (!stage.swing() || (m.min_swing_rate >= -swing && m.max_back_rate <= swing))
 }
 
-/// Exact-Hessian polish of a solve `r` that stopped at its iteration limit,
-/// from its own primal-dual point at relaxation `relax` (logged in `log`).
+/// Exact-Hessian polish of a stage's solve `r` that stopped at its iteration
+/// limit, from its own primal-dual point (logged in `log`).
 /// Returns the result to keep first (the polish if it converges and
 /// verifies at least as well as `r`) and the discarded one second, whose
 /// work still counts.
-#[allow(clippy::too_many_arguments)] // the inputs of one run_stage call
 fn polish<M: Model>(
     model: &M,
     settings: &PlanSettings,
@@ -188,7 +187,6 @@ fn polish<M: Model>(
     r: StageResult,
     guess: &[f64],
     opts: &Options,
-    relax: f64,
     log: &mut Vec<(f64, String, usize)>,
 ) -> Result<(StageResult, StageResult), PlanError> {
     let popts = Options {
@@ -204,10 +202,10 @@ fn polish<M: Model>(
         guess,
         &popts,
         Some(&r.warm),
-        relax,
+        0.0,
     )?;
     log.push((
-        relax,
+        0.0,
         format!("polish (exact Hessian): {:?}", p.status),
         p.iterations,
     ));
@@ -352,7 +350,7 @@ pub fn plan_with<M: Model>(
             let budget = 3 * steps;
             for _ in 0..budget {
                 let relax = if cur - dr < 0.05 * r0 { 0.0 } else { cur - dr };
-                let mut h = run_stage(
+                let h = run_stage(
                     model,
                     settings,
                     stage,
@@ -363,12 +361,6 @@ pub fn plan_with<M: Model>(
                     relax,
                 )?;
                 log.push((relax, format!("{:?}", h.status), h.iterations));
-                if settings.polish_steps && settings.polish_iter > 0 && h.status.is_limit() {
-                    let (keep, drop) =
-                        polish(model, settings, stage, h, &guess, &opts, relax, &mut log)?;
-                    work.add(&drop);
-                    h = keep;
-                }
                 // A limit iterate is accepted when it keeps, on the dense
                 // grid, every row of the earlier stages (and, in stage 3,
                 // its own relaxed swing rows): a feasible start for the next.
@@ -415,7 +407,7 @@ pub fn plan_with<M: Model>(
         // exact-Hessian solve from its own primal-dual point; kept only if it
         // converges and verifies.
         if settings.polish_iter > 0 && stage != Stage::Feasibility && !r.status.is_success() {
-            let (keep, drop) = polish(model, settings, stage, r, &guess, &opts, 0.0, &mut log)?;
+            let (keep, drop) = polish(model, settings, stage, r, &guess, &opts, &mut log)?;
             work.add(&drop);
             r = keep;
         }

@@ -160,9 +160,6 @@ pub struct PlanSettings {
     /// Iteration limit of the exact-Hessian polish of a stage that stopped
     /// at its iteration limit (`0`: no polish).
     pub polish_iter: usize,
-    /// Also polish each continuation step that stops at its iteration limit
-    /// (else only the stage's last solve is polished).
-    pub polish_steps: bool,
 }
 
 impl Default for PlanSettings {
@@ -201,7 +198,6 @@ impl Default for PlanSettings {
             barrier: Barrier::Adaptive,
             barrier_final: Barrier::Monotone,
             polish_iter: 150,
-            polish_steps: false,
         }
     }
 }
