@@ -229,12 +229,21 @@ struct Work {
 }
 
 impl Work {
+    /// Add the work of `r`, a discarded solve.
     fn add(&mut self, r: &StageResult) {
         self.iterations += r.iterations;
         self.restoration += r.restoration_iterations;
         self.solve += r.solve_time;
         self.eval += r.eval_time;
         self.linalg += r.linalg_time;
+    }
+    /// Charge this work to `r`, the kept result.
+    fn charge(&self, r: &mut StageResult) {
+        r.iterations += self.iterations;
+        r.restoration_iterations += self.restoration;
+        r.solve_time += self.solve;
+        r.eval_time += self.eval;
+        r.linalg_time += self.linalg;
     }
 }
 
@@ -412,11 +421,7 @@ pub fn plan_with<M: Model>(
             r = keep;
         }
         r.homotopy = log;
-        r.iterations += work.iterations;
-        r.restoration_iterations += work.restoration;
-        r.solve_time += work.solve;
-        r.eval_time += work.eval;
-        r.linalg_time += work.linalg;
+        work.charge(&mut r);
         x = r.x.clone();
         // Stage 0 has fewer rows: its multipliers do not carry over.
         warm = (stage != Stage::Feasibility && (r.status.is_success() || r.status.is_limit()))
