@@ -17,12 +17,20 @@ mod hs_hard;
 #[allow(dead_code)]
 #[path = "../tests/hs_inequality.rs"]
 mod hs_inequality;
+#[allow(dead_code)]
+#[path = "../tests/hs_more_a.rs"]
+mod hs_more_a;
+#[allow(dead_code)]
+#[path = "../tests/hs_more_b.rs"]
+mod hs_more_b;
 
 fn main() {
     let mut all = hs_bounds::all();
     all.extend(hs_equality::all());
     all.extend(hs_inequality::all());
     all.extend(hs_hard::all());
+    all.extend(hs_more_a::all());
+    all.extend(hs_more_b::all());
     let mut names: Vec<String> = std::env::args().skip(1).collect();
     let mut opt = Options::default();
     if let Some(k) = names.iter().position(|a| a == "--sparse") {
@@ -45,6 +53,14 @@ fn main() {
         println!(
             "{name}: {:?} f = {:.10} (literature {f_star}) iterations {} (restoration {})",
             s.status, s.objective, s.stats.iterations, s.stats.restoration_iterations
+        );
+        let (gl, gu) = nlp.con_bounds();
+        let viol = (0..gl.len())
+            .map(|i| (gl[i] - s.g[i]).max(s.g[i] - gu[i]).max(0.0))
+            .fold(0.0, f64::max);
+        println!(
+            "x = {:?}\nlambda = {:?}\nmax violation of g_L <= g <= g_U: {viol:.2e}",
+            s.x, s.lambda
         );
     }
 }

@@ -211,10 +211,31 @@ fn finish(
 ) -> Solution {
     let n = core.n();
     let m = nlp.n_cons();
-    let x = it.w[..n].to_vec();
     let os = ctx.ev.obj_scale;
+    // The iterate lives in the bounds relaxed by `bound_relax_factor`; report
+    // the point projected back onto the original bounds (IPOPT's
+    // `honor_original_bounds`), with f and g evaluated there. Without it a
+    // linear objective over many active bounds (hs095: five x_j = -1e-8)
+    // ends up to ~1e-6 absolute below the true optimum.
+    // The projection is kept only when it does not increase the violation of
+    // the original constraint bounds (hs109: moving x5 = 252 + 2.5e-6 back to
+    // 252 would break an equality by 2e-4).
+    let w = &it.w[..n];
+    let (xl, xu) = nlp.var_bounds();
+    let (gl, gu) = nlp.con_bounds();
+    let theta = |g: &[f64]| {
+        (0..m)
+            .map(|i| (gl[i] - g[i]).max(g[i] - gu[i]).max(0.0))
+            .fold(0.0, f64::max)
+    };
+    let x = w.to_vec();
     let objective = ctx.ev.f_unscaled(&x).unwrap_or(f64::NAN);
     let g = ctx.ev.g_unscaled(&x).unwrap_or_else(|_| vec![f64::NAN; m]);
+    let projected: Vec<f64> = (0..n).map(|j| w[j].max(xl[j]).min(xu[j])).collect();
+    let (x, objective, g) = match (ctx.ev.f_unscaled(&projected), ctx.ev.g_unscaled(&projected)) {
+        (Ok(fp), Ok(gp)) if fp.is_finite() && theta(&gp) <= theta(&g) => (projected, fp, gp),
+        _ => (x, objective, g),
+    };
     let mut lambda = vec![0.0; m];
     for (k, &i) in ctx.ev.rows.iter().enumerate() {
         lambda[i] = it.lam[k] * ctx.ev.row_scale[k] / os;

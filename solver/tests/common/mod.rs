@@ -3,6 +3,9 @@
 
 use solver::{AutoDiff, Options, Problem, Solution, WarmStart, solve};
 
+#[macro_use]
+pub mod set;
+
 /// `f64::INFINITY`.
 pub const INF: f64 = f64::INFINITY;
 
