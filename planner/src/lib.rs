@@ -22,6 +22,7 @@ pub mod output;
 pub mod plan;
 pub mod problem;
 pub mod reference;
+mod sample_rows;
 pub mod samples;
 pub mod seed_basis;
 pub mod settings;

@@ -14,6 +14,7 @@
 //! conditions move with it. The seed family has no such rows.
 
 use crate::gait::{self, Basis, Gait};
+use crate::sample_rows::{Out, RowFlags, SampleRows, Sink, Term};
 use crate::settings::{Objective, PlanSettings};
 use crate::stage::Stage;
 use model_dsl::runtime::{Model, Scalar};
@@ -190,10 +191,35 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         self.settings.grid
     }
 
-    fn emit<D: Scalar>(&self, x: &[D], out: &mut Sink<'_, D>) -> Result<(), EvalError> {
+    /// Which rows this stage imposes.
+    pub(crate) fn flags(&self) -> RowFlags {
+        RowFlags {
+            forward_stance: self.stage.forward_stance(),
+            swing: self.stage.swing(),
+            contact: self.stage.contact(),
+            friction: self.settings.friction,
+        }
+    }
+
+    /// The model.
+    pub(crate) fn model(&self) -> &M {
+        self.model
+    }
+
+    /// The trajectory family.
+    pub(crate) fn basis(&self) -> &Basis {
+        &self.basis
+    }
+
+    /// Every row, in order, into `out`: rows of one flat-output sample
+    /// through [`Out::sample`], node rows through [`Out::node`], the rest
+    /// (functions of the boundary variables) through [`Out::push`].
+    pub(crate) fn emit<D: Scalar, O: Out<D>>(&self, x: &[D], out: &mut O) -> Result<(), EvalError> {
         let st = self.settings;
         let gait = self.decode(x)?;
         let tr = &gait.trajectory;
+        let model = self.model;
+        let flags = self.flags();
         let n = self.grid();
         // Stage 0 keeps twice the margin: the dense grid then stays inside.
         let lim = if self.stage == Stage::Feasibility {
@@ -208,15 +234,19 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             0.85,
         );
         if self.basis.has_node_rows() {
-            for r in gait.node_residuals() {
-                out.push(Row::Node, r, 0.0, 0.0);
+            let at = [D::from(0.0), tr.s_mid(), D::from(1.0)];
+            for (i, r) in gait.node_residuals().into_iter().enumerate() {
+                out.node(r, at[i / 4], i % 4);
             }
         }
-        let points: Vec<[D; 5]> = (0..=n)
-            .map(|j| tr.eval(D::from(j as f64 / n as f64)))
+        let grid: Vec<(D, [D; 5])> = (0..=n)
+            .map(|j| {
+                let s = D::from(j as f64 / n as f64);
+                (s, tr.eval(s))
+            })
             .collect();
-        for y in &points {
-            out.push(Row::YddBound, y[2], -lim, lim);
+        for (s, y) in &grid {
+            out.sample(model, &flags, SampleRows::YddBound { lim }, *s, y)?;
         }
         if let Some(v) = st.speed {
             out.push(
@@ -229,60 +259,25 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         if self.stage == Stage::Feasibility {
             return Ok(());
         }
-        let inv: Vec<_> = points
-            .iter()
-            .map(|y| self.model.flat_inverse(y))
-            .collect::<Result<_, _>>()
-            .map_err(|e| EvalError(e.to_string()))?;
-        // Stages 1–4 share one row set (so each warm-starts the next with its
-        // multipliers); a row a stage does not impose gets infinite bounds.
-        const INF: f64 = f64::INFINITY;
-        let b = |on: bool, lo: f64, hi: f64| if on { (lo, hi) } else { (-INF, INF) };
-        let (fw, sw, ct) = (
-            self.stage.forward_stance(),
-            self.stage.swing(),
-            self.stage.contact(),
-        );
-        for p in &inv {
-            let (lo, hi) = b(fw, -INF, 0.0);
-            out.push(Row::StanceRate, p.dq[0], lo, hi);
+        for (s, y) in &grid {
+            out.sample(model, &flags, SampleRows::StanceRate, *s, y)?;
         }
         let s_r = x[gait::S_REV];
         let nb = (n / 3).max(4);
         for j in 1..=nb {
             let s = s_r * (j as f64 / nb as f64);
-            let p = self
-                .model
-                .flat_inverse(&tr.eval(s))
-                .map_err(|e| EvalError(e.to_string()))?;
-            let (lo, hi) = b(sw, -INF, 0.0);
-            out.push(Row::SwingBack, p.dq[0] + p.dq[1], lo, hi);
+            out.sample(model, &flags, SampleRows::SwingBack, s, &tr.eval(s))?;
         }
         // Forward part: 2n + 1 points clustered at both ends (Chebyshev–Lobatto),
         // where retraction before impact hides between uniform points.
         for j in 0..=2 * n {
             let sigma = 0.5 * (1.0 - (PI * j as f64 / (2 * n) as f64).cos());
             let s = s_r + (-s_r + 1.0) * sigma;
-            let p = self
-                .model
-                .flat_inverse(&tr.eval(s))
-                .map_err(|e| EvalError(e.to_string()))?;
-            let (lo, hi) = b(sw, 0.0, INF);
-            out.push(Row::SwingForward, p.dq[0] + p.dq[1], lo, hi);
+            out.sample(model, &flags, SampleRows::SwingForward, s, &tr.eval(s))?;
         }
-        for (j, p) in inv.iter().enumerate() {
-            let f = self.model.ground_reaction(&p.q, &p.dq, &p.ddq);
-            let (lo, hi) = b(ct, 0.0, INF);
-            out.push(Row::Normal, f[1], lo, hi);
-            if let Some(mu) = st.friction {
-                let (lo, hi) = b(ct, -INF, 0.0);
-                out.push(Row::Friction, f[0] - f[1] * mu, lo, hi);
-                out.push(Row::Friction, -f[0] - f[1] * mu, lo, hi);
-            }
-            if j > 0 && j < n {
-                let (lo, hi) = b(ct, 0.0, INF);
-                out.push(Row::Height, self.model.swing_foot(&p.q)[1], lo, hi);
-            }
+        for (j, (s, y)) in grid.iter().enumerate() {
+            let interior = j > 0 && j < n;
+            out.sample(model, &flags, SampleRows::Contact { interior }, *s, y)?;
         }
         // h near the feet passing (h = O((t − t_m)²) there): n/2 extra points
         // within ±0.1 of s_m (moving with it), s_m itself excluded.
@@ -291,14 +286,12 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         for j in 1..=nh {
             for sign in [-1.0, 1.0] {
                 let s = s_m + sign * 0.1 * (j as f64 / nh as f64);
-                let pt = self
-                    .model
-                    .flat_inverse(&tr.eval(s))
-                    .map_err(|e| EvalError(e.to_string()))?;
-                let (lo, hi) = b(ct, 0.0, INF);
-                out.push(Row::Height, self.model.swing_foot(&pt.q)[1], lo, hi);
+                out.sample(model, &flags, SampleRows::Height, s, &tr.eval(s))?;
             }
         }
+        const INF: f64 = f64::INFINITY;
+        let b = |on: bool, lo: f64, hi: f64| if on { (lo, hi) } else { (-INF, INF) };
+        let ct = flags.contact;
         let (lo, hi) = b(ct, 0.0, 0.0);
         out.push(Row::PinQ1, x[gait::Q1_MID], lo, hi);
         let (lo, hi) = b(ct, PI, PI);
@@ -317,45 +310,67 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         Ok(())
     }
 
-    /// `∫u² dt` (or the configured objective) on the optimiser's grid.
-    fn cost<D: Scalar>(&self, x: &[D]) -> Result<D, EvalError> {
-        let gait = self.decode(x)?;
+    /// The objective's integrand and its weights on the grid `s_j = j/n`:
+    /// `f = factor · Σ_j w_j term(y(s_j)) + extra` (see [`Self::objective_outer`]).
+    pub(crate) fn objective_terms_at(&self) -> (Term, Vec<f64>) {
         let n = self.grid();
-        let w = simpson(n);
+        if !self.stage.has_objective() {
+            return (Term::Proxy(self.proxy), simpson(n));
+        }
+        let w = match self.settings.objective {
+            Objective::SampleSum => vec![1.0; n + 1],
+            _ => simpson(n),
+        };
+        (Term::InputSquared, w)
+    }
+
+    /// `(factor, extra)` of the objective `f = factor · acc + extra`, where
+    /// `acc = Σ_j w_j term(y(s_j))` (see [`Self::objective_terms_at`]): the
+    /// parts that depend on the boundary variables only.
+    pub(crate) fn objective_outer<D: Scalar>(&self, x: &[D], gait: &Gait<D>) -> (D, D) {
+        // s_r only matters with the swing constraint: keep it put elsewhere.
+        let d = x[gait::S_REV] - self.x0[gait::S_REV];
+        let reg = if self.stage.swing() {
+            D::from(0.0)
+        } else {
+            d * d * 1e-6
+        };
+        if self.stage.has_objective() {
+            let scale = self.settings.objective_scale;
+            let factor = match self.settings.objective {
+                Objective::SampleSum => D::from(scale),
+                Objective::Energy => x[gait::PERIOD] * scale,
+                Objective::CostOfTransport => {
+                    x[gait::PERIOD] * scale / step_length(self.model, &gait.pre.0)
+                }
+            };
+            return (factor, reg);
+        }
+        // Feasibility: the linearised proxy of ∫u² (finite everywhere; for
+        // biped2 u ≈ ÿ − (1 − ε) y⁽⁴⁾, see `input_proxy`) times T, plus a
+        // pull towards the guess.
+        let mut pull = reg;
+        for (i, (&xi, &gi)) in x.iter().zip(&self.guess).enumerate().take(gait::FOURIER) {
+            if i != gait::S_REV {
+                let d = xi - gi;
+                pull += d * d * 1e-3;
+            }
+        }
+        (x[gait::PERIOD], pull)
+    }
+
+    /// The objective (see [`Self::objective_outer`]).
+    fn objective_value<D: Scalar>(&self, x: &[D]) -> Result<D, EvalError> {
+        let gait = self.decode(x)?;
+        let (term, w) = self.objective_terms_at();
+        let n = self.grid();
         let mut acc = D::from(0.0);
         for (j, wj) in w.iter().enumerate() {
             let y = gait.trajectory.eval(D::from(j as f64 / n as f64));
-            let p = self
-                .model
-                .flat_inverse(&y)
-                .map_err(|e| EvalError(e.to_string()))?;
-            let u2 = p.u[0] * p.u[0];
-            acc += match self.settings.objective {
-                Objective::SampleSum => u2,
-                _ => u2 * *wj,
-            };
+            acc += term.eval(self.model, &y)? * *wj;
         }
-        Ok(match self.settings.objective {
-            Objective::SampleSum => acc,
-            Objective::Energy => acc * x[gait::PERIOD],
-            Objective::CostOfTransport => {
-                acc * x[gait::PERIOD] / step_length(self.model, &gait.pre.0)
-            }
-        })
-    }
-}
-
-struct Sink<'r, D> {
-    values: Vec<D>,
-    rows: Option<&'r mut Vec<(Row, f64, f64)>>,
-}
-
-impl<D: Copy> Sink<'_, D> {
-    fn push(&mut self, row: Row, v: D, lo: f64, hi: f64) {
-        self.values.push(v);
-        if let Some(r) = self.rows.as_mut() {
-            r.push((row, lo, hi));
-        }
+        let (factor, extra) = self.objective_outer(x, &gait);
+        Ok(factor * acc + extra)
     }
 }
 
@@ -420,38 +435,7 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
         self.x0.clone()
     }
     fn objective<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D]) -> Result<D, EvalError> {
-        // s_r only matters with the swing constraint: keep it put elsewhere.
-        let d = x[gait::S_REV] - self.x0[gait::S_REV];
-        let reg = if self.stage.swing() {
-            D::from(0.0)
-        } else {
-            d * d * 1e-6
-        };
-        if self.stage.has_objective() {
-            return Ok(self.cost(x)? * self.settings.objective_scale + reg);
-        }
-        // Feasibility: the linearised proxy of ∫u² (finite everywhere; for
-        // biped2 u ≈ ÿ − (1 − ε) y⁽⁴⁾, see `input_proxy`), plus a pull
-        // towards the guess.
-        let gait = self.decode(x)?;
-        let n = self.grid();
-        let mut acc = D::from(0.0);
-        for (j, wj) in simpson(n).iter().enumerate() {
-            let y = gait.trajectory.eval(D::from(j as f64 / n as f64));
-            let u = y
-                .iter()
-                .zip(&self.proxy)
-                .fold(D::from(0.0), |a, (&yk, &ck)| a + yk * ck);
-            acc += u * u * *wj;
-        }
-        acc *= x[gait::PERIOD];
-        for (i, (&xi, &gi)) in x.iter().zip(&self.guess).enumerate().take(gait::FOURIER) {
-            if i != gait::S_REV {
-                let d = xi - gi;
-                acc += d * d * 1e-3;
-            }
-        }
-        Ok(acc + reg)
+        self.objective_value(x)
     }
     fn constraints<D: DualNum<Primitive = f64> + Copy>(
         &self,

@@ -1,0 +1,189 @@
+//! The gait NLP's rows that depend on the decision vector only through one
+//! sample `y … y⁽⁴⁾` of the flat output (the grid rows: (40), (38), (41),
+//! (36), (37), friction), the per-sample objective terms, and where rows
+//! go ([`Out`]).
+//!
+//! Stating these rows as functions of the sample alone is what lets the
+//! structured derivatives (`crate::structured`) chain a 5-input derivative
+//! of the model's flat inverse through the trajectory's own derivatives,
+//! instead of differentiating the whole NLP in every direction.
+
+use crate::problem::Row;
+use model_dsl::runtime::{Model, Scalar};
+use solver::EvalError;
+
+const INF: f64 = f64::INFINITY;
+
+/// Which rows a stage imposes (a row a stage does not impose gets infinite
+/// bounds, so stages 1–4 share one row set).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RowFlags {
+    /// (38) `q̇1 ≤ 0`.
+    pub forward_stance: bool,
+    /// (41 as meant).
+    pub swing: bool,
+    /// (36), (37), friction.
+    pub contact: bool,
+    /// Friction coefficient, when friction rows are wanted.
+    pub friction: Option<f64>,
+}
+
+/// `(lo, hi)` when `on`, free otherwise.
+fn bounds(on: bool, lo: f64, hi: f64) -> (f64, f64) {
+    if on { (lo, hi) } else { (-INF, INF) }
+}
+
+/// A group of rows at one sample.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum SampleRows {
+    /// (40) `|ÿ| ≤ lim`.
+    YddBound {
+        /// The bound.
+        lim: f64,
+    },
+    /// (38) `q̇1 ≤ 0`.
+    StanceRate,
+    /// (41) backward part `φ̇ ≤ 0`.
+    SwingBack,
+    /// (41) forward part `φ̇ ≥ 0`.
+    SwingForward,
+    /// (36) `N ≥ 0`, friction, and (37) `h ≥ 0` when `interior`.
+    Contact {
+        /// Whether the height row is included (not at the step's ends).
+        interior: bool,
+    },
+    /// (37) `h ≥ 0` alone.
+    Height,
+}
+
+impl SampleRows {
+    /// Push this group's rows at the sample `y` (time derivatives).
+    pub(crate) fn eval<M: Model, E: Scalar>(
+        self,
+        model: &M,
+        flags: &RowFlags,
+        y: &[E; 5],
+        push: &mut impl FnMut(Row, E, f64, f64),
+    ) -> Result<(), EvalError> {
+        if let SampleRows::YddBound { lim } = self {
+            push(Row::YddBound, y[2], -lim, lim);
+            return Ok(());
+        }
+        let p = model
+            .flat_inverse(y)
+            .map_err(|e| EvalError(e.to_string()))?;
+        match self {
+            SampleRows::YddBound { .. } => unreachable!("handled above"),
+            SampleRows::StanceRate => {
+                let (lo, hi) = bounds(flags.forward_stance, -INF, 0.0);
+                push(Row::StanceRate, p.dq[0], lo, hi);
+            }
+            SampleRows::SwingBack => {
+                let (lo, hi) = bounds(flags.swing, -INF, 0.0);
+                push(Row::SwingBack, p.dq[0] + p.dq[1], lo, hi);
+            }
+            SampleRows::SwingForward => {
+                let (lo, hi) = bounds(flags.swing, 0.0, INF);
+                push(Row::SwingForward, p.dq[0] + p.dq[1], lo, hi);
+            }
+            SampleRows::Contact { interior } => {
+                let f = model.ground_reaction(&p.q, &p.dq, &p.ddq);
+                let (lo, hi) = bounds(flags.contact, 0.0, INF);
+                push(Row::Normal, f[1], lo, hi);
+                if let Some(mu) = flags.friction {
+                    let (lo, hi) = bounds(flags.contact, -INF, 0.0);
+                    push(Row::Friction, f[0] - f[1] * mu, lo, hi);
+                    push(Row::Friction, -f[0] - f[1] * mu, lo, hi);
+                }
+                if interior {
+                    let (lo, hi) = bounds(flags.contact, 0.0, INF);
+                    push(Row::Height, model.swing_foot(&p.q)[1], lo, hi);
+                }
+            }
+            SampleRows::Height => {
+                let (lo, hi) = bounds(flags.contact, 0.0, INF);
+                push(Row::Height, model.swing_foot(&p.q)[1], lo, hi);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The integrand of the objective at one sample.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Term {
+    /// `u²` (the model's first input, from the flat inverse).
+    InputSquared,
+    /// `(Σ_k c_k y⁽ᵏ⁾)²`: the linearised proxy of `u²` (feasibility stage).
+    Proxy([f64; 5]),
+}
+
+impl Term {
+    /// The integrand at the sample `y`.
+    pub(crate) fn eval<M: Model, E: Scalar>(self, model: &M, y: &[E; 5]) -> Result<E, EvalError> {
+        match self {
+            Term::InputSquared => {
+                let p = model
+                    .flat_inverse(y)
+                    .map_err(|e| EvalError(e.to_string()))?;
+                Ok(p.u[0] * p.u[0])
+            }
+            Term::Proxy(c) => {
+                let u = y
+                    .iter()
+                    .zip(&c)
+                    .fold(E::from(0.0), |a, (&yk, &ck)| a + yk * ck);
+                Ok(u * u)
+            }
+        }
+    }
+}
+
+/// Where the rows of one evaluation go, in order.
+pub(crate) trait Out<D: Scalar> {
+    /// A row computed from the decision vector directly.
+    fn push(&mut self, row: Row, v: D, lo: f64, hi: f64);
+    /// The rows `kind` at normalised time `s`, where the trajectory is `y`.
+    fn sample<M: Model>(
+        &mut self,
+        model: &M,
+        flags: &RowFlags,
+        kind: SampleRows,
+        s: D,
+        y: &[D; 5],
+    ) -> Result<(), EvalError>;
+    /// A node row `v = y⁽ᵏ⁾(s) − (node data, free of the coefficients)`.
+    fn node(&mut self, v: D, s: D, k: usize);
+}
+
+/// The plain destination: values in `D` (and, on the dry run, the rows).
+pub(crate) struct Sink<'r, D> {
+    /// Values, in row order.
+    pub values: Vec<D>,
+    /// Row kinds and bounds, recorded on the dry run.
+    pub rows: Option<&'r mut Vec<(Row, f64, f64)>>,
+}
+
+impl<D: Scalar> Out<D> for Sink<'_, D> {
+    fn push(&mut self, row: Row, v: D, lo: f64, hi: f64) {
+        self.values.push(v);
+        if let Some(r) = self.rows.as_mut() {
+            r.push((row, lo, hi));
+        }
+    }
+    fn sample<M: Model>(
+        &mut self,
+        model: &M,
+        flags: &RowFlags,
+        kind: SampleRows,
+        _s: D,
+        y: &[D; 5],
+    ) -> Result<(), EvalError> {
+        kind.eval(model, flags, y, &mut |row, v, lo, hi| {
+            self.push(row, v, lo, hi)
+        })
+    }
+    fn node(&mut self, v: D, _s: D, _k: usize) {
+        self.push(Row::Node, v, 0.0, 0.0);
+    }
+}
