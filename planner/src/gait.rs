@@ -118,6 +118,32 @@ impl<D: Scalar> Trajectory<D> {
     }
 }
 
+impl<D: Scalar> Trajectory<D> {
+    /// The trajectory of `basis` with period `T`, mid time `t_m`, node
+    /// data (post-impact, mid, pre-impact; used by the seed family only)
+    /// and coefficients `c`.
+    pub fn new(basis: &Basis, period: D, t_m: D, nodes: [NodeData<D>; 3], c: &[D]) -> Self {
+        let [start, mid, end] = nodes;
+        match basis {
+            Basis::Fourier(b) => {
+                Trajectory::Seed(SeedTrajectory::new(period, t_m, start, mid, end, b, c))
+            }
+            Basis::Spline(b) => Trajectory::Spline(SplineTrajectory::new(period, t_m, *b, c)),
+        }
+    }
+}
+
+impl Trajectory<f64> {
+    /// `∂y⁽ᵏ⁾/∂c_i` at `s` for every trajectory coefficient `c_i` (both
+    /// families are linear in their coefficients).
+    pub fn coefficient_jets(&self, s: f64) -> Vec<[f64; 5]> {
+        match self {
+            Trajectory::Seed(t) => t.coefficient_jets(s),
+            Trajectory::Spline(t) => t.coefficient_jets(s),
+        }
+    }
+}
+
 /// The second coordinate that puts the contact point on the ground ahead
 /// of the stance foot for a first coordinate `q1` (`f64`): a scan of
 /// `q2 ∈ (0, 2π]` for sign changes of `z_c` with `x_c < 0`, each refined by
@@ -255,23 +281,7 @@ pub fn decode<M: Model, D: Scalar>(
     let (qmid, dqmid) = mid_state(x);
     let mid = model.flat_derivatives(&qmid, &dqmid)?;
     let end = model.flat_derivatives(&qm, &dqm)?;
-    let trajectory = match basis {
-        Basis::Fourier(b) => Trajectory::Seed(SeedTrajectory::new(
-            x[PERIOD],
-            x[T_MID],
-            start,
-            mid,
-            end,
-            b,
-            &x[FOURIER..],
-        )),
-        Basis::Spline(b) => Trajectory::Spline(SplineTrajectory::new(
-            x[PERIOD],
-            x[T_MID],
-            *b,
-            &x[FOURIER..],
-        )),
-    };
+    let trajectory = Trajectory::new(basis, x[PERIOD], x[T_MID], [start, mid, end], &x[FOURIER..]);
     Ok(Gait {
         trajectory,
         pre: (qm, dqm),

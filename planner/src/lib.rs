@@ -28,6 +28,7 @@ pub mod seed_basis;
 pub mod settings;
 pub mod simulate;
 pub mod stage;
+pub mod structured;
 pub mod verify;
 
 pub use bspline::{SplineBasis, SplineTrajectory};
@@ -38,7 +39,7 @@ pub use problem::{GaitProblem, Row};
 pub use reference::ReferenceBiped2;
 pub use samples::Sample;
 pub use seed_basis::SeedTrajectory;
-pub use settings::{BasisKind, Guess, Objective, PlanSettings, SettingsError};
+pub use settings::{BasisKind, Derivatives, Guess, Objective, PlanSettings, SettingsError};
 pub use simulate::{SimOptions, SimResult, simulate};
 pub use stage::Stage;
 pub use verify::{Metrics, Verification, verify};

@@ -6,9 +6,10 @@ use crate::gait;
 use crate::problem::GaitProblem;
 use crate::samples::Sample;
 use crate::settings::PlanSettings;
-use crate::settings::{Barrier, Hessian};
+use crate::settings::{Barrier, Derivatives, Hessian};
 use crate::simulate::SimResult;
 use crate::stage::Stage;
+use crate::structured::StructuredGait;
 use crate::verify::{self, Verification};
 use model_dsl::runtime::{Model, ModelError};
 use solver::{AutoDiff, HessianApprox, MuStrategy, Options, Status, WarmStart};
@@ -118,11 +119,12 @@ pub fn run_stage<M: Model>(
     } else {
         problem.relax_swing(relax);
     }
-    let nlp = AutoDiff::new(problem);
     let t0 = Instant::now();
-    let warm =
-        warm.filter(|w| w.lambda.len() == nlp.problem().rows().len() && w.x.len() == x0.len());
-    let sol = solver::solve(&nlp, options, warm);
+    let warm = warm.filter(|w| w.lambda.len() == problem.rows().len() && w.x.len() == x0.len());
+    let sol = match settings.derivatives {
+        Derivatives::Structured => solver::solve(&StructuredGait::new(problem), options, warm),
+        Derivatives::Autodiff => solver::solve(&AutoDiff::new(problem), options, warm),
+    };
     let solve_time = t0.elapsed();
     let x = if sol.x.iter().all(|v| v.is_finite()) {
         sol.x.clone()

@@ -183,7 +183,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         self.basis.len()
     }
 
-    fn decode<D: Scalar>(&self, x: &[D]) -> Result<Gait<D>, EvalError> {
+    pub(crate) fn decode<D: Scalar>(&self, x: &[D]) -> Result<Gait<D>, EvalError> {
         gait::decode(self.model, &self.basis, x).map_err(|e| EvalError(e.to_string()))
     }
 
@@ -239,14 +239,11 @@ impl<'a, M: Model> GaitProblem<'a, M> {
                 out.node(r, at[i / 4], i % 4);
             }
         }
-        let grid: Vec<(D, [D; 5])> = (0..=n)
-            .map(|j| {
-                let s = D::from(j as f64 / n as f64);
-                (s, tr.eval(s))
-            })
+        let grid: Vec<O::Sample> = (0..=n)
+            .map(|j| out.at(tr, D::from(j as f64 / n as f64)))
             .collect();
-        for (s, y) in &grid {
-            out.sample(model, &flags, SampleRows::YddBound { lim }, *s, y)?;
+        for y in &grid {
+            out.sample(model, &flags, SampleRows::YddBound { lim }, y)?;
         }
         if let Some(v) = st.speed {
             out.push(
@@ -259,25 +256,27 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         if self.stage == Stage::Feasibility {
             return Ok(());
         }
-        for (s, y) in &grid {
-            out.sample(model, &flags, SampleRows::StanceRate, *s, y)?;
+        for y in &grid {
+            out.sample(model, &flags, SampleRows::StanceRate, y)?;
         }
         let s_r = x[gait::S_REV];
         let nb = (n / 3).max(4);
         for j in 1..=nb {
             let s = s_r * (j as f64 / nb as f64);
-            out.sample(model, &flags, SampleRows::SwingBack, s, &tr.eval(s))?;
+            let y = out.at(tr, s);
+            out.sample(model, &flags, SampleRows::SwingBack, &y)?;
         }
         // Forward part: 2n + 1 points clustered at both ends (Chebyshev–Lobatto),
         // where retraction before impact hides between uniform points.
         for j in 0..=2 * n {
             let sigma = 0.5 * (1.0 - (PI * j as f64 / (2 * n) as f64).cos());
             let s = s_r + (-s_r + 1.0) * sigma;
-            out.sample(model, &flags, SampleRows::SwingForward, s, &tr.eval(s))?;
+            let y = out.at(tr, s);
+            out.sample(model, &flags, SampleRows::SwingForward, &y)?;
         }
-        for (j, (s, y)) in grid.iter().enumerate() {
+        for (j, y) in grid.iter().enumerate() {
             let interior = j > 0 && j < n;
-            out.sample(model, &flags, SampleRows::Contact { interior }, *s, y)?;
+            out.sample(model, &flags, SampleRows::Contact { interior }, y)?;
         }
         // h near the feet passing (h = O((t − t_m)²) there): n/2 extra points
         // within ±0.1 of s_m (moving with it), s_m itself excluded.
@@ -286,7 +285,8 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         for j in 1..=nh {
             for sign in [-1.0, 1.0] {
                 let s = s_m + sign * 0.1 * (j as f64 / nh as f64);
-                out.sample(model, &flags, SampleRows::Height, s, &tr.eval(s))?;
+                let y = out.at(tr, s);
+                out.sample(model, &flags, SampleRows::Height, &y)?;
             }
         }
         const INF: f64 = f64::INFINITY;

@@ -8,6 +8,7 @@
 //! of the model's flat inverse through the trajectory's own derivatives,
 //! instead of differentiating the whole NLP in every direction.
 
+use crate::gait::Trajectory;
 use crate::problem::Row;
 use model_dsl::runtime::{Model, Scalar};
 use solver::EvalError;
@@ -141,16 +142,19 @@ impl Term {
 
 /// Where the rows of one evaluation go, in order.
 pub(crate) trait Out<D: Scalar> {
+    /// What a flat-output sample is to this destination.
+    type Sample;
+    /// The sample of the trajectory `tr` at normalised time `s`.
+    fn at(&mut self, tr: &Trajectory<D>, s: D) -> Self::Sample;
     /// A row computed from the decision vector directly.
     fn push(&mut self, row: Row, v: D, lo: f64, hi: f64);
-    /// The rows `kind` at normalised time `s`, where the trajectory is `y`.
+    /// The rows `kind` at the sample `y`.
     fn sample<M: Model>(
         &mut self,
         model: &M,
         flags: &RowFlags,
         kind: SampleRows,
-        s: D,
-        y: &[D; 5],
+        y: &Self::Sample,
     ) -> Result<(), EvalError>;
     /// A node row `v = y⁽ᵏ⁾(s) − (node data, free of the coefficients)`.
     fn node(&mut self, v: D, s: D, k: usize);
@@ -165,6 +169,10 @@ pub(crate) struct Sink<'r, D> {
 }
 
 impl<D: Scalar> Out<D> for Sink<'_, D> {
+    type Sample = [D; 5];
+    fn at(&mut self, tr: &Trajectory<D>, s: D) -> [D; 5] {
+        tr.eval(s)
+    }
     fn push(&mut self, row: Row, v: D, lo: f64, hi: f64) {
         self.values.push(v);
         if let Some(r) = self.rows.as_mut() {
@@ -176,7 +184,6 @@ impl<D: Scalar> Out<D> for Sink<'_, D> {
         model: &M,
         flags: &RowFlags,
         kind: SampleRows,
-        _s: D,
         y: &[D; 5],
     ) -> Result<(), EvalError> {
         kind.eval(model, flags, y, &mut |row, v, lo, hi| {

@@ -83,6 +83,8 @@ pub struct SeedTrajectory<D> {
     newton: [D; 12],
     cos: Vec<D>,
     sin: Vec<D>,
+    /// Scale of each coefficient (`cos` then `sin`): `σ_i` in `c_i σ_i φ_i`.
+    scales: Vec<f64>,
 }
 
 impl<D: Scalar> SeedTrajectory<D> {
@@ -101,7 +103,9 @@ impl<D: Scalar> SeedTrajectory<D> {
         let sin = scaled[basis.n_cos..].to_vec();
         let mut cos = scaled;
         cos.truncate(basis.n_cos);
-        Self::raw(period, t_m, start, mid, end, cos, sin)
+        let mut t = Self::raw(period, t_m, start, mid, end, cos, sin);
+        t.scales.clone_from(&basis.scales);
+        t
     }
 
     /// Build with unscaled coefficients (`cos` for `k = 0..`, `sin` for `k = 1..`).
@@ -144,6 +148,7 @@ impl<D: Scalar> SeedTrajectory<D> {
             s_m,
             nodes,
             newton: c,
+            scales: vec![1.0; cos.len() + sin.len()],
             cos,
             sin,
         }
@@ -234,6 +239,38 @@ impl<D: Scalar> SeedTrajectory<D> {
     }
 }
 
+impl SeedTrajectory<f64> {
+    /// `∂y⁽ᵏ⁾/∂c_i` at `s` (time derivatives, `k = 0 … 4`) for each
+    /// coefficient `c_i` of `basis`: the family is linear in its
+    /// coefficients, `y = p(s) + m(s) Σ_i c_i σ_i φ_i(s)` (`σ_i` the
+    /// basis scales), so these depend on `T`, `s_m` and `s` only.
+    pub fn coefficient_jets(&self, s: f64) -> Vec<[f64; 5]> {
+        let m = self.multiplier(s);
+        let (s1, c1) = (s * (2.0 * PI)).sin_cos();
+        let (mut sk, mut ck) = (0.0, 1.0);
+        let (n_cos, n_sin) = (self.cos.len(), self.sin.len());
+        let mut cos = Vec::with_capacity(n_cos);
+        let mut sin = Vec::with_capacity(n_sin);
+        let n = n_cos.max(n_sin + 1);
+        for k in 0..n {
+            let w = 2.0 * PI * k as f64;
+            let wk = [1.0, w, w * w / 2.0, w.powi(3) / 6.0, w.powi(4) / 24.0];
+            if k < n_cos {
+                cos.push(Jet([ck, -sk * wk[1], -ck * wk[2], sk * wk[3], ck * wk[4]]));
+            }
+            if k >= 1 && k - 1 < n_sin {
+                sin.push(Jet([sk, ck * wk[1], -sk * wk[2], -ck * wk[3], sk * wk[4]]));
+            }
+            (sk, ck) = (sk * c1 + ck * s1, ck * c1 - sk * s1);
+        }
+        cos.iter()
+            .chain(&sin)
+            .zip(&self.scales)
+            .map(|(phi, &scale)| self.to_time(m.mul(phi).scale(scale)))
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -283,6 +320,49 @@ mod tests {
                 "k={k}: {fd} vs {}",
                 b[k + 1]
             );
+        }
+    }
+
+    #[test]
+    fn coefficient_jets_are_the_derivatives_in_the_coefficients() {
+        use num_dual::Dual64;
+        let b = FourierBasis::new(9);
+        let c: Vec<f64> = (0..9).map(|i| 0.3 * (i as f64 + 1.0).sin()).collect();
+        let (start, mid, end) = (
+            [0.1, -0.3, 0.2, 0.05],
+            [0.2, -0.2, -0.1, 0.3],
+            [-0.15, 0.4, -0.3, -0.2],
+        );
+        let lift = |d: [f64; 4]| d.map(Dual64::from_re);
+        let tr = SeedTrajectory::new(2.0, 0.8, start, mid, end, &b, &c);
+        for s in [0.0, 0.13, 0.4, 0.77, 1.0] {
+            let jets = tr.coefficient_jets(s);
+            assert_eq!(jets.len(), 9);
+            for (i, jet) in jets.iter().enumerate() {
+                let cd: Vec<Dual64> = c
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &v)| Dual64::new(v, if i == j { 1.0 } else { 0.0 }))
+                    .collect();
+                let td = SeedTrajectory::new(
+                    Dual64::from_re(2.0),
+                    Dual64::from_re(0.8),
+                    lift(start),
+                    lift(mid),
+                    lift(end),
+                    &b,
+                    &cd,
+                );
+                let want = td.eval(Dual64::from_re(s));
+                for k in 0..5 {
+                    let e = want[k].eps;
+                    assert!(
+                        (jet[k] - e).abs() <= 1e-12 * (1.0 + e.abs()),
+                        "s={s} i={i} k={k}: {} vs {e}",
+                        jet[k]
+                    );
+                }
+            }
         }
     }
 

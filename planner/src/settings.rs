@@ -37,6 +37,18 @@ pub enum Hessian {
     Lbfgs,
 }
 
+/// How the solver's first derivatives of the flat transcription are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Derivatives {
+    /// Chained through one flat-output sample (`planner::structured`):
+    /// a 5-direction sweep of the model per sample, a 10-direction sweep of
+    /// the trajectory and the basis jets for the coefficients.
+    Structured,
+    /// One num-dual sweep of the whole NLP per variable (`solver::AutoDiff`).
+    Autodiff,
+}
+
 /// Barrier-parameter rule of the solver.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -130,6 +142,8 @@ pub struct PlanSettings {
     pub swing_reversal_free: bool,
     /// Hessian of the Lagrangian used by the solver.
     pub hessian: Hessian,
+    /// How the first derivatives are computed (same values up to rounding).
+    pub derivatives: Derivatives,
     /// Solver iteration limit per stage.
     pub max_iter: usize,
     /// Solver tolerance (scaled KKT error for `Solved`).
@@ -181,6 +195,7 @@ impl Default for PlanSettings {
             friction: None,
             max_iter: 500,
             hessian: Hessian::Lbfgs,
+            derivatives: Derivatives::Structured,
             swing_homotopy: 0,
             swing_reversal_free: true,
             contact_homotopy: 0,
