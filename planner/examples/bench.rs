@@ -7,8 +7,9 @@
 //! num-dual's sweep of the whole NLP per variable (`"autodiff"`, the
 //! baseline), and prints per stage: iterations, restoration iterations,
 //! solve time, time per iteration and the evaluation / linear-algebra split.
-//! Then the derivative evaluations of the final stage's NLP at its solution,
-//! each path timed in the same run (ratios against the baseline).
+//! Then the derivative evaluations (gradient, Jacobian, Hessian of the
+//! Lagrangian) of the final stage's NLP at its solution, each path timed in
+//! the same run (ratios against the baseline).
 
 use planner::structured::StructuredGait;
 use planner::{Derivatives, GaitProblem, PlanSettings, StageResult};
@@ -101,8 +102,8 @@ fn time_it(mut f: impl FnMut()) -> f64 {
     t0.elapsed().as_secs_f64() / calls as f64
 }
 
-/// Gradient and Jacobian: structured vs num-dual sweeps (all threads and
-/// one thread); the Hessian of the Lagrangian (num-dual, for scale).
+/// Gradient, Jacobian and Hessian of the Lagrangian: structured vs
+/// num-dual sweeps (all threads and one thread).
 fn eval_bench(model: &models::Biped2, settings: &PlanSettings, stage: planner::Stage, x: &[f64]) {
     let make =
         || GaitProblem::new(model, settings, stage, x.to_vec(), x.to_vec()).expect("problem");
@@ -113,6 +114,7 @@ fn eval_bench(model: &models::Biped2, settings: &PlanSettings, stage: planner::S
     let lambda = vec![1.0; m];
     let mut jac = vec![0.0; ad.jacobian_structure().len()];
     let mut hess = vec![0.0; ad.hessian_structure().len()];
+    let mut hess_st = vec![0.0; st.hessian_structure().len()];
     let mut grad = vec![0.0; n];
     let mut g = vec![0.0; m];
     let f64_eval = time_it(|| ad.eval_g(x, &mut g).expect("g"));
@@ -129,13 +131,18 @@ fn eval_bench(model: &models::Biped2, settings: &PlanSettings, stage: planner::S
             time_it(|| ad.eval_jac_g(x, &mut jac).expect("jac")),
             time_it(|| ad1.eval_jac_g(x, &mut jac).expect("jac")),
         ),
+        (
+            "Hessian of L",
+            time_it(|| {
+                st.eval_hess_lag(x, 1.0, &lambda, &mut hess_st)
+                    .expect("hess")
+            }),
+            time_it(|| ad.eval_hess_lag(x, 1.0, &lambda, &mut hess).expect("hess")),
+            time_it(|| ad1.eval_hess_lag(x, 1.0, &lambda, &mut hess).expect("hess")),
+        ),
     ];
     println!("\nfinal-stage NLP, n = {n}, m = {m}: derivative evaluation at its solution");
-    println!(
-        "constraint values (f64): {:.3} ms; Hessian of L (num-dual, {threads} thr): {:.3} ms",
-        1e3 * f64_eval,
-        1e3 * time_it(|| ad.eval_hess_lag(x, 1.0, &lambda, &mut hess).expect("hess"))
-    );
+    println!("constraint values (f64): {:.3} ms", 1e3 * f64_eval);
     println!(
         "{:<12} {:>15} {:>14} {:>14} {:>9}",
         "",

@@ -260,13 +260,13 @@ impl<D: Scalar> SplineTrajectory<D> {
     }
 }
 
-impl SplineTrajectory<f64> {
+impl<D: Scalar> SplineTrajectory<D> {
     /// `∂y⁽ᵏ⁾/∂c_i` at `s` (time derivatives, `k = 0 … 4`) for every
     /// coefficient: the basis functions' own derivatives times `T⁻ᵏ`, zero
     /// outside the six functions non-zero at `s`.
-    pub fn coefficient_jets(&self, s: f64) -> Vec<[f64; 5]> {
+    pub fn coefficient_jets(&self, s: D) -> Vec<[D; 5]> {
         let l = self.basis.local(s);
-        let mut out = vec![[0.0; 5]; self.basis.len()];
+        let mut out = vec![[D::from(0.0); 5]; self.basis.len()];
         for j in 0..=P {
             out[l.first + j] = crate::jet::to_time(std::array::from_fn(|k| l.d[k][j]), self.period);
         }

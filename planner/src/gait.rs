@@ -133,10 +133,10 @@ impl<D: Scalar> Trajectory<D> {
     }
 }
 
-impl Trajectory<f64> {
+impl<D: Scalar> Trajectory<D> {
     /// `∂y⁽ᵏ⁾/∂c_i` at `s` for every trajectory coefficient `c_i` (both
     /// families are linear in their coefficients).
-    pub fn coefficient_jets(&self, s: f64) -> Vec<[f64; 5]> {
+    pub fn coefficient_jets(&self, s: D) -> Vec<[D; 5]> {
         match self {
             Trajectory::Seed(t) => t.coefficient_jets(s),
             Trajectory::Spline(t) => t.coefficient_jets(s),

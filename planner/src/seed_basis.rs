@@ -239,15 +239,15 @@ impl<D: Scalar> SeedTrajectory<D> {
     }
 }
 
-impl SeedTrajectory<f64> {
+impl<D: Scalar> SeedTrajectory<D> {
     /// `∂y⁽ᵏ⁾/∂c_i` at `s` (time derivatives, `k = 0 … 4`) for each
     /// coefficient `c_i` of `basis`: the family is linear in its
     /// coefficients, `y = p(s) + m(s) Σ_i c_i σ_i φ_i(s)` (`σ_i` the
     /// basis scales), so these depend on `T`, `s_m` and `s` only.
-    pub fn coefficient_jets(&self, s: f64) -> Vec<[f64; 5]> {
+    pub fn coefficient_jets(&self, s: D) -> Vec<[D; 5]> {
         let m = self.multiplier(s);
         let (s1, c1) = (s * (2.0 * PI)).sin_cos();
-        let (mut sk, mut ck) = (0.0, 1.0);
+        let (mut sk, mut ck) = (D::from(0.0), D::from(1.0));
         let (n_cos, n_sin) = (self.cos.len(), self.sin.len());
         let mut cos = Vec::with_capacity(n_cos);
         let mut sin = Vec::with_capacity(n_sin);
@@ -266,7 +266,7 @@ impl SeedTrajectory<f64> {
         cos.iter()
             .chain(&sin)
             .zip(&self.scales)
-            .map(|(phi, &scale)| self.to_time(m.mul(phi).scale(scale)))
+            .map(|(phi, &scale)| self.to_time(m.mul(phi).scale(D::from(scale))))
             .collect()
     }
 }

@@ -68,6 +68,26 @@ fn compare(m: &models::Biped2, s: &PlanSettings, x: &[f64], label: &str) {
             1e-9,
             &format!("{label} stage {stage:?} Jacobian"),
         );
+        // Hessian of the Lagrangian, multipliers of both signs and sizes.
+        let lambda: Vec<f64> = (0..mm)
+            .map(|i| (0.7 * i as f64 + 0.3).sin() * 2.0)
+            .collect();
+        // (Objective and constraint parts together: either wrong fails it.)
+        for (sigma, lam) in [(0.8, lambda)] {
+            let pat = ad.hessian_structure();
+            let mut vals = vec![0.0; pat.len()];
+            ad.eval_hess_lag(x, sigma, &lam, &mut vals).unwrap();
+            let mut want = vec![0.0; n * n];
+            for (&(i, j), v) in pat.iter().zip(&vals) {
+                want[i * n + j] += v;
+                if i != j {
+                    want[j * n + i] += v;
+                }
+            }
+            let got = st.lagrangian_hessian(x, sigma, &lam).unwrap();
+            let what = format!("{label} stage {stage:?} Hessian σ={sigma}");
+            close(&got, &want, 1e-8, &what);
+        }
     }
 }
 

@@ -23,8 +23,9 @@
 //! quantities (impact map, node data: cheap, once per point); node rows
 //! `y⁽ᵏ⁾(s) − data` get `B_i(s)` as their `c`-columns. The objective,
 //! `factor(a) · Σ_j w_j term(y(s_j)) + extra(a)`, is chained the same way.
-//! Results equal [`AutoDiff`]'s up to rounding (`tests/structured.rs`);
-//! the Hessian of the Lagrangian is still `AutoDiff`'s.
+//! The Hessian of the Lagrangian follows the same chain one order higher
+//! (`hessian.rs`). Results equal [`AutoDiff`]'s up to rounding
+//! (`tests/structured.rs`).
 
 use crate::gait::{self, Gait, Trajectory};
 use crate::problem::{GaitProblem, Row};
@@ -33,6 +34,8 @@ use crate::seed_basis::SeedTrajectory;
 use model_dsl::runtime::Model;
 use num_dual::DualSVec64;
 use solver::{AutoDiff, EvalError, Nlp};
+
+mod hessian;
 
 /// Number of non-coefficient variables (the boundary sweep's directions).
 const NA: usize = gait::FOURIER;
@@ -196,7 +199,7 @@ impl Out<Da> for Chain<'_> {
     }
 }
 
-/// The gait NLP with structured first derivatives (Hessian: [`AutoDiff`]).
+/// The gait NLP with structured exact derivatives (values: [`AutoDiff`]'s `f64` path).
 pub struct StructuredGait<'a, M: Model> {
     ad: AutoDiff<GaitProblem<'a, M>>,
 }
@@ -234,6 +237,17 @@ impl<'a, M: Model + Sync> StructuredGait<'a, M> {
             )));
         }
         Ok((out.values, out.jac))
+    }
+
+    /// The dense Hessian (row-major, both triangles) of
+    /// `obj_factor · f + Σ_r λ_r g_r` at `x`.
+    pub fn lagrangian_hessian(
+        &self,
+        x: &[f64],
+        obj_factor: f64,
+        lambda: &[f64],
+    ) -> Result<Vec<f64>, EvalError> {
+        hessian::hessian(self.problem(), x, obj_factor, lambda)
     }
 
     /// Objective value and gradient at `x`.
@@ -312,7 +326,8 @@ impl<M: Model + Sync> Nlp for StructuredGait<'_, M> {
         Ok(())
     }
     fn hessian_structure(&self) -> Vec<(usize, usize)> {
-        self.ad.hessian_structure()
+        let n = self.n_vars();
+        (0..n).flat_map(|i| (0..=i).map(move |j| (i, j))).collect()
     }
     fn eval_hess_lag(
         &self,
@@ -321,6 +336,15 @@ impl<M: Model + Sync> Nlp for StructuredGait<'_, M> {
         lambda: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        self.ad.eval_hess_lag(x, obj_factor, lambda, values)
+        let h = self.lagrangian_hessian(x, obj_factor, lambda)?;
+        finite(&h, "Hessian of the Lagrangian")?;
+        let n = x.len();
+        for (v, (i, j)) in values
+            .iter_mut()
+            .zip((0..n).flat_map(|i| (0..=i).map(move |j| (i, j))))
+        {
+            *v = h[i * n + j];
+        }
+        Ok(())
     }
 }
