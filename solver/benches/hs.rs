@@ -27,6 +27,14 @@ mod hs_more_a;
 #[path = "../tests/hs_more_b.rs"]
 mod hs_more_b;
 
+/// Literature optima where the tests assert another minimiser: hs002
+/// (x* = (1.2244, 1.5)), hs016 (x* = (0.5, 0.25)), hs020 (x* = (0.5, √3/2)).
+const LITERATURE: [(&str, f64); 3] = [
+    ("hs002", 0.0504261879),
+    ("hs016", 0.25),
+    ("hs020", 38.198729811),
+];
+
 fn time_solve(nlp: &dyn Nlp, opt: &Options) -> (solver::Solution, Duration) {
     let mut best = Duration::MAX;
     let mut reps = 0;
@@ -50,6 +58,14 @@ fn main() {
     all.extend(hs_more_a::all());
     all.extend(hs_more_b::all());
     all.sort_by(|a, b| a.0.cmp(b.0));
+    // The tests hold these three to the documented other local minimiser
+    // they reach from the standard start; the table compares with the
+    // literature optimum.
+    for (name, _, f_star) in all.iter_mut() {
+        if let Some(&(_, lit)) = LITERATURE.iter().find(|(n, _)| n == name) {
+            *f_star = lit;
+        }
+    }
     let exact = Options {
         log: false,
         ..Options::default()

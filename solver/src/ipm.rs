@@ -26,6 +26,14 @@ const CREEP_TRIALS: usize = 8;
 /// ... and this many such steps in a row at an infeasible point (`θ > θ_min`)
 /// send the iterate to restoration (the count of IPOPT's watchdog trigger).
 const CREEP_ITERS: usize = 10;
+/// Watchdog (IPOPT's `watchdog_shortened_iter_trigger`): after this many
+/// shortened steps in a row (more than one trial) ...
+const WATCHDOG_TRIGGER: usize = 10;
+/// ... up to this many full steps are taken without the acceptance tests
+/// (`watchdog_trial_iter_max`); if none of them is acceptable from the
+/// iterate where the watchdog started, that iterate is restored and searched
+/// from as usual.
+const WATCHDOG_TRIALS: usize = 3;
 /// Consecutive steps below `10 ε (1 + |w|)` in every component that end the
 /// run at an acceptable point once `μ` is at its floor.
 const TINY_STEPS_STOP: usize = 2;
@@ -60,6 +68,16 @@ fn reset_z(core: &Core, it: &mut Iterate, mu: f64) {
 
 fn max_step(dw: &[f64]) -> f64 {
     dw.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+}
+
+/// The watchdog's saved state.
+struct Watch {
+    it: Iterate,
+    point: Point,
+    derivs: Derivs,
+    reference: linesearch::Reference,
+    mu: f64,
+    trials: usize,
 }
 
 /// Lagrangian gradient in `x`: `∇f + J^T λ`.
@@ -104,6 +122,7 @@ pub(crate) fn run(
     };
     let mut linsol = ctx.backend.solver();
     let mut creep = 0usize;
+    let (mut shortened, mut watch, mut watch_blocked) = (0usize, None::<Watch>, false);
     let mut tiny_steps = 0usize;
     let mut delta_w_last = 0.0;
     let mut n_acceptable = 0;
@@ -227,6 +246,36 @@ pub(crate) fn run(
             ctx.ev.stats.restoration_iterations += 1;
         }
         let phi = core.phi(&it.w, &point, mu);
+        if watch.as_ref().is_some_and(|w| w.mu != mu) {
+            // The barrier problem changed: the reference no longer applies.
+            watch = None;
+        }
+        if watch.is_none()
+            && !watch_blocked
+            && shortened >= WATCHDOG_TRIGGER
+            && target.is_none()
+            && let Some((dw, _)) = &dir
+        {
+            log::debug!(
+                "watchdog after {shortened} shortened steps at theta {:e}",
+                point.theta
+            );
+            watch = Some(Watch {
+                it: it.clone(),
+                point: point.clone(),
+                derivs: derivs.clone(),
+                reference: linesearch::Reference {
+                    theta: point.theta,
+                    phi,
+                    gphi_d: gphi.iter().zip(dw).map(|(g, d)| g * d).sum(),
+                    alpha: core.ftb_primal(&it.w, dw, tau),
+                    theta_min,
+                },
+                mu,
+                trials: 0,
+            });
+        }
+        watch_blocked = false;
         let mut searched = match (&fac, dir) {
             (Some((f, _)), Some((dw, dlam))) => {
                 let inp = LsInput {
@@ -239,10 +288,45 @@ pub(crate) fn run(
                     tau,
                     theta_min,
                 };
-                linesearch::search(ctx, core, &inp, Dir { dw, dlam }, f, &mut filter).ok()
+                let d = Dir { dw, dlam };
+                if watch.is_some() {
+                    linesearch::full_step(ctx, core, &inp, d)
+                } else {
+                    linesearch::search(ctx, core, &inp, d, f, &mut filter).ok()
+                }
             }
             _ => None,
         };
+        if let Some(wd) = watch.as_mut() {
+            let ok = searched.as_ref().is_some_and(|acc| {
+                let phi_t = core.phi(&acc.w, &acc.point, mu);
+                linesearch::acceptable_from(&filter, &wd.reference, acc.point.theta, phi_t)
+            });
+            wd.trials += 1;
+            if ok {
+                log::debug!("watchdog succeeded after {} trial steps", wd.trials);
+                watch = None;
+                shortened = 0;
+            } else if searched.is_none() || wd.trials >= WATCHDOG_TRIALS {
+                // Back to the stored iterate; search from it as usual.
+                log::debug!("watchdog failed after {} trial steps", wd.trials);
+                let reg = fac.as_ref().map_or(0.0, |(_, dw)| *dw);
+                let wd = watch.take().expect("watchdog active");
+                *it = wd.it;
+                point = wd.point;
+                derivs = wd.derivs;
+                shortened = 0;
+                creep = 0;
+                watch_blocked = true;
+                last = (0.0, 0.0, 0.0, 0, reg);
+                continue;
+            }
+        } else {
+            match &searched {
+                Some(acc) if acc.ls > 1 => shortened += 1,
+                _ => shortened = 0,
+            }
+        }
         let reg = fac.as_ref().map_or(0.0, |(_, dw)| *dw);
         // Creep detection: a run of heavily shortened steps at an infeasible
         // point is treated like a failed line search (restoration).

@@ -247,6 +247,58 @@ fn soc(
     None
 }
 
+/// The watchdog's reference: the iterate where it started, with the data the
+/// acceptance tests need.
+#[derive(Clone, Debug)]
+pub(crate) struct Reference {
+    pub(crate) theta: f64,
+    pub(crate) phi: f64,
+    /// `∇φ · d` of the direction computed there.
+    pub(crate) gphi_d: f64,
+    /// That direction's fraction-to-the-boundary step.
+    pub(crate) alpha: f64,
+    pub(crate) theta_min: f64,
+}
+
+/// The watchdog's trial step: the full fraction-to-the-boundary step along
+/// `dir`, taken without the filter and sufficient-decrease tests (only the
+/// evaluation must succeed).
+pub(crate) fn full_step(ctx: &mut Ctx, core: &Core, inp: &LsInput, dir: Dir) -> Option<Accepted> {
+    let alpha = core.ftb_primal(&inp.it.w, &dir.dw, inp.tau);
+    let wt = trial_w(&inp.it.w, &dir.dw, alpha);
+    let point = core.eval_point(ctx, &wt)?;
+    if !core.phi(&wt, &point, inp.mu).is_finite() {
+        return None;
+    }
+    let derivs = core.eval_derivs(ctx, &wt)?;
+    Some(Accepted {
+        w: wt,
+        point,
+        derivs,
+        alpha,
+        dir,
+        ls: 1,
+        filter_rejected: false,
+    })
+}
+
+/// Whether a point `(theta_t, phi_t)` passes the usual acceptance tests as a
+/// trial point of the reference iterate's line search (the watchdog's
+/// success test).
+pub(crate) fn acceptable_from(filter: &Filter, r: &Reference, theta_t: f64, phi_t: f64) -> bool {
+    accept(
+        filter,
+        r.theta,
+        r.phi,
+        r.gphi_d,
+        theta_t,
+        phi_t,
+        r.alpha,
+        r.theta_min,
+    )
+    .is_some()
+}
+
 /// Add the current point's corner to the filter (before restoration).
 pub(crate) fn add_current(filter: &mut Filter, theta: f64, phi: f64) {
     filter.add((1.0 - GAMMA_THETA) * theta, phi - GAMMA_PHI * theta);

@@ -74,3 +74,18 @@ hs_table! {
     hs099: Hs099 => -0.831079892e9, None;
     hs109: Hs109 => 5362.06928, None;
 }
+
+/// hs109's creeping line search: the watchdog (10 shortened steps in a row,
+/// then up to 3 full steps judged against the stored iterate) brings it from
+/// 172 iterations (126 in restoration, creep detection alone) to 102 (32).
+#[test]
+fn hs109_watchdog() {
+    let s = common::run(Hs109);
+    assert!(s.status.is_solved(), "{:?}", s.status);
+    assert!(
+        s.stats.iterations <= 120 && s.stats.restoration_iterations <= 50,
+        "{} iterations, {} in restoration",
+        s.stats.iterations,
+        s.stats.restoration_iterations
+    );
+}
