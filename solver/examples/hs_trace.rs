@@ -1,5 +1,5 @@
 //! Print the iteration log of named Hock–Schittkowski test problems:
-//! `cargo run --release -p solver --example hs_trace -- [--sparse] hs109 hs054`
+//! `cargo run --release -p solver --example hs_trace -- [--sparse] [--max-iter N] hs109 hs054`
 //! (`RUST_LOG`-style tracing is the `log` crate's, if a logger is installed).
 #![allow(clippy::duplicate_mod)]
 
@@ -37,8 +37,19 @@ fn main() {
         names.remove(k);
         opt.linear_solver = solver::LinearSolverChoice::Sparse;
     }
+    if let Some(k) = names.iter().position(|a| a == "--max-iter") {
+        names.remove(k);
+        match names.get(k).map(|v| v.parse::<usize>()) {
+            Some(Ok(v)) => opt.max_iter = v,
+            _ => {
+                eprintln!("--max-iter needs a count");
+                std::process::exit(2);
+            }
+        }
+        names.remove(k);
+    }
     if names.is_empty() {
-        eprintln!("usage: hs_trace [--sparse] NAME... (e.g. hs109)");
+        eprintln!("usage: hs_trace [--sparse] [--max-iter N] NAME... (e.g. hs109)");
         std::process::exit(2);
     }
     for name in names {

@@ -78,6 +78,9 @@ struct Watch {
     reference: linesearch::Reference,
     mu: f64,
     trials: usize,
+    /// The quasi-Newton memory at the stored iterate (the trial steps'
+    /// pairs are discarded with them).
+    lbfgs: Option<Lbfgs>,
 }
 
 /// Lagrangian gradient in `x`: `∇f + J^T λ`.
@@ -273,6 +276,7 @@ pub(crate) fn run(
                 },
                 mu,
                 trials: 0,
+                lbfgs: lbfgs.clone(),
             });
         }
         watch_blocked = false;
@@ -315,6 +319,7 @@ pub(crate) fn run(
                 *it = wd.it;
                 point = wd.point;
                 derivs = wd.derivs;
+                lbfgs = wd.lbfgs;
                 shortened = 0;
                 creep = 0;
                 watch_blocked = true;
