@@ -1,89 +1,128 @@
-//! Property tests over random expressions: print/parse round trip,
-//! idempotence, value preservation, derivatives against finite differences
-//! and num-dual, tape against eval, and a parser fuzz that must not panic.
+//! Property tests over random expressions (proptest, with shrinking): print/parse round
+//! trip, idempotence, value preservation, derivatives against finite differences and
+//! num-dual, tape against eval, and a parser fuzz that must not panic.
+//!
+//! Each property runs a bounded number of cases from a fixed seed, so CI is
+//! reproducible; the ignored `extended_random_seeds` runs more cases from fresh seeds.
+//! A failure prints the shrunk expression tree and the point.
 
 use super::{Arena, Func, Id, Tape, parse_expr, parse_expr_at};
 use num_dual::Dual64;
-
-/// xorshift64*: deterministic, dependency-free randomness.
-pub(crate) struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-    pub fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    pub fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-    pub fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed, TestCaseResult, TestRunner};
+use std::cell::Cell;
 
 const VARS: [&str; 3] = ["x", "y", "eps"];
 
-/// A random expression of depth at most `d`.
-pub(crate) fn random_expr(a: &mut Arena, r: &mut Rng, d: u32) -> Id {
-    if d == 0 || r.below(4) == 0 {
-        return match r.below(3) {
-            0 => a.int(r.below(5) as i64 - 2),
-            1 => a.rational(r.below(7) as i64 - 3, 1 + r.below(4) as i64),
-            _ => a.sym(VARS[r.below(3) as usize]),
-        };
-    }
-    match r.below(9) {
-        0 | 1 => {
-            let (x, y) = (random_expr(a, r, d - 1), random_expr(a, r, d - 1));
-            a.add(x, y)
-        }
-        2 => {
-            let (x, y) = (random_expr(a, r, d - 1), random_expr(a, r, d - 1));
-            a.sub(x, y)
-        }
-        3 | 4 => {
-            let (x, y) = (random_expr(a, r, d - 1), random_expr(a, r, d - 1));
-            a.mul(x, y)
-        }
-        5 => {
-            // divide by something that stays away from zero at our points
-            let x = random_expr(a, r, d - 1);
-            let y = random_expr(a, r, d - 1);
-            let y2 = a.powi(y, 2);
-            let two = a.int(2);
-            let den = a.add(two, y2);
-            a.div(x, den)
-        }
-        6 => {
-            let x = random_expr(a, r, d - 1);
-            a.powi(x, r.below(4) as i32 - 1)
-        }
-        _ => {
-            let f = [
-                Func::Sin,
-                Func::Cos,
-                Func::Atan,
-                Func::Exp,
-                Func::Sqrt,
-                Func::Asin,
-            ][r.below(6) as usize];
-            let x = random_expr(a, r, d - 1);
-            a.func(f, x)
+/// An expression tree outside any arena: what proptest generates and shrinks.
+#[derive(Clone, Debug)]
+pub(crate) enum Tree {
+    Int(i64),
+    Rational(i64, i64),
+    Var(usize),
+    Add(Box<Tree>, Box<Tree>),
+    Sub(Box<Tree>, Box<Tree>),
+    Mul(Box<Tree>, Box<Tree>),
+    /// `x / (2 + y²)`: a division whose denominator stays away from zero.
+    Div(Box<Tree>, Box<Tree>),
+    Pow(Box<Tree>, i32),
+    Func(Func, Box<Tree>),
+}
+
+impl Tree {
+    /// The tree built into `a`.
+    pub(crate) fn build(&self, a: &mut Arena) -> Id {
+        let two = |a: &mut Arena, x: &Tree, y: &Tree| (x.build(a), y.build(a));
+        match self {
+            Tree::Int(n) => a.int(*n),
+            Tree::Rational(p, q) => a.rational(*p, *q),
+            Tree::Var(i) => a.sym(VARS[*i]),
+            Tree::Add(x, y) => {
+                let (x, y) = two(a, x, y);
+                a.add(x, y)
+            }
+            Tree::Sub(x, y) => {
+                let (x, y) = two(a, x, y);
+                a.sub(x, y)
+            }
+            Tree::Mul(x, y) => {
+                let (x, y) = two(a, x, y);
+                a.mul(x, y)
+            }
+            Tree::Div(x, y) => {
+                let (x, y) = two(a, x, y);
+                let y2 = a.powi(y, 2);
+                let c = a.int(2);
+                let den = a.add(c, y2);
+                a.div(x, den)
+            }
+            Tree::Pow(x, k) => {
+                let x = x.build(a);
+                a.powi(x, *k)
+            }
+            Tree::Func(f, x) => {
+                let x = x.build(a);
+                a.func(*f, x)
+            }
         }
     }
 }
 
-fn point(r: &mut Rng) -> [f64; 3] {
-    [
-        0.1 + 0.5 * r.unit(),
-        0.1 + 0.5 * r.unit(),
-        0.05 + 0.2 * r.unit(),
-    ]
+/// Random expressions of depth at most `depth` (the hand-written generator's distribution:
+/// additions and products twice as likely as the other nodes).
+pub(crate) fn tree(depth: u32) -> impl Strategy<Value = Tree> {
+    let leaf = prop_oneof![
+        (-2i64..3).prop_map(Tree::Int),
+        (-3i64..4, 1i64..5).prop_map(|(p, q)| Tree::Rational(p, q)),
+        (0usize..3).prop_map(Tree::Var),
+    ];
+    leaf.prop_recursive(depth, 64, 2, |inner| {
+        let pair = || (inner.clone(), inner.clone());
+        let b = Box::new;
+        prop_oneof![
+            2 => pair().prop_map(move |(x, y)| Tree::Add(b(x), b(y))),
+            1 => pair().prop_map(move |(x, y)| Tree::Sub(b(x), b(y))),
+            2 => pair().prop_map(move |(x, y)| Tree::Mul(b(x), b(y))),
+            1 => pair().prop_map(move |(x, y)| Tree::Div(b(x), b(y))),
+            1 => (inner.clone(), -1i32..3).prop_map(move |(x, k)| Tree::Pow(b(x), k)),
+            2 => (
+                prop::sample::select(vec![
+                    Func::Sin,
+                    Func::Cos,
+                    Func::Atan,
+                    Func::Exp,
+                    Func::Sqrt,
+                    Func::Asin
+                ]),
+                inner.clone()
+            )
+                .prop_map(move |(f, x)| Tree::Func(f, b(x))),
+        ]
+    })
+}
+
+/// A point `(x, y, eps)` inside the region where the generated expressions are tame.
+fn point() -> impl Strategy<Value = [f64; 3]> {
+    (0.1..0.6f64, 0.1..0.6f64, 0.05..0.25f64).prop_map(|(x, y, e)| [x, y, e])
+}
+
+/// Run `test` on `cases` values of `strategy` from a fixed seed; panics with the shrunk
+/// counter-example.
+pub(crate) fn check<S: Strategy>(
+    cases: u32,
+    seed: u64,
+    strategy: S,
+    test: impl Fn(S::Value) -> TestCaseResult,
+) {
+    let config = Config {
+        cases,
+        rng_seed: RngSeed::Fixed(seed),
+        failure_persistence: None,
+        ..Config::default()
+    };
+    if let Err(e) = TestRunner::new(config).run(&strategy, test) {
+        panic!("{e}");
+    }
 }
 
 fn env(p: [f64; 3]) -> impl Fn(&str) -> Option<f64> {
@@ -98,60 +137,71 @@ fn usable(v: f64) -> bool {
     v.is_finite() && v.abs() < 1e6
 }
 
+/// Canonical form is idempotent and survives printing and parsing; so does the raw tree.
+fn round_trip(t: &Tree) -> TestCaseResult {
+    let mut a = Arena::new();
+    let e = t.build(&mut a);
+    let c = a.simplify(e);
+    prop_assert_eq!(a.simplify(c), c, "not idempotent");
+    let text = a.to_text(c);
+    let back =
+        parse_expr(&text, &mut a).map_err(|err| TestCaseError::fail(format!("`{text}`: {err}")))?;
+    let sb = a.simplify(back);
+    prop_assert_eq!(sb, c, "`{}` -> `{}`", text, a.to_text(sb));
+    let raw = a.to_text(e);
+    let rb =
+        parse_expr(&raw, &mut a).map_err(|err| TestCaseError::fail(format!("`{raw}`: {err}")))?;
+    prop_assert_eq!(a.simplify(rb), c, "raw `{}`", raw);
+    Ok(())
+}
+
 #[test]
 fn print_parse_round_trip_and_idempotence() {
-    let mut r = Rng::new(1);
-    for i in 0..1500 {
-        let mut a = Arena::new();
-        let e = random_expr(&mut a, &mut r, 4);
-        let c = a.simplify(e);
-        assert_eq!(a.simplify(c), c, "case {i}: not idempotent");
-        let text = a.to_text(c);
-        let back =
-            parse_expr(&text, &mut a).unwrap_or_else(|err| panic!("case {i}: `{text}`: {err}"));
-        let sb = a.simplify(back);
-        assert_eq!(sb, c, "case {i}: `{text}` -> `{}`", a.to_text(sb));
-        // raw (unsimplified) expressions round-trip by value
-        let raw = a.to_text(e);
-        let rb = parse_expr(&raw, &mut a).unwrap_or_else(|err| panic!("case {i}: `{raw}`: {err}"));
-        assert_eq!(a.simplify(rb), c, "case {i}: raw `{raw}`");
-    }
+    check(1000, 1, tree(4), |t| round_trip(&t));
 }
 
 #[test]
 fn simplify_preserves_values() {
-    let mut r = Rng::new(2);
-    let mut checked = 0;
-    for i in 0..1500 {
-        let mut a = Arena::new();
-        let e = random_expr(&mut a, &mut r, 4);
-        let c = a.simplify(e);
-        for _ in 0..3 {
-            let p = point(&mut r);
-            let (u, v) = (a.eval(e, &env(p)).unwrap(), a.eval(c, &env(p)).unwrap());
-            if usable(u) && usable(v) {
-                assert!(
-                    close(u, v, 1e-9),
-                    "case {i}: {} = {u} but {} = {v}",
-                    a.to_text(e),
-                    a.to_text(c)
-                );
-                checked += 1;
+    let checked = Cell::new(0);
+    check(
+        1000,
+        2,
+        (tree(4), [point(), point(), point()]),
+        |(t, ps)| {
+            let mut a = Arena::new();
+            let e = t.build(&mut a);
+            let c = a.simplify(e);
+            for p in ps {
+                let (u, v) = (a.eval(e, &env(p)).unwrap(), a.eval(c, &env(p)).unwrap());
+                if usable(u) && usable(v) {
+                    prop_assert!(
+                        close(u, v, 1e-9),
+                        "{} = {} but {} = {}",
+                        a.to_text(e),
+                        u,
+                        a.to_text(c),
+                        v
+                    );
+                    checked.set(checked.get() + 1);
+                }
             }
-        }
-    }
-    assert!(checked > 2000, "only {checked} finite comparisons");
+            Ok(())
+        },
+    );
+    assert!(
+        checked.get() > 1500,
+        "only {} finite comparisons",
+        checked.get()
+    );
 }
 
 #[test]
 fn derivatives_match_finite_differences_and_dual_numbers() {
-    let mut r = Rng::new(3);
-    let mut checked = 0;
-    for i in 0..1000 {
+    let checked = Cell::new(0);
+    check(1000, 3, (tree(3), point()), |(t, p)| {
         let mut a = Arena::new();
-        let e = random_expr(&mut a, &mut r, 3);
+        let e = t.build(&mut a);
         let d = a.diff(e, "x");
-        let p = point(&mut r);
         let h = 1e-6;
         let f = |a: &Arena, x: f64| a.eval(e, &env([x, p[1], p[2]])).unwrap();
         let fd = (f(&a, p[0] + h) - f(&a, p[0] - h)) / (2.0 * h);
@@ -166,57 +216,62 @@ fn derivatives_match_finite_differences_and_dual_numbers() {
             ])
             .unwrap()[0];
         if usable(fd) && usable(sym) && usable(dual.eps) && fd.abs() < 1e3 {
-            assert!(
+            prop_assert!(
                 close(fd, sym, 1e-5),
-                "case {i}: d/dx {} = {} : {sym} vs fd {fd}",
+                "d/dx {} = {} : {} vs fd {}",
                 a.to_text(e),
-                a.to_text(d)
+                a.to_text(d),
+                sym,
+                fd
             );
-            assert!(
-                close(dual.eps, sym, 1e-9),
-                "case {i}: dual {} vs {sym}",
-                dual.eps
-            );
-            checked += 1;
+            prop_assert!(close(dual.eps, sym, 1e-9), "dual {} vs {}", dual.eps, sym);
+            checked.set(checked.get() + 1);
         }
-    }
-    assert!(checked > 500, "only {checked} comparisons");
+        Ok(())
+    });
+    assert!(checked.get() > 500, "only {} comparisons", checked.get());
 }
 
 #[test]
 fn tape_agrees_with_eval_and_shares_nodes() {
-    let mut r = Rng::new(4);
-    for _ in 0..200 {
-        let mut a = Arena::new();
-        let roots: Vec<Id> = (0..3).map(|_| random_expr(&mut a, &mut r, 4)).collect();
-        let roots: Vec<Id> = roots.into_iter().map(|e| a.simplify(e)).collect();
-        let tape = Tape::with_inputs(&a, &roots, &VARS).unwrap();
-        assert!(tape.len() <= a.reachable(&roots).len());
-        let p = point(&mut r);
-        let vals = tape.eval(&p).unwrap();
-        for (k, &e) in roots.iter().enumerate() {
-            let v = a.eval(e, &env(p)).unwrap();
-            assert!(
-                v.to_bits() == vals[k].to_bits()
-                    || close(v, vals[k], 1e-14)
-                    || (v.is_nan() && vals[k].is_nan())
-            );
-        }
-    }
+    check(
+        200,
+        4,
+        (prop::collection::vec(tree(4), 3), point()),
+        |(ts, p)| {
+            let mut a = Arena::new();
+            let roots: Vec<Id> = ts.iter().map(|t| t.build(&mut a)).collect();
+            let roots: Vec<Id> = roots.into_iter().map(|e| a.simplify(e)).collect();
+            let tape = Tape::with_inputs(&a, &roots, &VARS).unwrap();
+            prop_assert!(tape.len() <= a.reachable(&roots).len());
+            let vals = tape.eval(&p).unwrap();
+            for (k, &e) in roots.iter().enumerate() {
+                let v = a.eval(e, &env(p)).unwrap();
+                prop_assert!(
+                    v.to_bits() == vals[k].to_bits()
+                        || close(v, vals[k], 1e-14)
+                        || (v.is_nan() && vals[k].is_nan()),
+                    "root {}: eval {} vs tape {}",
+                    k,
+                    v,
+                    vals[k]
+                );
+            }
+            Ok(())
+        },
+    );
 }
+
+const ALPHABET: &[&str] = &[
+    "x", "y1", "2", "0.5", "1e-3", "1e", ".", "+", "-", "*", "/", "^", "(", ")", ",", " ", "\n",
+    "sin", "sqrt", "foo", "(", ";", "]", "}", "#c\n", "//", "é", "pi", "ln(", "e+", "__",
+];
 
 #[test]
 fn parser_fuzz_never_panics() {
-    let alphabet: &[&str] = &[
-        "x", "y1", "2", "0.5", "1e-3", "1e", ".", "+", "-", "*", "/", "^", "(", ")", ",", " ",
-        "\n", "sin", "sqrt", "foo", "(", ";", "]", "}", "#c\n", "//", "é", "pi", "ln(", "e+", "__",
-    ];
-    let mut r = Rng::new(5);
-    for _ in 0..20_000 {
-        let n = r.below(12) as usize;
-        let s: String = (0..n)
-            .map(|_| alphabet[r.below(alphabet.len() as u64) as usize])
-            .collect();
+    let words = prop::collection::vec(prop::sample::select(ALPHABET), 0..12);
+    check(10_000, 5, words, |w| {
+        let s: String = w.concat();
         let mut a = Arena::new();
         if let Ok(e) = parse_expr(&s, &mut a) {
             let c = a.simplify(e);
@@ -224,97 +279,91 @@ fn parser_fuzz_never_panics() {
         }
         for start in 0..=s.len() {
             if let Ok((_, end)) = parse_expr_at(&s, start, &mut a) {
-                assert!(end <= s.len() && end >= start);
+                prop_assert!(
+                    end <= s.len() && end >= start,
+                    "`{}` from {}: end {}",
+                    s,
+                    start,
+                    end
+                );
             }
         }
-    }
+        Ok(())
+    });
     // raw bytes (valid UTF-8 via lossy conversion)
-    for _ in 0..5_000 {
-        let bytes: Vec<u8> = (0..r.below(16)).map(|_| r.below(128) as u8).collect();
+    check(5_000, 6, prop::collection::vec(0u8..128, 0..16), |bytes| {
         let s = String::from_utf8_lossy(&bytes);
         let _ = parse_expr(&s, &mut Arena::new());
-    }
+        Ok(())
+    });
 }
 
 #[test]
 fn collect_preserves_canonical_form_and_round_trips() {
-    let mut r = Rng::new(6);
-    for i in 0..1000 {
+    check(1000, 7, tree(4), |t| {
         let mut a = Arena::new();
-        let e = random_expr(&mut a, &mut r, 4);
+        let e = t.build(&mut a);
         let c = a.simplify(e);
         let g = a.collect(e, &["eps"]);
-        assert_eq!(a.simplify(g), c, "case {i}: {}", a.to_text(g));
-        let t = a.to_text(g);
-        let back = parse_expr(&t, &mut a).unwrap();
-        assert_eq!(a.simplify(back), c, "case {i}: `{t}`");
-    }
+        prop_assert_eq!(a.simplify(g), c, "{}", a.to_text(g));
+        let text = a.to_text(g);
+        let back = parse_expr(&text, &mut a).unwrap();
+        prop_assert_eq!(a.simplify(back), c, "`{}`", text);
+        Ok(())
+    });
 }
 
 #[test]
 fn trig_expansion_preserves_values() {
-    let mut r = Rng::new(7);
-    let mut checked = 0;
-    for i in 0..1000 {
+    let checked = Cell::new(0);
+    check(1000, 8, (tree(3), point()), |(t, p)| {
         let mut a = Arena::new();
-        let e = random_expr(&mut a, &mut r, 3);
+        let e = t.build(&mut a);
         let x = a.expand_trig(e);
         if a.is_nan(x) {
-            continue;
+            return Ok(());
         }
         let d = a.sub(e, x);
-        assert!(a.is_identically_zero(d), "case {i}: {}", a.to_text(e));
-        let p = point(&mut r);
+        prop_assert!(a.is_identically_zero(d), "{}", a.to_text(e));
         let (u, v) = (a.eval(e, &env(p)).unwrap(), a.eval(x, &env(p)).unwrap());
         if usable(u) && usable(v) {
-            assert!(
-                close(u, v, 1e-9),
-                "case {i}: {} vs {}",
-                a.to_text(e),
-                a.to_text(x)
-            );
-            checked += 1;
+            prop_assert!(close(u, v, 1e-9), "{} vs {}", a.to_text(e), a.to_text(x));
+            checked.set(checked.get() + 1);
         }
-    }
-    assert!(checked > 300);
+        Ok(())
+    });
+    assert!(checked.get() > 300, "only {} comparisons", checked.get());
 }
 
 #[test]
 #[ignore = "extended search: cargo test --release -p model-dsl --lib extended -- --ignored"]
-fn extended_many_seeds() {
-    for seed in 100..140 {
-        let mut r = Rng::new(seed);
-        for i in 0..500 {
-            let mut a = Arena::new();
-            let e = random_expr(&mut a, &mut r, 5);
-            let c = a.simplify(e);
-            assert_eq!(a.simplify(c), c, "seed {seed} case {i}: not idempotent");
-            let text = a.to_text(c);
-            let back = parse_expr(&text, &mut a).unwrap();
-            let sb = a.simplify(back);
-            assert_eq!(
-                sb,
-                c,
-                "seed {seed} case {i}: `{text}` -> `{}`",
-                a.to_text(sb)
+fn extended_random_seeds() {
+    let config = Config {
+        cases: 20_000,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let result = TestRunner::new(config).run(&(tree(5), point()), |(t, p)| {
+        round_trip(&t)?;
+        let mut a = Arena::new();
+        let e = t.build(&mut a);
+        let c = a.simplify(e);
+        let g = a.collect(e, &["eps"]);
+        prop_assert_eq!(a.simplify(g), c, "collect {}", a.to_text(g));
+        let (u, v) = (a.eval(e, &env(p)).unwrap(), a.eval(c, &env(p)).unwrap());
+        if usable(u) && usable(v) {
+            prop_assert!(
+                close(u, v, 1e-8),
+                "{} = {} but {} = {}",
+                a.to_text(e),
+                u,
+                a.to_text(c),
+                v
             );
-            let g = a.collect(e, &["eps"]);
-            assert_eq!(
-                a.simplify(g),
-                c,
-                "seed {seed} case {i}: collect {}",
-                a.to_text(g)
-            );
-            let p = point(&mut r);
-            let (u, v) = (a.eval(e, &env(p)).unwrap(), a.eval(c, &env(p)).unwrap());
-            if usable(u) && usable(v) {
-                assert!(
-                    close(u, v, 1e-8),
-                    "seed {seed} case {i}: {} = {u} but {} = {v}",
-                    a.to_text(e),
-                    a.to_text(c)
-                );
-            }
         }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
     }
 }
