@@ -153,55 +153,66 @@ fn singular_mass_matrix() {
 
 #[test]
 fn parser_fuzz_finds_no_panic() {
+    use proptest::prelude::*;
+    use proptest::sample::Index;
+    use std::cell::Cell;
     let alphabet: Vec<char> =
         "[](){}=,;+-*/^#\n q1q2eps0.7e-3_pi sin body point model é∂\t'\" on between"
             .chars()
             .collect();
-    let mut rng = common::Rng::new(99);
-    let mut errors = 0;
-    for round in 0..1000 {
-        // The new syntax too: inputs between bodies, damping, scaled vectors, lets over
-        // coordinates, no contact.
-        let base = [
-            model_dsl::BIPED2_SOURCE,
-            model_dsl::COMPASS_SOURCE,
-            include_str!("../models/acrobot.model"),
-            include_str!("../models/torso_biped.model"),
-        ][round % 4];
+    // The new syntax too: inputs between bodies, damping, scaled vectors, lets over
+    // coordinates, no contact.
+    let bases = [
+        model_dsl::BIPED2_SOURCE,
+        model_dsl::COMPASS_SOURCE,
+        include_str!("../models/acrobot.model"),
+        include_str!("../models/torso_biped.model"),
+    ];
+    // One to six edits: replace, remove, insert a character, or cut up to 40 characters.
+    let edit = (
+        0..4u8,
+        any::<Index>(),
+        prop::sample::select(alphabet.clone()),
+        0..40usize,
+    );
+    let mutant = (
+        prop::sample::select(bases.to_vec()),
+        prop::collection::vec(edit, 1..7),
+    );
+    let errors = Cell::new(0);
+    common::check(1000, 99, mutant, |(base, edits)| {
         let mut s: Vec<char> = base.chars().collect();
-        for _ in 0..1 + rng.next_u64() % 6 {
-            let i = (rng.next_u64() as usize) % s.len();
-            let c = alphabet[(rng.next_u64() as usize) % alphabet.len()];
-            match rng.next_u64() % 4 {
+        for (op, at, c, cut) in edits {
+            let i = at.index(s.len());
+            match op {
                 0 => s[i] = c,
                 1 => {
                     s.remove(i);
                 }
                 2 => s.insert(i, c),
                 _ => {
-                    // Cut a random chunk.
-                    let j = (i + (rng.next_u64() as usize) % 40).min(s.len());
-                    s.drain(i..j);
+                    s.drain(i..(i + cut).min(s.len()));
                 }
             }
         }
         let text: String = s.into_iter().collect();
         if let Err(e) = Derivation::from_source("fuzz.model", &text) {
-            errors += 1;
+            errors.set(errors.get() + 1);
             let msg = e.to_string();
-            assert!(msg.starts_with("fuzz.model:"), "{msg}");
+            prop_assert!(msg.starts_with("fuzz.model:"), "{}", msg);
         }
-    }
+        Ok(())
+    });
     assert!(
-        errors > 200,
-        "the mutations should break most files ({errors})"
+        errors.get() > 200,
+        "the mutations should break most files ({})",
+        errors.get()
     );
     // Pure noise.
-    for _ in 0..500 {
-        let n = (rng.next_u64() % 80) as usize;
-        let text: String = (0..n)
-            .map(|_| alphabet[(rng.next_u64() as usize) % alphabet.len()])
-            .collect();
+    let noise = prop::collection::vec(prop::sample::select(alphabet), 0..80);
+    common::check(500, 100, noise, |chars| {
+        let text: String = chars.into_iter().collect();
         let _ = Derivation::from_source("noise.model", &text);
-    }
+        Ok(())
+    });
 }

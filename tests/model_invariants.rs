@@ -10,15 +10,14 @@ use model_dsl::Interpreted;
 use model_dsl::derive::calc::dt;
 use model_dsl::runtime::Model;
 use num_dual::Dual64;
+use std::cell::Cell;
 
 fn interp(src: &str) -> Interpreted {
     Interpreted::from_source("model", src).expect("model derives")
 }
 
 fn energy_is_conserved<M: Model>(m: &M, seed: u64) {
-    let mut rng = Rng::new(seed);
-    for _ in 0..6 {
-        let (mut q, mut dq) = state(&mut rng);
+    check(6, seed, state(), |(mut q, mut dq)| {
         let e0 = total_energy(m, &q, &dq);
         for _ in 0..2000 {
             rk4_step(m, &mut q, &mut dq, 1e-3);
@@ -29,7 +28,8 @@ fn energy_is_conserved<M: Model>(m: &M, seed: u64) {
             "{}: energy drift {e0} -> {e1}",
             m.name()
         );
-    }
+        Ok(())
+    });
 }
 
 #[test]
@@ -94,10 +94,8 @@ fn linear_momentum(m: &Interpreted, q: &[f64], dq: &[f64], zdot: [f64; 2]) -> [f
 }
 
 fn impact_laws_hold(m: &Interpreted, seed: u64) {
-    let mut rng = Rng::new(seed);
     let r = [1.0, 1.0, 0.0, -1.0]; // relabel matrix of both models (checked below)
-    for _ in 0..200 {
-        let (q, dq) = pre_impact_state(&mut rng);
+    check(200, seed, pre_impact_state(), |(q, dq)| {
         let im = m.impact(&q, &dq).unwrap();
         // Kinetic energy never increases.
         let t0 = m.kinetic_energy(&q, &dq);
@@ -175,7 +173,8 @@ fn impact_laws_hold(m: &Interpreted, seed: u64) {
             rel(a0, a1) < 1e-12,
             "trailing leg's angular momentum about the hip: {a0} -> {a1}"
         );
-    }
+        Ok(())
+    });
 }
 
 #[test]
@@ -204,12 +203,16 @@ fn impact_never_gains_energy_conserves_momenta_and_lands_on_the_surface() {
 fn flat_inverse_round_trips_and_satisfies_the_dynamics() {
     let compiled = models::Biped2::default();
     let interpreted = interp(model_dsl::BIPED2_SOURCE);
-    let mut rng = Rng::new(6);
-    let mut worst: f64 = 0.0;
-    for _ in 0..500 {
-        let q = vec![rng.uniform(-1.2, 1.2), rng.uniform(0.5, 5.5)];
-        let dq = vec![rng.uniform(-2.0, 2.0), rng.uniform(-3.0, 3.0)];
-        let y4 = rng.uniform(-2.0, 2.0);
+    let worst = Cell::new(0.0f64);
+    let cases = (
+        -1.2..1.2f64,
+        0.5..5.5f64,
+        -2.0..2.0f64,
+        -3.0..3.0f64,
+        -2.0..2.0f64,
+    );
+    check(500, 6, cases, |(q1, q2, dq1, dq2, y4)| {
+        let (q, dq) = (vec![q1, q2], vec![dq1, dq2]);
         let y = compiled.flat_derivatives(&q, &dq).unwrap();
         let yy = [y[0], y[1], y[2], y[3], y4];
         for p in [
@@ -217,9 +220,12 @@ fn flat_inverse_round_trips_and_satisfies_the_dynamics() {
             interpreted.flat_inverse(&yy).unwrap(),
         ] {
             for i in 0..2 {
-                worst = worst
-                    .max((p.q[i] - q[i]).abs())
-                    .max((p.dq[i] - dq[i]).abs());
+                worst.set(
+                    worst
+                        .get()
+                        .max((p.q[i] - q[i]).abs())
+                        .max((p.dq[i] - dq[i]).abs()),
+                );
             }
             // D q̈ + h = B u.
             let d = compiled.mass_matrix(&p.q);
@@ -230,8 +236,9 @@ fn flat_inverse_round_trips_and_satisfies_the_dynamics() {
                 assert!(r.abs() < 1e-9, "dynamics residual {r}");
             }
         }
-    }
-    assert!(worst < 1e-11, "flat round trip error {worst}");
+        Ok(())
+    });
+    assert!(worst.get() < 1e-11, "flat round trip error {}", worst.get());
     // Outside the domain (|ÿ| > 1) the inverse gives NaN, not an error.
     let p = compiled
         .flat_inverse(&[0.0f64, 0.0, 1.5, 0.0, 0.0])
@@ -240,7 +247,6 @@ fn flat_inverse_round_trips_and_satisfies_the_dynamics() {
 }
 
 fn agree<A: Model, B: Model>(a: &A, b: &B, seed: u64) {
-    let mut rng = Rng::new(seed);
     let close = |x: &[f64], y: &[f64], what: &str| {
         assert_eq!(x.len(), y.len());
         for (u, v) in x.iter().zip(y) {
@@ -252,9 +258,9 @@ fn agree<A: Model, B: Model>(a: &A, b: &B, seed: u64) {
     assert_eq!(a.parameters(), b.parameters());
     assert_eq!(a.input_map(), b.input_map());
     assert_eq!(a.is_flat(), b.is_flat());
-    for _ in 0..200 {
-        let (q, dq) = state(&mut rng);
-        let ddq = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)];
+    let cases = (state(), -1.0..1.0f64, -1.0..1.0f64, pre_impact_state());
+    check(200, seed, cases, |((q, dq), a1, a2, (qi, dqi))| {
+        let ddq = [a1, a2];
         close(&a.mass_matrix(&q), &b.mass_matrix(&q), "mass matrix");
         close(&a.bias(&q, &dq), &b.bias(&q, &dq), "bias");
         close(
@@ -268,7 +274,6 @@ fn agree<A: Model, B: Model>(a: &A, b: &B, seed: u64) {
             &b.ground_reaction(&q, &dq, &ddq),
             "ground reaction",
         );
-        let (qi, dqi) = pre_impact_state(&mut rng);
         let (ia, ib) = (a.impact(&qi, &dqi).unwrap(), b.impact(&qi, &dqi).unwrap());
         close(&ia.q_plus, &ib.q_plus, "q+");
         close(&ia.dq_plus, &ib.dq_plus, "dq+");
@@ -293,7 +298,8 @@ fn agree<A: Model, B: Model>(a: &A, b: &B, seed: u64) {
         } else {
             assert!(a.flat_inverse(&[0.0; 5]).is_err() && b.flat_inverse(&[0.0; 5]).is_err());
         }
-    }
+        Ok(())
+    });
 }
 
 #[test]
@@ -321,73 +327,77 @@ fn compiled_and_interpreted_agree() {
 #[test]
 fn dual_derivatives_through_generated_code_match_finite_differences() {
     let m = models::Biped2::default();
-    let mut rng = Rng::new(10);
     let fd = 1e-6;
-    for _ in 0..50 {
-        let (q, dq) = pre_impact_state(&mut rng);
-        for k in 0..2 {
-            let qd: Vec<Dual64> = q
-                .iter()
-                .enumerate()
-                .map(|(i, &v)| {
-                    if i == k {
-                        Dual64::from(v).derivative()
-                    } else {
-                        Dual64::from(v)
-                    }
-                })
-                .collect();
-            let dqd: Vec<Dual64> = dq.iter().map(|&v| Dual64::from(v)).collect();
-            let shift = |s: f64| {
-                let mut p = q.clone();
-                p[k] += s;
-                p
-            };
-            let (qp, qm) = (shift(fd), shift(-fd));
-            // Impact map (solved numerically in dual arithmetic) and flat output derivatives.
-            let id = m.impact(&qd, &dqd).unwrap();
-            let (ip, imn) = (m.impact(&qp, &dq).unwrap(), m.impact(&qm, &dq).unwrap());
-            for i in 0..2 {
-                let num = (ip.dq_plus[i] - imn.dq_plus[i]) / (2.0 * fd);
-                assert!(
-                    (id.dq_plus[i].eps - num).abs() < 1e-6,
-                    "d dq+[{i}]/dq{k}: {} vs {num}",
-                    id.dq_plus[i].eps
+    check(
+        50,
+        10,
+        (pre_impact_state(), -0.8..0.8f64),
+        |((q, dq), ydd)| {
+            for k in 0..2 {
+                let qd: Vec<Dual64> = q
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &v)| {
+                        if i == k {
+                            Dual64::from(v).derivative()
+                        } else {
+                            Dual64::from(v)
+                        }
+                    })
+                    .collect();
+                let dqd: Vec<Dual64> = dq.iter().map(|&v| Dual64::from(v)).collect();
+                let shift = |s: f64| {
+                    let mut p = q.clone();
+                    p[k] += s;
+                    p
+                };
+                let (qp, qm) = (shift(fd), shift(-fd));
+                // Impact map (solved numerically in dual arithmetic) and flat output derivatives.
+                let id = m.impact(&qd, &dqd).unwrap();
+                let (ip, imn) = (m.impact(&qp, &dq).unwrap(), m.impact(&qm, &dq).unwrap());
+                for i in 0..2 {
+                    let num = (ip.dq_plus[i] - imn.dq_plus[i]) / (2.0 * fd);
+                    assert!(
+                        (id.dq_plus[i].eps - num).abs() < 1e-6,
+                        "d dq+[{i}]/dq{k}: {} vs {num}",
+                        id.dq_plus[i].eps
+                    );
+                    let num = (ip.impulse[i] - imn.impulse[i]) / (2.0 * fd);
+                    assert!((id.impulse[i].eps - num).abs() < 1e-6);
+                }
+                let yd = m.flat_derivatives(&qd, &dqd).unwrap();
+                let (yp, ym) = (
+                    m.flat_derivatives(&qp, &dq).unwrap(),
+                    m.flat_derivatives(&qm, &dq).unwrap(),
                 );
-                let num = (ip.impulse[i] - imn.impulse[i]) / (2.0 * fd);
-                assert!((id.impulse[i].eps - num).abs() < 1e-6);
+                for i in 0..4 {
+                    assert!((yd[i].eps - (yp[i] - ym[i]) / (2.0 * fd)).abs() < 1e-6);
+                }
             }
-            let yd = m.flat_derivatives(&qd, &dqd).unwrap();
-            let (yp, ym) = (
-                m.flat_derivatives(&qp, &dq).unwrap(),
-                m.flat_derivatives(&qm, &dq).unwrap(),
+            // Flat inverse w.r.t. ÿ.
+            let y = [0.3, -0.2, ydd, 0.4, -0.5];
+            let yd = [
+                Dual64::from(y[0]),
+                Dual64::from(y[1]),
+                Dual64::from(y[2]).derivative(),
+                Dual64::from(y[3]),
+                Dual64::from(y[4]),
+            ];
+            let pd = m.flat_inverse(&yd).unwrap();
+            let mut yp = y;
+            yp[2] += fd;
+            let mut ym = y;
+            ym[2] -= fd;
+            let (pp, pm) = (m.flat_inverse(&yp).unwrap(), m.flat_inverse(&ym).unwrap());
+            let num = (pp.u[0] - pm.u[0]) / (2.0 * fd);
+            assert!(
+                (pd.u[0].eps - num).abs() < 1e-5 * num.abs().max(1.0),
+                "du/dydd {} vs {num}",
+                pd.u[0].eps
             );
-            for i in 0..4 {
-                assert!((yd[i].eps - (yp[i] - ym[i]) / (2.0 * fd)).abs() < 1e-6);
-            }
-        }
-        // Flat inverse w.r.t. ÿ.
-        let y = [0.3, -0.2, rng.uniform(-0.8, 0.8), 0.4, -0.5];
-        let yd = [
-            Dual64::from(y[0]),
-            Dual64::from(y[1]),
-            Dual64::from(y[2]).derivative(),
-            Dual64::from(y[3]),
-            Dual64::from(y[4]),
-        ];
-        let pd = m.flat_inverse(&yd).unwrap();
-        let mut yp = y;
-        yp[2] += fd;
-        let mut ym = y;
-        ym[2] -= fd;
-        let (pp, pm) = (m.flat_inverse(&yp).unwrap(), m.flat_inverse(&ym).unwrap());
-        let num = (pp.u[0] - pm.u[0]) / (2.0 * fd);
-        assert!(
-            (pd.u[0].eps - num).abs() < 1e-5 * num.abs().max(1.0),
-            "du/dydd {} vs {num}",
-            pd.u[0].eps
-        );
-    }
+            Ok(())
+        },
+    );
 }
 
 #[test]
@@ -399,9 +409,7 @@ fn dimensional_biped_matches_the_nondimensional_one() {
     let mut nd = models::Biped2::default();
     nd.set_parameter("eps", eps).unwrap();
     let tau = ((i + m * l * l) / (m * g * l)).sqrt();
-    let mut rng = Rng::new(18);
-    for _ in 0..100 {
-        let (q, dq) = pre_impact_state(&mut rng);
+    check(100, 18, pre_impact_state(), |(q, dq)| {
         let dq_dim = [dq[0] / tau, dq[1] / tau];
         let (a, b) = (
             nd.impact(&q, &dq).unwrap(),
@@ -427,7 +435,8 @@ fn dimensional_biped_matches_the_nondimensional_one() {
             p.u[0],
             pd.u[0] / (2.0 * m * g * l)
         );
-    }
+        Ok(())
+    });
 }
 
 /// A three-link biped with a torso (point masses at the hip, mid-legs and torso top):
@@ -460,32 +469,26 @@ fn three_link_biped_with_torso_derives_and_conserves() {
     let m = interp(TORSO);
     assert_eq!(m.dof(), 3);
     assert!(!m.is_flat());
-    let mut rng = Rng::new(19);
-    for _ in 0..4 {
-        let mut q = vec![
-            rng.uniform(-0.5, 0.5),
-            rng.uniform(2.0, 4.0),
-            rng.uniform(-0.5, 0.5),
-        ];
-        let mut dq = vec![
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-        ];
+    let swing = (
+        (-0.5..0.5f64, 2.0..4.0f64, -0.5..0.5f64),
+        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64),
+    );
+    check(4, 19, swing, |((q1, q2, q3), (dq1, dq2, dq3))| {
+        let (mut q, mut dq) = (vec![q1, q2, q3], vec![dq1, dq2, dq3]);
         let e0 = total_energy(&m, &q, &dq);
         for _ in 0..1000 {
             rk4_step(&m, &mut q, &mut dq, 1e-3);
         }
         assert!(rel(e0, total_energy(&m, &q, &dq)) < 1e-9);
-    }
-    for _ in 0..100 {
-        let q1 = rng.uniform(-0.6, -0.05);
-        let q = vec![q1, std::f64::consts::PI - 2.0 * q1, rng.uniform(-0.5, 0.5)];
-        let dq = vec![
-            rng.uniform(-1.5, 0.5),
-            rng.uniform(-2.0, 2.0),
-            rng.uniform(-1.0, 1.0),
-        ];
+        Ok(())
+    });
+    let pre = (
+        (-0.6..-0.05f64, -0.5..0.5f64),
+        (-1.5..0.5f64, -2.0..2.0f64, -1.0..1.0f64),
+    );
+    check(100, 20, pre, |((q1, q3), (dq1, dq2, dq3))| {
+        let q = vec![q1, std::f64::consts::PI - 2.0 * q1, q3];
+        let dq = vec![dq1, dq2, dq3];
         let im = m.impact(&q, &dq).unwrap();
         assert!(
             m.kinetic_energy(&im.q_plus, &im.dq_plus) <= m.kinetic_energy(&q, &dq) * (1.0 + 1e-12)
@@ -500,5 +503,6 @@ fn three_link_biped_with_torso_derives_and_conserves() {
         let l0 = angular_momentum(&m, &[], &q, &dq, [0.0, 0.0], foot);
         let l1 = angular_momentum(&m, &[], &q, &dq_old, im.trailing_foot_velocity, foot);
         assert!(rel(l0, l1) < 1e-12, "{l0} vs {l1}");
-    }
+        Ok(())
+    });
 }

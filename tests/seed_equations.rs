@@ -13,13 +13,12 @@ const EPS: f64 = 0.07;
 #[test]
 fn eq4_mass_matrix_and_gravity() {
     let m = models::Biped2::default();
-    let mut rng = Rng::new(11);
-    for _ in 0..100 {
-        let (q, dq) = state(&mut rng);
+    check(100, 11, state(), |(q, dq)| {
         assert_eq!(m.mass_matrix(&q), vec![1.0, EPS, EPS, EPS]);
         let h = m.bias(&q, &dq);
         assert!((h[0] + q[0].sin()).abs() < 1e-15 && h[1].abs() < 1e-15);
-    }
+        Ok(())
+    });
     assert_eq!(m.input_map(), vec![0.0, 1.0]);
 }
 
@@ -43,9 +42,7 @@ fn momenta(q: &[f64], dq: &[f64], dqp: &[f64]) -> (f64, f64) {
 #[test]
 fn eq17_eq18_impact_map_and_the_sign_of_the_reports_18() {
     let m = models::Biped2::default();
-    let mut rng = Rng::new(12);
-    for _ in 0..200 {
-        let (q, dq) = pre_impact_state(&mut rng);
+    check(200, 12, pre_impact_state(), |(q, dq)| {
         let im = m.impact(&q, &dq).unwrap();
         // (17)
         assert!((im.q_plus[0] - (q[0] + q[1] - PI)).abs() < 1e-14);
@@ -65,21 +62,22 @@ fn eq17_eq18_impact_map_and_the_sign_of_the_reports_18() {
                 "the report's (18) would conserve momentum here"
             );
         }
-    }
+        Ok(())
+    });
 }
 
 #[test]
 fn eq21_to_eq25_flat_inverse() {
     let m = models::Biped2::default();
-    let mut rng = Rng::new(13);
-    for _ in 0..200 {
-        let y = [
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-0.95, 0.95),
-            rng.uniform(-2.0, 2.0),
-            rng.uniform(-2.0, 2.0),
-        ];
+    let ys = (
+        -1.0..1.0f64,
+        -1.0..1.0f64,
+        -0.95..0.95f64,
+        -2.0..2.0f64,
+        -2.0..2.0f64,
+    );
+    check(200, 13, ys, |(y0, y1, y2, y3, y4)| {
+        let y = [y0, y1, y2, y3, y4];
         let p = m.flat_inverse(&y).unwrap();
         let s = (1.0 - y[2] * y[2]).sqrt();
         let q1 = y[2].asin(); // (21)
@@ -96,16 +94,16 @@ fn eq21_to_eq25_flat_inverse() {
         ] {
             assert!(rel(a, b) < 1e-11, "{a} vs {b}");
         }
-    }
+        Ok(())
+    });
 }
 
 #[test]
 fn eq26_eq27_ground_reaction_and_swing_foot_height() {
     let m = models::Biped2::default();
-    let mut rng = Rng::new(14);
-    for _ in 0..200 {
-        let (q, dq) = state(&mut rng);
-        let ddq = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)];
+    let cases = (state(), -1.0..1.0f64, -1.0..1.0f64);
+    check(200, 14, cases, |((q, dq), a1, a2)| {
+        let ddq = [a1, a2];
         // (27)
         let h = m.swing_foot(&q)[1];
         assert!((h - (q[0].cos() + (q[0] + q[1]).cos())).abs() < 1e-14);
@@ -116,5 +114,6 @@ fn eq26_eq27_ground_reaction_and_swing_foot_height() {
         // Independent check: N = total mass × (hip's vertical acceleration + g).
         let zdd = -q[0].sin() * ddq[0] - q[0].cos() * dq[0] * dq[0];
         assert!((n - (1.0 - 2.0 * EPS) * (zdd + 1.0 / (1.0 - 2.0 * EPS))).abs() < 1e-13);
-    }
+        Ok(())
+    });
 }

@@ -1,27 +1,29 @@
-//! Shared helpers for the model tests: a small deterministic RNG, RK4, state samplers.
+//! Shared helpers for the model tests: a proptest runner with fixed seeds, RK4, state
+//! strategies.
 #![allow(dead_code)]
 
 use model_dsl::runtime::{Model, Scalar};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed, TestCaseResult, TestRunner};
 use std::f64::consts::PI;
 
-/// xorshift64* — deterministic, no dependency.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    /// Uniform in `[lo, hi)`.
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+/// Run `test` on `cases` values drawn from `strategy` with a fixed seed (reproducible in
+/// CI); a failure (a `prop_assert!` or a panic) is shrunk and reported with the smallest
+/// input found.
+pub fn check<S: Strategy>(
+    cases: u32,
+    seed: u64,
+    strategy: S,
+    test: impl Fn(S::Value) -> TestCaseResult,
+) {
+    let config = Config {
+        cases,
+        rng_seed: RngSeed::Fixed(seed),
+        failure_persistence: None,
+        ..Config::default()
+    };
+    if let Err(e) = TestRunner::new(config).run(&strategy, test) {
+        panic!("{e}");
     }
 }
 
@@ -61,20 +63,17 @@ pub fn rk4_step<M: Model>(m: &M, q: &mut [f64], dq: &mut [f64], dt: f64) {
     }
 }
 
-/// A random pre-impact state on the surface `2 q1 + q2 = π` (stance leg behind, walking
-/// towards −x as in the seed: `q1 < 0`).
-pub fn pre_impact_state(rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
-    let q1 = rng.uniform(-0.7, -0.05);
-    let q = vec![q1, PI - 2.0 * q1];
-    let dq = vec![rng.uniform(-1.5, 0.5), rng.uniform(-2.0, 2.0)];
-    (q, dq)
+/// Pre-impact states on the surface `2 q1 + q2 = π` (stance leg behind, walking towards
+/// −x as in the seed: `q1 < 0`).
+pub fn pre_impact_state() -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
+    (-0.7..-0.05f64, -1.5..0.5f64, -2.0..2.0f64)
+        .prop_map(|(q1, dq1, dq2)| (vec![q1, PI - 2.0 * q1], vec![dq1, dq2]))
 }
 
-/// A random swing-phase state.
-pub fn state(rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
-    let q = vec![rng.uniform(-0.8, 0.8), rng.uniform(1.0, 5.0)];
-    let dq = vec![rng.uniform(-1.5, 1.5), rng.uniform(-2.0, 2.0)];
-    (q, dq)
+/// Swing-phase states of a two-coordinate biped.
+pub fn state() -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
+    (-0.8..0.8f64, 1.0..5.0f64, -1.5..1.5f64, -2.0..2.0f64)
+        .prop_map(|(q1, q2, dq1, dq2)| (vec![q1, q2], vec![dq1, dq2]))
 }
 
 /// Relative difference with an absolute floor of 1.
