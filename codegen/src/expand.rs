@@ -4,13 +4,25 @@ use model_dsl::Derivation;
 use model_dsl::rustgen::{generate, stubs};
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// Expand `model!("file.model")`, the path taken relative to `base`.
-pub fn expand(input: TokenStream, base: &Path) -> syn::Result<TokenStream> {
-    let lit: syn::LitStr = syn::parse2(input)?;
+/// Expand `model!("file.model")`, the path taken relative to the first of `bases` where
+/// it exists (errors name it under the first base when it exists nowhere).
+pub fn expand(input: TokenStream, bases: &[PathBuf]) -> syn::Result<TokenStream> {
+    let lit: syn::LitStr = syn::parse2(input).map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            format!("{e}: `model!` takes one string literal, the model file's path, e.g. `model!(\"biped2.model\")`"),
+        )
+    })?;
     let rel = lit.value();
-    let path = base.join(&rel);
+    let candidates: Vec<PathBuf> = bases.iter().map(|b| b.join(&rel)).collect();
+    let path = candidates
+        .iter()
+        .find(|p| p.is_file())
+        .or(candidates.first())
+        .cloned()
+        .unwrap_or_else(|| PathBuf::from(&rel));
     let stem = Path::new(&rel)
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -19,9 +31,14 @@ pub fn expand(input: TokenStream, base: &Path) -> syn::Result<TokenStream> {
     let src = match std::fs::read_to_string(&path) {
         Ok(s) => s,
         Err(e) => {
+            let looked = if bases.len() > 1 {
+                "relative to CARGO_MANIFEST_DIR and to this source file's directory"
+            } else {
+                "relative to CARGO_MANIFEST_DIR"
+            };
             return Ok(error_with_stubs(
                 lit.span(),
-                &format!("{shown}: cannot read model file: {e}"),
+                &format!("`{rel}`: cannot read model file ({looked}): {e}"),
                 &stem,
             ));
         }
@@ -34,7 +51,10 @@ pub fn expand(input: TokenStream, base: &Path) -> syn::Result<TokenStream> {
 pub fn expand_source(file: &str, src: &str, stem: &str, span: Span) -> TokenStream {
     let d = match Derivation::from_source(file, src) {
         Ok(d) => d,
-        Err(diag) => return error_with_stubs(span, &diag.to_string(), stem),
+        Err(diag) => {
+            let name = declared_name(src).unwrap_or(stem);
+            return error_with_stubs(span, &diag.to_string(), name);
+        }
     };
     let include = Path::new(file).is_absolute().then_some(file);
     let code = generate(&d, include);
@@ -46,6 +66,20 @@ pub fn expand_source(file: &str, src: &str, stem: &str, span: Span) -> TokenStre
             stem,
         ),
     }
+}
+
+/// The name on the file's `model NAME` line, read textually so that a file with errors
+/// elsewhere still gets stubs under the name its users write (`NAME::Name`).
+fn declared_name(src: &str) -> Option<&str> {
+    src.lines().find_map(|l| {
+        let l = l.split('#').next()?.trim();
+        let name = l.strip_prefix("model")?.trim();
+        let ok = !name.is_empty()
+            && l.len() > "model".len() + name.len()
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            && name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_');
+        ok.then_some(name)
+    })
 }
 
 fn error_with_stubs(span: Span, message: &str, stem: &str) -> TokenStream {
@@ -82,16 +116,30 @@ mod tests {
         assert!(text.contains("bad.model:3:"), "{text}");
         let file: syn::File = syn::parse2(ts).expect("stubs parse");
         assert!(quote!(#file).to_string().contains("pub struct Bad"));
+        // Stubs take the declared name, not the file's.
+        let ts = expand_source("x.model", src, "x", Span::call_site());
+        assert!(ts.to_string().contains("pub mod bad"), "{ts}");
+        assert_eq!(declared_name("# c\nmodel  my_bot # note\n"), Some("my_bot"));
+        assert_eq!(declared_name("modelx\nmodel 9a\n"), None);
     }
 
     #[test]
     fn relative_path_is_read_from_base() {
         let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
-        let ts = expand(quote!("compass.model"), &base).unwrap();
+        let elsewhere = Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf();
+        // Found under the second base.
+        let ts = expand(quote!("compass.model"), &[elsewhere.clone(), base.clone()]).unwrap();
         let text = ts.to_string();
         assert!(text.contains("include_bytes"), "{text}");
         assert!(text.contains("Compass"));
-        let missing = expand(quote!("nope.model"), &base).unwrap().to_string();
+        let missing = expand(quote!("nope.model"), &[elsewhere, base.clone()])
+            .unwrap()
+            .to_string();
         assert!(missing.contains("cannot read model file"));
+        // Named as written, with where it was looked for.
+        assert!(missing.contains("`nope.model`"), "{missing}");
+        assert!(missing.contains("CARGO_MANIFEST_DIR"), "{missing}");
+        let not_literal = expand(quote!(compass), &[base]).unwrap_err().to_string();
+        assert!(not_literal.contains("one string literal"), "{not_literal}");
     }
 }

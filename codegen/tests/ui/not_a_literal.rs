@@ -1,0 +1,4 @@
+// The input must be one string literal.
+codegen::model!(pendulum);
+
+fn main() {}
