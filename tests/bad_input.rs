@@ -216,3 +216,33 @@ fn parser_fuzz_finds_no_panic() {
         Ok(())
     });
 }
+
+#[test]
+fn a_line_ending_in_an_operator_is_blamed_on_that_line() {
+    // issue 11: `let m = 1/2 -` followed by the next statement.
+    let src = with("let m = 1/2 - eps", "let m = 1/2 -");
+    let l = line_of(&src, "let m");
+    let col = src.lines().nth(l - 1).unwrap().rfind('-').unwrap() + 1;
+    let e = err(&src);
+    assert!(
+        e.starts_with(&format!(
+            "bad.model:{l}:{col}: expected an operand after `-` at the end of the line"
+        )),
+        "{e}"
+    );
+}
+
+#[test]
+fn an_unclosed_brace_is_blamed_on_the_brace() {
+    let body = "body swing_leg { mass = m, com = hip, inertia = I, angle = q1 + q2 }";
+    let src = with(body, body.trim_end_matches(" }"));
+    let l = line_of(&src, "body swing_leg");
+    let col = src.lines().nth(l - 1).unwrap().find('{').unwrap() + 1;
+    let e = err(&src);
+    assert!(
+        e.starts_with(&format!(
+            "bad.model:{l}:{col}: unclosed `{{` of body `swing_leg`: expected `}}` before"
+        )),
+        "{e}"
+    );
+}

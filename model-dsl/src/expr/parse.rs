@@ -197,13 +197,20 @@ impl Parser<'_> {
         }
     }
 
-    /// Peek for an operand: at depth 0, line breaks and comments are skipped.
-    fn peek_operand(&mut self) -> (Tok, usize, usize) {
+    /// Peek for an operand: at depth 0, line breaks and comments are skipped (a line may
+    /// end with an operator). When the next line cannot continue the expression, the
+    /// error blames the operator that ends the line, not the next line.
+    fn peek_operand(&mut self) -> Result<(Tok, usize, usize), ParseError> {
+        let mut first_break = None;
         loop {
             let (t, off, len) = self.peek();
             if t != Tok::Break {
-                return (t, off, len);
+                if let Some(brk) = first_break {
+                    self.check_continuation(brk, &t, off, len)?;
+                }
+                return Ok((t, off, len));
             }
+            first_break.get_or_insert(off);
             let b = self.src.as_bytes();
             let mut i = off;
             if b[i] == b'\n' || b[i] == b'\r' {
@@ -215,6 +222,50 @@ impl Parser<'_> {
             }
             self.pos = i;
         }
+    }
+
+    /// After a line break in operand position (at byte `brk`): does the next line's
+    /// `t` at `off` continue the expression? It does not when it cannot start an operand
+    /// (end of input, `,`, `)`, `]`, …) or when it is a name or number followed by another
+    /// one, `=` or `{` (a new statement, e.g. `let b = 2`, or a body field).
+    fn check_continuation(
+        &self,
+        brk: usize,
+        t: &Tok,
+        off: usize,
+        len: usize,
+    ) -> Result<(), ParseError> {
+        let before = self.src[..brk].trim_end_matches([' ', '\t']);
+        let Some(op) = before.chars().next_back().filter(|c| "+-*/^".contains(*c)) else {
+            return Ok(());
+        };
+        let next_line = match t {
+            Tok::Eof => None,
+            Tok::Comma | Tok::RParen | Tok::Other(_) => Some(show(t, self.src, off, len)),
+            Tok::Ident(_) | Tok::Num(_) => {
+                let after = Parser {
+                    src: self.src,
+                    pos: off + len,
+                    depth: 0,
+                    nest: 0,
+                };
+                match after.peek() {
+                    (Tok::Ident(_) | Tok::Num(_) | Tok::Other('=' | '{'), o, l) => {
+                        Some(format!("`{}`", self.src[off..o + l].trim_end()))
+                    }
+                    _ => return Ok(()),
+                }
+            }
+            _ => return Ok(()),
+        };
+        let message = match next_line {
+            None => format!("expected an operand after `{op}`, found end of input"),
+            Some(found) => format!(
+                "expected an operand after `{op}` at the end of the line; the next line \
+                 starts with {found}, which does not continue the expression"
+            ),
+        };
+        Err(err(before.len() - op.len_utf8(), op.len_utf8(), message))
     }
 
     fn expr(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
@@ -271,7 +322,7 @@ impl Parser<'_> {
     }
 
     fn unary_inner(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
-        match self.peek_operand() {
+        match self.peek_operand()? {
             (Tok::Op(b'-'), off, _) => {
                 self.pos = off + 1;
                 let x = self.unary(a)?;
@@ -296,7 +347,7 @@ impl Parser<'_> {
     }
 
     fn atom(&mut self, a: &mut Arena) -> Result<Id, ParseError> {
-        let (tok, off, len) = self.peek_operand();
+        let (tok, off, len) = self.peek_operand()?;
         match tok {
             Tok::Num(s) => {
                 let r = parse_decimal(&s)

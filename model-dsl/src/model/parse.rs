@@ -72,6 +72,24 @@ fn blank_comments(src: &str) -> String {
     out
 }
 
+/// The statement keywords (a body field never has one of these names).
+const STATEMENTS: &[&str] = &[
+    "model",
+    "coordinates",
+    "param",
+    "let",
+    "gravity",
+    "point",
+    "body",
+    "input",
+    "spring",
+    "potential",
+    "damping",
+    "contact",
+    "relabel",
+    "flat",
+];
+
 struct Parser<'a> {
     file: &'a str,
     src: &'a str,
@@ -405,7 +423,18 @@ impl Parser<'_> {
 
     fn body(&mut self, start: usize) -> PResult<Body> {
         let name = self.ident("a body name")?;
+        self.skip_blank();
+        let brace = self.here();
         self.expect('{')?;
+        let unclosed = |this: &Self, before: &str| {
+            this.err(
+                brace,
+                format!(
+                    "unclosed `{{` of body `{}`: expected `}}` before {before}",
+                    name.text
+                ),
+            )
+        };
         let (mut mass, mut com, mut inertia, mut angle) = (None, None, None, None);
         loop {
             self.skip_lines();
@@ -416,12 +445,16 @@ impl Parser<'_> {
                 break;
             }
             if self.peek().is_none() {
-                return self.err(
-                    self.here(),
-                    format!("expected `}}` closing body `{}`", name.text),
-                );
+                return unclosed(self, "the end of the file");
             }
             let key = self.ident("`mass`, `com`, `inertia`, `angle` or `}`")?;
+            if STATEMENTS.contains(&key.text.as_str()) {
+                let line = self.src[..key.span.start].matches('\n').count() + 1;
+                return unclosed(
+                    self,
+                    &format!("the `{}` statement on line {line}", key.text),
+                );
+            }
             self.expect('=')?;
             let dup = |this: &Self, taken: bool| {
                 if taken {

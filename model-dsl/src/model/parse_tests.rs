@@ -61,3 +61,62 @@ fn errors_point_at_the_offending_token() {
         "t.model:1:10: expected an expression, found end of file"
     );
 }
+
+#[test]
+fn a_dangling_operator_is_blamed_on_its_own_line() {
+    // The issue's case: `1/2 -` at the end of a line, then a new statement.
+    assert_eq!(
+        parse_err("model a\ncoordinates q1\nlet a = 1/2 -\n\nparam m = 2\n"),
+        "t.model:3:13: expected an operand after `-` at the end of the line; the next line \
+         starts with `param m`, which does not continue the expression"
+    );
+    // Through a comment, inside a body, inside a vector, at the end of the file.
+    let e = parse_err("model a\ncoordinates q1\nlet a = q1 + # c\nlet b = 2\n");
+    assert!(
+        e.starts_with("t.model:3:12: expected an operand after `+`"),
+        "{e}"
+    );
+    let e = parse_err("model a\ncoordinates q1\nbody b {\n  mass = 2 *\n  com = [q1, 0]\n}\n");
+    assert!(
+        e.starts_with("t.model:4:12: expected an operand after `*`"),
+        "{e}"
+    );
+    assert!(e.contains("`com =`"), "{e}");
+    let e = parse_err("model a\ncoordinates q1\npoint p = [q1 +\n, 0]\n");
+    assert!(
+        e.starts_with("t.model:3:15: expected an operand after `+`"),
+        "{e}"
+    );
+    let e = parse_err("model a\ncoordinates q1\nlet a = q1 ^\n\n");
+    assert_eq!(
+        e,
+        "t.model:3:12: expected an operand after `^`, found end of input"
+    );
+    // A real continuation still parses.
+    let m = parse_ok("model a\ncoordinates q1\nlet a = q1 +\n  2*q1 -\n  sin(q1)\nlet b = a\n");
+    assert_eq!(m.lets.len(), 2);
+    let m = parse_ok("model a\ncoordinates q1\nbody b { mass = 1 +\n 2, com = [q1 *\n 2, 0] }\n");
+    assert_eq!(m.bodies.len(), 1);
+}
+
+#[test]
+fn an_unclosed_brace_names_the_braces_line() {
+    assert_eq!(
+        parse_err(
+            "model a\ncoordinates q1\nbody b { mass = 1, com = [q1, 0]\nbody c { mass = 1, com = [q1, 0] }\n"
+        ),
+        "t.model:3:8: unclosed `{` of body `b`: expected `}` before the `body` statement on line 4"
+    );
+    let e =
+        parse_err("model a\ncoordinates q1\nbody b {\n  mass = 1\n  com = [q1, 0]\n\nlet u = 2\n");
+    assert!(
+        e.starts_with("t.model:3:8: unclosed `{` of body `b`"),
+        "{e}"
+    );
+    assert!(e.ends_with("before the `let` statement on line 7"), "{e}");
+    let e = parse_err("model a\ncoordinates q1\nbody b {\n  mass = 1\n  com = [q1, 0]\n");
+    assert_eq!(
+        e,
+        "t.model:3:8: unclosed `{` of body `b`: expected `}` before the end of the file"
+    );
+}
