@@ -2,8 +2,8 @@
 //! simplification, differentiation, solving for one variable, common
 //! subexpression elimination ([`Tape`]) and printers (text, LaTeX, Rust).
 //!
-//! * Build with [`parse_expr`] / [`parse_expr_at`] or the [`Arena`]
-//!   builders (`add`, `mul`, `div`, `pow`, `func`, …), which only fold
+//! * Build with [`parse_expr`] / [`parse_expr_at`] or the builders of [`Nodes`]
+//!   (through an [`Arena`]) (`add`, `mul`, `div`, `pow`, `func`, …), which only fold
 //!   numbers and flatten.
 //! * [`Arena::simplify`] gives the canonical form: an expanded numerator over
 //!   primitive polynomial factors, exact cancellation, `sin² → 1 - cos²`,
@@ -13,7 +13,7 @@
 //!   [`Arena::is_identically_zero`] additionally expands angle sums.
 //! * [`Arena::diff`] ([`DIFF_RULES`]), [`Arena::subst`], [`Arena::solve_for`],
 //!   [`Arena::cancel`] return canonical results.
-//! * [`Arena::display`] prints text (the model language), LaTeX or Rust;
+//! * [`Nodes::display`] (reached from an [`Arena`]) prints text (the model language), LaTeX or Rust;
 //!   [`Arena::collect`] gives a display form grouped by parameters
 //!   (`(1 - 2*eps)*(1 + cos(q2))/(1 - eps)`).
 //! * [`Tape`] evaluates many roots at once from a flat op list (generic over
@@ -30,6 +30,7 @@
 mod arena;
 mod diff;
 mod node;
+mod nodes;
 mod parse;
 mod print;
 mod simplify;
@@ -44,6 +45,7 @@ mod tests;
 pub use arena::Arena;
 pub use diff::{DIFF_RULES, DiffRule};
 pub use node::{FloatBits, Func, Id, Node, Rational, parse_decimal, rat_from_f64, rat_to_f64};
+pub use nodes::Nodes;
 pub use parse::{MAX_NESTING, ParseError, parse_expr, parse_expr_at};
 pub use print::{PrintMode, PrintOptions, Printed};
 pub use simplify::rules::{FUNC_RULES as SIMPLIFY_RULES, FuncRule, POWER_RULES, PowerRule};

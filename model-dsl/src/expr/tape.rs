@@ -5,8 +5,8 @@
 //! no hashing and no recursion, and [`Tape::to_rust`] prints one `let` per
 //! shared node.
 
-use super::arena::Arena;
 use super::node::{Func, Id, Node, rat_as_i64, rat_to_f64};
+use super::nodes::Nodes;
 use crate::runtime::Scalar;
 use std::collections::HashMap;
 use std::fmt::Write;
@@ -64,7 +64,7 @@ pub struct Tape {
 impl Tape {
     /// Tape of `roots`; its inputs are the free symbols in sorted order
     /// (see [`Tape::inputs`]).
-    pub fn new(arena: &Arena, roots: &[Id]) -> Self {
+    pub fn new(arena: &Nodes, roots: &[Id]) -> Self {
         let mut names = std::collections::BTreeSet::new();
         for &r in roots {
             names.extend(arena.free_symbols(r));
@@ -75,7 +75,7 @@ impl Tape {
 
     /// Tape of `roots` with a fixed input order. Fails if some free symbol
     /// is not among `inputs` (unused inputs are fine).
-    pub fn with_inputs(arena: &Arena, roots: &[Id], inputs: &[&str]) -> Result<Self, EvalError> {
+    pub fn with_inputs(arena: &Nodes, roots: &[Id], inputs: &[&str]) -> Result<Self, EvalError> {
         for &r in roots {
             for s in arena.free_symbols(r) {
                 if !inputs.contains(&s.as_str()) {
@@ -87,7 +87,7 @@ impl Tape {
         Ok(Self::build(arena, roots, &names))
     }
 
-    fn build(arena: &Arena, roots: &[Id], names: &[String]) -> Self {
+    fn build(arena: &Nodes, roots: &[Id], names: &[String]) -> Self {
         let order = arena.reachable(roots);
         let mut slot: HashMap<Id, u32> = HashMap::with_capacity(order.len());
         let mut ops = Vec::with_capacity(order.len());
@@ -302,7 +302,7 @@ pub fn apply<D: Scalar>(f: Func, x: D) -> D {
     }
 }
 
-impl Arena {
+impl Nodes {
     /// Evaluate `e`, looking symbols up in `env` (`pi` defaults to π).
     pub fn eval<D: Scalar>(&self, e: Id, env: &dyn Fn(&str) -> Option<D>) -> Result<D, EvalError> {
         let tape = Tape::new(self, &[e]);

@@ -2,11 +2,11 @@
 
 use super::text::{P_ADD, P_ATOM, P_MUL, P_POW, reading_order};
 use super::{Fraction, PrintOptions, fraction};
-use crate::expr::arena::Arena;
 use crate::expr::node::{Func, Id, Node, Rational};
+use crate::expr::nodes::Nodes;
 use num_traits::{One, Signed};
 
-pub(super) fn print(a: &Arena, e: Id, o: &PrintOptions) -> String {
+pub(super) fn print(a: &Nodes, e: Id, o: &PrintOptions) -> String {
     node(a, e, o).0
 }
 
@@ -119,7 +119,7 @@ fn fname(f: Func) -> &'static str {
     }
 }
 
-fn func(a: &Arena, f: Func, x: Id, pow: Option<String>, o: &PrintOptions) -> (String, u8) {
+fn func(a: &Nodes, f: Func, x: Id, pow: Option<String>, o: &PrintOptions) -> (String, u8) {
     let arg = node(a, x, o);
     match f {
         Func::Sqrt => {
@@ -151,7 +151,7 @@ fn func(a: &Arena, f: Func, x: Id, pow: Option<String>, o: &PrintOptions) -> (St
     }
 }
 
-fn node(a: &Arena, e: Id, o: &PrintOptions) -> (String, u8) {
+fn node(a: &Nodes, e: Id, o: &PrintOptions) -> (String, u8) {
     match a.node(e) {
         Node::Num(r) => rat(r),
         Node::Float(b) => (format!("{}", b.value()).replace("inf", "\\infty"), P_ATOM),
@@ -181,7 +181,7 @@ fn node(a: &Arena, e: Id, o: &PrintOptions) -> (String, u8) {
     }
 }
 
-fn power(a: &Arena, b: Id, k: String, o: &PrintOptions) -> (String, u8) {
+fn power(a: &Nodes, b: Id, k: String, o: &PrintOptions) -> (String, u8) {
     if let Node::Func(f, x) = a.node(b) {
         return func(a, *f, *x, Some(k), o);
     }
@@ -193,7 +193,7 @@ fn power(a: &Arena, b: Id, k: String, o: &PrintOptions) -> (String, u8) {
     (format!("{base}^{{{k}}}"), P_POW)
 }
 
-fn frac(a: &Arena, fr: &Fraction, signed: bool, o: &PrintOptions) -> (String, u8) {
+fn frac(a: &Nodes, fr: &Fraction, signed: bool, o: &PrintOptions) -> (String, u8) {
     let mut num: Vec<(String, u8)> = Vec::new();
     if !fr.coeff_num.is_one() || fr.num.is_empty() {
         num.push(rat(&fr.coeff_num));

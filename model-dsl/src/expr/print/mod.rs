@@ -5,8 +5,8 @@ mod latex;
 mod rust;
 mod text;
 
-use super::arena::Arena;
 use super::node::{Id, Node, Rational};
+use super::nodes::Nodes;
 use num_traits::{One, Signed};
 use std::fmt;
 
@@ -67,14 +67,14 @@ impl PrintOptions {
     }
 }
 
-/// Display adapter returned by [`Arena::display`].
+/// Display adapter returned by [`Nodes::display`].
 pub struct Printed<'a> {
-    arena: &'a Arena,
+    arena: &'a Nodes,
     id: Id,
     opts: PrintOptions,
 }
 
-impl Arena {
+impl Nodes {
     /// A [`fmt::Display`] adapter printing `e` in the given mode.
     pub fn display(&self, e: Id, opts: PrintOptions) -> Printed<'_> {
         Printed {
@@ -126,7 +126,7 @@ pub(crate) struct Fraction {
 
 /// Split a node into a fraction; `Pow(b, -k)` with a numeric negative
 /// exponent goes to the denominator.
-pub(crate) fn fraction(a: &Arena, e: Id) -> Fraction {
+pub(crate) fn fraction(a: &Nodes, e: Id) -> Fraction {
     let factors = match a.node(e) {
         Node::Mul(v) => v.clone(),
         _ => vec![e],

@@ -1,11 +1,11 @@
 //! Rust printer: an expression generic over `D: Scalar`.
 
 use super::text::{P_ADD, P_ATOM, P_MUL};
-use crate::expr::arena::Arena;
 use crate::expr::node::{Id, Node, rat_as_i64, rat_to_f64};
+use crate::expr::nodes::Nodes;
 use crate::expr::tape::rust_f64;
 
-pub(super) fn print(a: &Arena, e: Id) -> String {
+pub(super) fn print(a: &Nodes, e: Id) -> String {
     node(a, e).0
 }
 
@@ -13,7 +13,7 @@ fn paren(s: (String, u8), min: u8) -> String {
     if s.1 < min { format!("({})", s.0) } else { s.0 }
 }
 
-fn node(a: &Arena, e: Id) -> (String, u8) {
+fn node(a: &Nodes, e: Id) -> (String, u8) {
     match a.node(e) {
         Node::Num(_) | Node::Float(_) => {
             let v = a.const_value(e).unwrap_or(f64::NAN);
@@ -58,7 +58,7 @@ fn node(a: &Arena, e: Id) -> (String, u8) {
 }
 
 /// A product (or number), negated when `negate` (used after ` - `).
-fn product(a: &Arena, e: Id, negate: bool) -> (String, u8) {
+fn product(a: &Nodes, e: Id, negate: bool) -> (String, u8) {
     let v = match a.node(e) {
         Node::Mul(v) => v.clone(),
         _ => vec![e],

@@ -1,8 +1,8 @@
 //! Plain-text printer: the model language's infix syntax, minimal parens.
 
 use super::{Fraction, fraction};
-use crate::expr::arena::Arena;
 use crate::expr::node::{Id, Node, Rational};
+use crate::expr::nodes::Nodes;
 use num_traits::{One, Signed};
 
 /// Precedence levels: sum < product/negation < power < atom.
@@ -11,7 +11,7 @@ pub(crate) const P_MUL: u8 = 2;
 pub(crate) const P_POW: u8 = 3;
 pub(crate) const P_ATOM: u8 = 4;
 
-pub(super) fn print(a: &Arena, e: Id) -> String {
+pub(super) fn print(a: &Nodes, e: Id) -> String {
     node(a, e).0
 }
 
@@ -32,7 +32,7 @@ fn rat(r: &Rational) -> (String, u8) {
 
 /// Terms of a sum in reading order: a leading negative term is swapped with
 /// the first non-negative one (`-x + 1` reads `1 - x`).
-pub(crate) fn reading_order(a: &Arena, terms: &[Id]) -> Vec<Id> {
+pub(crate) fn reading_order(a: &Nodes, terms: &[Id]) -> Vec<Id> {
     let mut t = terms.to_vec();
     if a.negative_coeff(t[0]).is_some()
         && let Some(i) = t.iter().position(|&x| a.negative_coeff(x).is_none())
@@ -43,7 +43,7 @@ pub(crate) fn reading_order(a: &Arena, terms: &[Id]) -> Vec<Id> {
     t
 }
 
-fn node(a: &Arena, e: Id) -> (String, u8) {
+fn node(a: &Nodes, e: Id) -> (String, u8) {
     match a.node(e) {
         Node::Num(r) => rat(r),
         Node::Float(b) => {
@@ -85,14 +85,14 @@ fn node(a: &Arena, e: Id) -> (String, u8) {
     }
 }
 
-fn power(a: &Arena, b: Id, k: (String, u8)) -> (String, u8) {
+fn power(a: &Nodes, b: Id, k: (String, u8)) -> (String, u8) {
     (
         format!("{}^{}", paren(node(a, b), P_ATOM), paren(k, P_ATOM)),
         P_POW,
     )
 }
 
-fn frac(a: &Arena, fr: &Fraction, signed: bool) -> (String, u8) {
+fn frac(a: &Nodes, fr: &Fraction, signed: bool) -> (String, u8) {
     let mut num: Vec<(String, u8)> = Vec::new();
     if !fr.coeff_num.is_one() || fr.num.is_empty() {
         num.push(rat(&fr.coeff_num));

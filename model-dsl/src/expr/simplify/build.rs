@@ -1,14 +1,14 @@
 //! Rebuilding canonical nodes from rational functions, in a reading order
 //! that does not depend on insertion history.
 
+use super::Simplifier;
 use super::poly::{Mono, Poly};
 use super::{RatFun, structural_cmp};
-use crate::expr::arena::Arena;
 use crate::expr::node::{Id, Node, Rational};
 use num_traits::One;
 use std::cmp::Ordering;
 
-impl Arena {
+impl Simplifier<'_> {
     /// The first monomial of `p` in reading order.
     pub(crate) fn first_mono(&self, p: &Poly) -> Mono {
         p.terms

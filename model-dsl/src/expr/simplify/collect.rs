@@ -4,8 +4,8 @@
 //! polynomial part split off state-dependent denominators,
 //! `y4/sqrt(1 - y2^2) + y2*y3^2/(sqrt(1 - y2^2)*(1 - y2^2))`.
 
+use super::Simplifier;
 use super::poly::{Mono, Poly};
-use crate::expr::arena::Arena;
 use crate::expr::node::{Id, Node, Rational};
 use num_traits::One;
 use std::collections::BTreeMap;
@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 /// A numerator over denominator factors.
 type Part = (Poly, Vec<(Poly, u32)>);
 
-impl Arena {
+impl Simplifier<'_> {
     /// `V*sqrt(A)/A` written `V/sqrt(A)`: terms with `sqrt(a)` over a
     /// denominator factor equal to `a` (up to a constant) move to a part with
     /// `1/sqrt(a)` and that factor's multiplicity lowered.

@@ -1,13 +1,14 @@
 //! Full trigonometric expansion, for deciding identities that the
 //! canonical form keeps folded (`sin(2*x) - 2*sin(x)*cos(x)`).
 
-use crate::expr::arena::Arena;
+use super::Simplifier;
 use crate::expr::node::{Func, Id, Node, rat_as_i64};
+use crate::expr::nodes::Nodes;
 
 /// Integer multiples up to this are expanded (`sin(3*x)`).
 const MAX_MULTIPLE: i64 = 8;
 
-impl Arena {
+impl Simplifier<'_> {
     /// `e` with every `sin`/`cos` of a sum or of a small integer multiple
     /// expanded by the angle-addition formulas down to single terms
     /// (`sin(q1 + q2) → sin(q1)*cos(q2) + cos(q1)*sin(q2)`). The result is
@@ -26,7 +27,10 @@ impl Arena {
         let x = self.expand_trig(e);
         self.rf(x).num.is_zero()
     }
+}
 
+/// Angle-sum expansion needs only the builders.
+impl Nodes {
     /// `f(x)` with `x` split into its terms.
     fn expand_angle(&mut self, f: Func, x: Id, depth: usize) -> Id {
         let terms: Vec<Id> = match self.node(x) {

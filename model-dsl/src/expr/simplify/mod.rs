@@ -9,7 +9,10 @@
 //! Products are reduced by the rules in [`rules`] (`sin(x)^2 → 1 - cos(x)^2`,
 //! `sqrt(a)^2 → a`, …) and function applications by [`rules::FUNC_RULES`].
 //! The result is rebuilt as nodes in a structural order that does not
-//! depend on insertion history; see [`Arena::simplify`].
+//! depend on insertion history; see [`Simplifier::simplify`].
+//!
+//! The [`Simplifier`] owns its caches (canonical form and rational function of every id
+//! it has seen) and borrows the node store; [`super::Arena`] keeps one cache between calls.
 
 mod build;
 mod collect;
@@ -23,9 +26,53 @@ mod trig;
 pub(crate) use order::cmp as structural_cmp;
 use poly::{Mono, Poly};
 
-use super::arena::Arena;
 use super::node::{Id, Node, Rational, rat_as_i64};
+use crate::expr::nodes::Nodes;
 use num_traits::{One, Signed};
+use std::collections::HashMap;
+use std::ops::{Deref, DerefMut};
+
+/// What a [`Simplifier`] remembers, keyed by the ids of one node store.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SimplifyCache {
+    /// Input id → canonical id.
+    simp: HashMap<Id, Id>,
+    /// Id → its rational-function form.
+    rf: HashMap<Id, RatFun>,
+}
+
+/// Canonical simplification over a borrowed node store, with its own caches.
+/// Dereferences to the store, so the builders (`add`, `mul`, …) are at hand.
+pub(crate) struct Simplifier<'a> {
+    nodes: &'a mut Nodes,
+    cache: SimplifyCache,
+}
+
+impl<'a> Simplifier<'a> {
+    /// A simplifier over `nodes` that resumes from `cache` (which must come from a
+    /// simplifier over the same store: ids are only meaningful there).
+    pub fn with_cache(nodes: &'a mut Nodes, cache: SimplifyCache) -> Self {
+        Simplifier { nodes, cache }
+    }
+
+    /// The caches, to resume later with [`Simplifier::with_cache`].
+    pub fn into_cache(self) -> SimplifyCache {
+        self.cache
+    }
+}
+
+impl Deref for Simplifier<'_> {
+    type Target = Nodes;
+    fn deref(&self) -> &Nodes {
+        self.nodes
+    }
+}
+
+impl DerefMut for Simplifier<'_> {
+    fn deref_mut(&mut self) -> &mut Nodes {
+        self.nodes
+    }
+}
 
 /// A rational function: expanded numerator over normalised factors.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -71,19 +118,19 @@ const MAX_EXPONENT: i64 = 1 << 20;
 /// Sums of more terms than this are not raised to integer powers above 16.
 const MAX_EXPAND_POW: i64 = 16;
 
-impl Arena {
+impl Simplifier<'_> {
     /// Canonical form of `e`: idempotent, and equal (same [`Id`]) for
     /// expressions that are equal as rational functions of their atoms
-    /// after the reduction rules. Results are memoised in the arena.
+    /// after the reduction rules. Results are memoised in the cache.
     pub fn simplify(&mut self, e: Id) -> Id {
-        if let Some(&c) = self.simp_memo.get(&e) {
+        if let Some(&c) = self.cache.simp.get(&e) {
             return c;
         }
         let rf = self.rf(e);
         let rf = self.contract_trig(rf);
         let id = self.build(&rf);
-        self.simp_memo.insert(e, id);
-        self.simp_memo.insert(id, id);
+        self.cache.simp.insert(e, id);
+        self.cache.simp.insert(id, id);
         id
     }
 
@@ -96,7 +143,7 @@ impl Arena {
 
     /// The rational function of `e` (memoised).
     pub(crate) fn rf(&mut self, e: Id) -> RatFun {
-        if let Some(r) = self.rf_memo.get(&e) {
+        if let Some(r) = self.cache.rf.get(&e) {
             return r.clone();
         }
         let r = match self.node(e).clone() {
@@ -128,7 +175,7 @@ impl Arena {
                 }
             }
         };
-        self.rf_memo.insert(e, r.clone());
+        self.cache.rf.insert(e, r.clone());
         r
     }
 
@@ -251,7 +298,7 @@ impl Arena {
                 None => l.push((f.clone(), *k)),
             }
         }
-        let lift = |s: &mut Arena, x: &RatFun| {
+        let lift = |s: &mut Simplifier<'_>, x: &RatFun| {
             let mut acc = RatFun::poly(x.num.clone());
             for (f, k) in &l {
                 let have = x.den.iter().find(|(g, _)| g == f).map_or(0, |p| p.1);

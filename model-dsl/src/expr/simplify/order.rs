@@ -1,8 +1,8 @@
 //! A structural total order on expressions, independent of insertion
 //! history, so canonical forms print the same in every arena.
 
-use crate::expr::arena::Arena;
 use crate::expr::node::{Id, Node};
+use crate::expr::nodes::Nodes;
 use std::cmp::Ordering;
 
 fn rank(n: &Node) -> u8 {
@@ -35,7 +35,7 @@ fn natural(a: &str, b: &str) -> Ordering {
 }
 
 /// Structural order of two expressions.
-pub(crate) fn cmp(a: &Arena, x: Id, y: Id) -> Ordering {
+pub(crate) fn cmp(a: &Nodes, x: Id, y: Id) -> Ordering {
     if x == y {
         return Ordering::Equal;
     }

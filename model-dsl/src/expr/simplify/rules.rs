@@ -10,9 +10,10 @@
 //! evaluates to NaN while the simplified form may be finite.
 
 use super::RatFun;
+use super::Simplifier;
 use super::poly::Poly;
-use crate::expr::arena::Arena;
 use crate::expr::node::{Func, Id, Node, Rational, rat_as_i64};
+use crate::expr::nodes::Nodes;
 use num_traits::{One, Signed, Zero};
 
 /// A rewrite of `f(x)` for canonical `x`; `None` if it does not apply.
@@ -21,7 +22,7 @@ pub struct FuncRule {
     pub name: &'static str,
     /// What it does, in one line.
     pub doc: &'static str,
-    pub(crate) apply: fn(&mut Arena, Func, Id) -> Option<RatFun>,
+    pub(crate) apply: fn(&mut Simplifier<'_>, Func, Id) -> Option<RatFun>,
 }
 
 /// Rewrites of function applications, tried in order.
@@ -87,7 +88,7 @@ pub const POWER_RULES: &[PowerRule] = &[
 ];
 
 /// Canonical `f(x)` for canonical `x`.
-pub(crate) fn apply(a: &mut Arena, f: Func, x: Id) -> RatFun {
+pub(crate) fn apply(a: &mut Simplifier<'_>, f: Func, x: Id) -> RatFun {
     for r in FUNC_RULES {
         if let Some(v) = (r.apply)(a, f, x) {
             return v;
@@ -101,12 +102,12 @@ fn rat(p: i64, q: i64) -> Rational {
     Rational::new(p.into(), q.into())
 }
 
-fn pi_times(a: &mut Arena, c: Rational) -> RatFun {
+fn pi_times(a: &mut Simplifier<'_>, c: Rational) -> RatFun {
     let pi = a.sym("pi");
     RatFun::poly(Poly::monomial(vec![(pi, 1)], c))
 }
 
-fn fold_exact(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
+fn fold_exact(a: &mut Simplifier<'_>, f: Func, x: Id) -> Option<RatFun> {
     let v = a.as_rational(x)?.clone();
     let z = v.is_zero();
     let one = v.is_one();
@@ -132,7 +133,7 @@ fn fold_exact(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
     })
 }
 
-fn tan_def(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
+fn tan_def(a: &mut Simplifier<'_>, f: Func, x: Id) -> Option<RatFun> {
     if f != Func::Tan {
         return None;
     }
@@ -142,7 +143,7 @@ fn tan_def(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
     Some(a.rf_mul(&s, &ic))
 }
 
-fn pi_shift(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
+fn pi_shift(a: &mut Simplifier<'_>, f: Func, x: Id) -> Option<RatFun> {
     if f != Func::Sin && f != Func::Cos {
         return None;
     }
@@ -190,7 +191,7 @@ fn pi_shift(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
     })
 }
 
-fn odd_even(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
+fn odd_even(a: &mut Simplifier<'_>, f: Func, x: Id) -> Option<RatFun> {
     if !matches!(
         f,
         Func::Sin | Func::Cos | Func::Asin | Func::Atan | Func::Acos
@@ -212,7 +213,7 @@ fn odd_even(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
     })
 }
 
-fn trig_of_inverse(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
+fn trig_of_inverse(a: &mut Simplifier<'_>, f: Func, x: Id) -> Option<RatFun> {
     let Node::Func(g, y) = *a.node(x) else {
         return None;
     };
@@ -235,7 +236,7 @@ fn trig_of_inverse(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
     Some(a.rf(e))
 }
 
-fn exp_ln(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
+fn exp_ln(a: &mut Simplifier<'_>, f: Func, x: Id) -> Option<RatFun> {
     match (f, a.node(x)) {
         (Func::Ln, Node::Func(Func::Exp, y)) | (Func::Exp, Node::Func(Func::Ln, y)) => {
             let y = *y;
@@ -249,7 +250,7 @@ fn exp_ln(a: &mut Arena, f: Func, x: Id) -> Option<RatFun> {
 const MAX_REDUCED_POWER: i32 = 64;
 
 /// Whether `atom^k` is reduced by a [`POWER_RULES`] entry.
-pub(crate) fn reducible(a: &Arena, x: Id, k: i32) -> bool {
+pub(crate) fn reducible(a: &Nodes, x: Id, k: i32) -> bool {
     // Beyond this the reductions would expand huge powers; such powers stay as they are.
     if k.abs() > MAX_REDUCED_POWER {
         return false;
@@ -267,7 +268,7 @@ pub(crate) fn reducible(a: &Arena, x: Id, k: i32) -> bool {
 
 /// Reduce `atom^k`: returns the exponent left on the atom and the factor
 /// that replaces the rest.
-pub(crate) fn reduce_atom(a: &mut Arena, x: Id, k: i32) -> (i32, RatFun) {
+pub(crate) fn reduce_atom(a: &mut Simplifier<'_>, x: Id, k: i32) -> (i32, RatFun) {
     match a.node(x).clone() {
         Node::Func(Func::Sin, arg) => {
             let c = apply(a, Func::Cos, arg);
@@ -293,10 +294,10 @@ pub(crate) fn reduce_atom(a: &mut Arena, x: Id, k: i32) -> (i32, RatFun) {
     }
 }
 
-impl Arena {
+impl Simplifier<'_> {
     /// Apply the power rules to every monomial of `p`.
     pub(crate) fn reduce(&mut self, p: Poly) -> RatFun {
-        let needs = |a: &Arena, m: &super::Mono| m.iter().any(|&(x, e)| reducible(a, x, e));
+        let needs = |a: &Nodes, m: &super::Mono| m.iter().any(|&(x, e)| reducible(a, x, e));
         if !p.terms.keys().any(|m| needs(self, m)) {
             return RatFun::poly(p);
         }

@@ -4,12 +4,12 @@
 //! So `x/sqrt(x) = sqrt(x)` and `(1 - y^2)/sqrt(1 - y^2) = sqrt(1 - y^2)`,
 //! while `y3/sqrt(1 - y2^2)` keeps its shape.
 
+use super::Simplifier;
 use super::poly::{Mono, Poly};
-use crate::expr::arena::Arena;
 use crate::expr::node::{Func, Id, Node};
 use std::collections::BTreeSet;
 
-impl Arena {
+impl Simplifier<'_> {
     /// Apply `sqrt-absorb` to every `sqrt` atom that has exponent `-1`.
     pub(crate) fn absorb_sqrt(&mut self, mut num: Poly) -> Poly {
         let atoms: BTreeSet<Id> = num

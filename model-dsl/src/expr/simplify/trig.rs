@@ -5,10 +5,11 @@
 //! `sin(q1)*sin(q1 + q2) + cos(q1)*cos(q1 + q2)` is `cos(q2)`.
 
 use super::RatFun;
+use super::Simplifier;
 use super::poly::{Mono, Poly, mono_div, mono_mul};
 use super::rules;
-use crate::expr::arena::Arena;
 use crate::expr::node::{Func, Id, Node, Rational};
+use crate::expr::nodes::Nodes;
 
 /// One contraction candidate: drop the two monomials, add `coeff·M·f(arg)`.
 struct Pair {
@@ -21,7 +22,7 @@ struct Pair {
     minus: bool,
 }
 
-fn trig_atoms(a: &Arena, m: &Mono, f: Func) -> Vec<(Id, Id, i32)> {
+fn trig_atoms(a: &Nodes, m: &Mono, f: Func) -> Vec<(Id, Id, i32)> {
     m.iter()
         .filter_map(|&(x, e)| match a.node(x) {
             Node::Func(g, arg) if *g == f => Some((x, *arg, e)),
@@ -30,7 +31,7 @@ fn trig_atoms(a: &Arena, m: &Mono, f: Func) -> Vec<(Id, Id, i32)> {
         .collect()
 }
 
-fn candidates(a: &mut Arena, p: &Poly) -> Vec<Pair> {
+fn candidates(a: &mut Simplifier<'_>, p: &Poly) -> Vec<Pair> {
     let mut out = Vec::new();
     for (m, c) in &p.terms {
         let sins = trig_atoms(a, m, Func::Sin);
@@ -103,15 +104,15 @@ fn vec_sorted(v: &[(Id, i32)]) -> Mono {
     v
 }
 
-fn cos_atom(a: &mut Arena, x: Id) -> Id {
+fn cos_atom(a: &mut Simplifier<'_>, x: Id) -> Id {
     a.insert(Node::Func(Func::Cos, x))
 }
 
-fn sin_atom(a: &mut Arena, x: Id) -> Id {
+fn sin_atom(a: &mut Simplifier<'_>, x: Id) -> Id {
     a.insert(Node::Func(Func::Sin, x))
 }
 
-impl Arena {
+impl Simplifier<'_> {
     /// Contract angle sums in the numerator while that shortens it.
     pub(crate) fn contract_trig(&mut self, mut r: RatFun) -> RatFun {
         for _ in 0..64 {
