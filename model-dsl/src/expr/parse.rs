@@ -436,13 +436,29 @@ impl Parser<'_> {
             self.depth -= 1;
             Ok(())
         } else {
+            // `open` is the `(` itself or the start of the function name before it.
+            let open = open + self.src[open..].find('(').unwrap_or(0);
+            let found = show(&t, self.src, off, len);
+            if self.src[open..off].contains('\n') {
+                // The `(` runs on into later lines: blame the bracket, name where it ended.
+                let line = self.src[..off].matches('\n').count() + 1;
+                let before = if t == Tok::Eof {
+                    "the end of the file".to_string()
+                } else {
+                    format!("{found} on line {line}")
+                };
+                return Err(err(
+                    open,
+                    1,
+                    format!("unclosed `(`: expected `)` before {before}"),
+                ));
+            }
+            let line_start = self.src[..open].rfind('\n').map_or(0, |i| i + 1);
+            let col = self.src[line_start..open].chars().count() + 1;
             Err(err(
                 off,
                 len,
-                format!(
-                    "expected `)` to close the `(` at byte {open}, found {}",
-                    show(&t, self.src, off, len)
-                ),
+                format!("expected `)` to close the `(` at column {col}, found {found}"),
             ))
         }
     }

@@ -120,3 +120,23 @@ fn an_unclosed_brace_names_the_braces_line() {
         "t.model:3:8: unclosed `{` of body `b`: expected `}` before the end of the file"
     );
 }
+
+#[test]
+fn an_unclosed_parenthesis_names_its_own_line() {
+    let e = parse_err("model a\ncoordinates q1\nlet a = sin((q1)\nlet b = 2\n");
+    assert_eq!(
+        e,
+        "t.model:3:12: unclosed `(`: expected `)` before `let` on line 4"
+    );
+    let e = parse_err("model a\ncoordinates q1\nlet a = (q1 +\n 2\n");
+    assert_eq!(
+        e,
+        "t.model:3:9: unclosed `(`: expected `)` before the end of the file"
+    );
+    // On one line the column of the `(` is named (not a byte offset).
+    let e = parse_err("model a\ncoordinates q1\nlet a = (q1 + 2]\n");
+    assert_eq!(
+        e,
+        "t.model:3:16: expected `)` to close the `(` at column 9, found `]`"
+    );
+}

@@ -294,7 +294,14 @@ impl Validator<'_> {
             .as_ref()
             .ok_or_else(|| self.err(Span::new(0, 0), "missing `model NAME` statement"))?;
         if m.coordinates.is_empty() {
-            return Err(self.err(Span::new(0, 0), "missing `coordinates` statement"));
+            return Err(self.err(
+                name.span,
+                format!(
+                    "missing `coordinates` statement: model `{}` needs its generalised \
+                     coordinates, e.g. `coordinates q1, q2`",
+                    name.text
+                ),
+            ));
         }
         let mut names: HashMap<String, Kind> = HashMap::new();
         names.insert(PI_NAME.into(), Reserved);
