@@ -114,13 +114,7 @@ pub(crate) fn check<S: Strategy>(
     strategy: S,
     test: impl Fn(S::Value) -> TestCaseResult,
 ) {
-    let config = Config {
-        cases,
-        rng_seed: RngSeed::Fixed(seed),
-        failure_persistence: None,
-        ..Config::default()
-    };
-    if let Err(e) = TestRunner::new(config).run(&strategy, test) {
+    if let Err(e) = TestRunner::new(config(cases, seed)).run(&strategy, test) {
         panic!("{e}");
     }
 }
@@ -365,5 +359,32 @@ fn extended_random_seeds() {
     });
     if let Err(e) = result {
         panic!("{e}");
+    }
+}
+
+/// The runner configuration of [`check`].
+fn config(cases: u32, seed: u64) -> Config {
+    Config {
+        cases,
+        rng_seed: RngSeed::Fixed(seed),
+        failure_persistence: None,
+        ..Config::default()
+    }
+}
+
+#[test]
+fn a_false_property_fails_with_a_shrunk_counterexample() {
+    // Failures are not swallowed: "no tree holds a sum" is false, and the reported
+    // minimal input is one sum of two leaves.
+    let result = TestRunner::new(config(500, 9)).run(&tree(4), |t| {
+        prop_assert!(!matches!(t, Tree::Add(..)), "a sum");
+        Ok(())
+    });
+    match result {
+        Err(proptest::test_runner::TestError::Fail(_, Tree::Add(x, y))) => {
+            let leaf = |t: &Tree| matches!(t, Tree::Int(_) | Tree::Rational(..) | Tree::Var(_));
+            assert!(leaf(&x) && leaf(&y), "not shrunk: {x:?} + {y:?}");
+        }
+        other => panic!("expected a shrunk sum, got {other:?}"),
     }
 }

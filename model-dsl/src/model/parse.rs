@@ -229,7 +229,12 @@ impl Parser<'_> {
             }
             Err(e) => {
                 let len = e.len.max(1);
-                self.err(Span::new(e.offset, e.offset + len), e.message)
+                let mut message = e.message;
+                if message == "expected expression, found `[`" {
+                    message += ": a scalar is expected here; a vector `[x, z]` belongs in a \
+                                `point`, a body's `com` or a term `s * [x, z]` of one";
+                }
+                self.err(Span::new(e.offset, e.offset + len), message)
             }
         }
     }

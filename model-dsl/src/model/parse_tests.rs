@@ -140,3 +140,13 @@ fn an_unclosed_parenthesis_names_its_own_line() {
         "t.model:3:16: expected `)` to close the `(` at column 9, found `]`"
     );
 }
+
+#[test]
+fn a_vector_where_a_scalar_belongs_says_where_vectors_go() {
+    let e = parse_err("model a\ncoordinates q1\nlet a = 2 * [q1, 0]\n");
+    assert!(
+        e.starts_with("t.model:3:13: expected expression, found `[`: a scalar is expected here"),
+        "{e}"
+    );
+    assert!(e.contains("`point`"), "{e}");
+}
