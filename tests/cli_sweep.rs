@@ -65,13 +65,16 @@ fn tiny_sweep_writes_rows_points_and_maps_and_resumes() {
     let head = csv.lines().next().unwrap();
     assert!(head.starts_with("eps,status,verified,converged,objective,T,step_length,min_h,back_swing,required_friction,"), "{head}");
     assert!(
-        head.ends_with("iterations,time_s,start,seed_from,dir,failure"),
+        head.ends_with("iterations,time_s,open_loop_rho,tracking_rho,stability_note,start,seed_from,dir,failure"),
         "{head}"
     );
     let first = rows(&out);
     assert_eq!(first.len(), 3);
     for (k, (r, eps)) in first.iter().zip(["0.06", "0.07", "0.08"]).enumerate() {
         assert!(r.starts_with(&format!("{eps},")), "{r}");
+        // Not verified (a few iterations): no stability figures, and why.
+        assert!(r.contains(",false,"), "{r}");
+        assert!(r.contains(",,,not verified,"), "{r}");
         let dir = out.join(format!("points/{k:04}"));
         assert!(r.contains(&format!("points/{k:04}")), "{r}");
         // The plan's own files, as `flatwalk plan` writes them.
@@ -334,4 +337,73 @@ fn a_model_file_works_like_the_embedded_model() {
         let (x, y): (Vec<&str>, Vec<&str>) = (x.split(',').collect(), y.split(',').collect());
         assert_eq!(x[..3], y[..3]);
     }
+}
+
+/// A column of `sweep.csv` by name (the csv crate's quoting honoured).
+fn column(dir: &Path, name: &str) -> Vec<String> {
+    let mut r = csv::Reader::from_path(dir.join("sweep.csv")).unwrap();
+    let i = r.headers().unwrap().iter().position(|h| h == name).unwrap();
+    r.records().map(|rec| rec.unwrap()[i].to_string()).collect()
+}
+
+/// The one whole plan of these tests (≈ 5 s): a verified point has its
+/// Floquet figures in its row and its `stage4.json`, equal to what
+/// `flatwalk stability` finds for the same gait.
+#[test]
+fn a_verified_point_has_the_stability_of_flatwalk_stability() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("v");
+    let o = flatwalk(&[
+        "sweep",
+        "--vary",
+        "eps=0.07:0.07:1",
+        "--set",
+        "grid=40",
+        "--set",
+        "verify_factor=10",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(column(&out, "verified"), ["true"]);
+    assert_eq!(column(&out, "stability_note"), [""]);
+    let stage = out.join("points/0000/stage4.json");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stage).unwrap()).unwrap();
+    assert_eq!(doc["model_parameters"]["eps"], 0.07);
+    for (col, controller, key) in [
+        ("open_loop_rho", "open-loop", "floquet_open_loop"),
+        ("tracking_rho", "flat-tracking", "floquet_tracking"),
+    ] {
+        let rho: f64 = column(&out, col)[0].parse().unwrap();
+        let o = flatwalk(&[
+            "stability",
+            stage.to_str().unwrap(),
+            "--controller",
+            controller,
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let expected = v["spectral_radius"].as_f64().unwrap();
+        assert!((rho - expected).abs() < 1e-8, "{col}: {rho} vs {expected}");
+        // The stage file's multipliers ({re, im}, largest first) are the command's.
+        let mu = doc[key].as_array().unwrap();
+        assert_eq!(mu.len(), v["multipliers"].as_array().unwrap().len());
+        for (z, w) in mu.iter().zip(v["multipliers"].as_array().unwrap()) {
+            assert!((z["re"].as_f64().unwrap() - w[0].as_f64().unwrap()).abs() < 1e-8);
+            assert!((z["im"].as_f64().unwrap() - w[1].as_f64().unwrap()).abs() < 1e-8);
+        }
+    }
+    // The default gait: unstable open loop, stable under flat tracking.
+    let (ol, tr): (f64, f64) = (
+        column(&out, "open_loop_rho")[0].parse().unwrap(),
+        column(&out, "tracking_rho")[0].parse().unwrap(),
+    );
+    assert!(ol > 1.0 && tr < 1.0, "{ol} {tr}");
 }

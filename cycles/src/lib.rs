@@ -13,6 +13,8 @@
 //!   post-impact surface.
 //! * [`control`]: the controllers (none, open-loop planned input, flat tracking).
 //! * [`gait`]: a planned gait read from a planner stage (`stageK.json`).
+//! * [`planned`]: a planned gait's multipliers open loop and under flat tracking, as a
+//!   plan or a sweep reports them.
 //!
 //! Everything returns typed `Serialize` results; nothing here writes files.
 #![warn(missing_docs)]
@@ -21,6 +23,7 @@ pub mod control;
 pub mod floquet;
 pub mod gait;
 pub mod hybrid;
+pub mod planned;
 pub mod shooting;
 pub mod stride;
 
@@ -28,5 +31,6 @@ pub use control::{Controller, ControllerKind, Controllers, Gains};
 pub use floquet::multipliers;
 pub use gait::PlannedGait;
 pub use hybrid::{HybridError, HybridOptions, Simulation, simulate};
+pub use planned::{Complex, StageFloquet, StageStability, Summary};
 pub use shooting::{LimitCycle, ShootingOptions, Status, find_limit_cycle};
 pub use stride::{Stride, StrideJacobian, stride, stride_jacobian};

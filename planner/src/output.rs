@@ -149,28 +149,36 @@ pub fn figures(r: &StageResult, settings: &PlanSettings) -> Vec<(String, Figure)
     ]
 }
 
+/// Fields a caller adds to `stageK.json` (e.g. the Floquet multipliers of a
+/// verified stage, computed outside the planner); keys of the planner's own
+/// take precedence.
+pub type Extra = serde_json::Map<String, serde_json::Value>;
+
 /// Write `stageK.csv`, `stageK.json` and the figures of one stage into `dir`.
 /// `parameters` are the model's (name, value) pairs, written as
-/// `model_parameters` (model parameters are not plan settings).
+/// `model_parameters` (model parameters are not plan settings); `extra` is
+/// added to `stageK.json`.
 pub fn write_stage(
     dir: &Path,
     r: &StageResult,
     settings: &PlanSettings,
     parameters: &[(String, f64)],
+    extra: &Extra,
 ) -> Result<Vec<String>, OutputError> {
-    write_stage_full(dir, r, settings, true, parameters)
+    write_stage_with(dir, r, settings, true, parameters, extra)
 }
 
 /// [`write_stage`], the figures only if `with_figures` (`stageK.json` then
 /// lists none); a sweep writes its points this way.
-/// `model_parameters` is written empty (the caller has no model).
 pub fn write_stage_with(
     dir: &Path,
     r: &StageResult,
     settings: &PlanSettings,
     with_figures: bool,
+    parameters: &[(String, f64)],
+    extra: &Extra,
 ) -> Result<Vec<String>, OutputError> {
-    write_stage_full(dir, r, settings, with_figures, &[])
+    write_stage_full(dir, r, settings, with_figures, parameters, extra)
 }
 
 fn write_stage_full(
@@ -179,6 +187,7 @@ fn write_stage_full(
     settings: &PlanSettings,
     with_figures: bool,
     parameters: &[(String, f64)],
+    extra: &Extra,
 ) -> Result<Vec<String>, OutputError> {
     let k = r.stage.index();
     let mut csv = String::from(Sample::CSV_HEADER);
@@ -209,7 +218,7 @@ fn write_stage_full(
         .zip(&r.x)
         .map(|(n, v)| (n.clone(), json!(v)))
         .collect();
-    let doc = json!({
+    let mut doc = json!({
         "stage": r.stage,
         "label": r.stage.label(),
         "status": format!("{:?}", r.status),
@@ -237,6 +246,11 @@ fn write_stage_full(
         "figures": figs,
         "csv": format!("stage{k}.csv"),
     });
+    if let Some(map) = doc.as_object_mut() {
+        for (key, v) in extra {
+            map.entry(key.clone()).or_insert_with(|| v.clone());
+        }
+    }
     let text = serde_json::to_string_pretty(&doc).unwrap_or_default();
     write(dir.join(format!("stage{k}.json")), text.as_bytes())?;
     files.push(format!("stage{k}.json"));

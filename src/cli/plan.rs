@@ -305,15 +305,17 @@ fn run_flat<M: Model>(
     let total = t0.elapsed().as_secs_f64();
     out!("{}", planner::output::table(&results));
     outln!("total plan time {total:.2}s");
+    // Floquet multipliers of every verified stage, open loop and flat tracking
+    // (also written into that stage's `stageK.json`).
+    let stab = super::plan_stability::stabilities(model, &results, settings)?;
     for r in &results {
-        planner::output::write_stage(&out, r, settings, &model.parameters())
+        let extra = super::plan_stability::stage_fields(&stab, r.stage.index());
+        planner::output::write_stage(&out, r, settings, &model.parameters(), &extra)
             .map_err(|e| e.to_string())?;
         for f in &r.verification.failures {
             outln!("  stage {}: {f}", r.stage.index());
         }
     }
-    // Floquet multipliers of every verified stage, open loop and flat tracking.
-    let stab = super::plan_stability::stabilities(model, &results, settings)?;
     out!("{}", super::plan_stability::table(&stab));
     let text = serde_json::to_string_pretty(&stab).map_err(|e| e.to_string())?;
     viz::atomic_write(&out.join("stability.json"), text.as_bytes())

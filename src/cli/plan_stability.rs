@@ -1,55 +1,11 @@
 //! The stability lines of `flatwalk plan` (issue 10): for every verified stage, the
 //! Floquet multipliers of its gait open loop (planned `u(t)`) and under flat tracking
-//! (default gains, poles at −4), printed as a table and written as `stability.json`.
+//! (default gains, poles at −4), printed as a table and written as `stability.json`
+//! (computed by [`cycles::planned`]).
 
-use cycles::{ControllerKind, Controllers, Gains, LimitCycle, PlannedGait, ShootingOptions};
+use cycles::{PlannedGait, StageStability, Summary};
 use model_dsl::runtime::Model;
 use planner::{PlanSettings, StageResult};
-use serde::Serialize;
-
-/// One stage's multipliers under both controllers.
-#[derive(Debug, Serialize)]
-pub struct StageStability {
-    /// Stage index.
-    pub stage: usize,
-    /// Open loop.
-    pub open_loop: Summary,
-    /// Flat tracking with the default gains.
-    pub flat_tracking: Summary,
-}
-
-/// The part of a limit-cycle search the plan reports.
-#[derive(Debug, Serialize)]
-pub struct Summary {
-    /// `converged`, `not-converged`, `no-step`.
-    pub status: cycles::Status,
-    /// Multipliers `[re, im]`, largest modulus first.
-    pub multipliers: Vec<[f64; 2]>,
-    /// Largest modulus (NaN unless converged).
-    pub spectral_radius: f64,
-    /// Converged and inside the unit circle.
-    pub stable: bool,
-    /// `|P(x) − x|∞`.
-    pub residual: f64,
-}
-
-impl From<LimitCycle> for Summary {
-    fn from(l: LimitCycle) -> Self {
-        Self {
-            status: l.status,
-            multipliers: l.multipliers,
-            spectral_radius: l.spectral_radius,
-            stable: l.stable,
-            residual: l.residual,
-        }
-    }
-}
-
-fn one<M: Model>(m: &M, g: &PlannedGait, kind: ControllerKind) -> Result<Summary, String> {
-    let c = Controllers::planned(m, kind, g, Gains::default()).map_err(|e| e.to_string())?;
-    let x0 = g.post_impact(m).map_err(|e| e.to_string())?;
-    Ok(cycles::find_limit_cycle(m, &c, &x0, &ShootingOptions::default()).into())
-}
 
 /// Multipliers of every verified stage.
 pub fn stabilities<M: Model>(
@@ -66,13 +22,18 @@ pub fn stabilities<M: Model>(
                 settings: settings.clone(),
                 x: r.x.clone(),
             };
-            Ok(StageStability {
-                stage: g.stage,
-                open_loop: one(m, &g, ControllerKind::OpenLoop)?,
-                flat_tracking: one(m, &g, ControllerKind::FlatTracking)?,
-            })
+            StageStability::of(m, &g).map_err(|e| e.to_string())
         })
         .collect()
+}
+
+/// The `floquet_*` keys of stage `k`'s `stageK.json` (none unless it verified).
+pub fn stage_fields(rows: &[StageStability], k: usize) -> planner::output::Extra {
+    rows.iter()
+        .find(|s| s.stage == k)
+        .and_then(|s| serde_json::to_value(cycles::StageFloquet::of(s)).ok())
+        .and_then(|v| v.as_object().cloned())
+        .unwrap_or_default()
 }
 
 fn radius(s: &Summary) -> String {

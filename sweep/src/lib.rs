@@ -7,6 +7,7 @@
 //!   ──▶ Schedule: chains along the last axis from a root column (cold);
 //!       each point warm-starts from its neighbour nearer the root
 //!   ──▶ run: rayon pool; point ▶ run_point (the one planner call) ▶
+//!       stability (Floquet multipliers of its verified stages) ▶
 //!       points/NNNN/{stageK.csv,stageK.json,point.json} (atomic folder)
 //!   ──▶ sweep.csv, sweep.json, maps (heatmaps / line plots)
 //! ```
@@ -27,6 +28,7 @@ pub mod progress;
 pub mod row;
 pub mod run;
 pub mod spec;
+pub mod stability;
 pub mod store;
 pub mod target;
 
@@ -39,4 +41,5 @@ pub use point::{PointResult, Seed, Start, run_point};
 pub use row::Row;
 pub use run::{Observer, Quiet, RunOptions, Summary, run};
 pub use spec::Spec;
+pub use stability::PointStability;
 pub use target::Target;

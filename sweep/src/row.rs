@@ -1,6 +1,7 @@
 //! One row of `sweep.csv`: a point's values and what its plan gave.
 
 use crate::point::{PointResult, Start};
+use crate::stability::RowFigures;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// Non-finite numbers as JSON `null` (read back as NaN).
@@ -54,9 +55,20 @@ pub struct Row {
     pub cost_of_transport: f64,
     /// Solver iterations of every solve of the point.
     pub iterations: usize,
-    /// Wall time of the point (the one column that differs between runs).
+    /// Wall time of the point, its cycle searches included (the one column
+    /// that differs between runs).
     #[serde(with = "finite")]
     pub time_s: f64,
+    /// Largest |Floquet multiplier| of the final stage's gait, open loop (NaN,
+    /// an empty cell, when not verified or no cycle was found).
+    #[serde(with = "finite")]
+    pub open_loop_rho: f64,
+    /// The same under flat tracking (poles at −4).
+    #[serde(with = "finite")]
+    pub tracking_rho: f64,
+    /// Why a stability figure is missing (`not verified`, `open loop: no cycle
+    /// (not-converged, residual …)`, …); empty when both are there.
+    pub stability_note: String,
     /// How the kept result started.
     pub start: Start,
     /// The point whose seed was offered, if any.
@@ -69,7 +81,13 @@ pub struct Row {
 
 impl Row {
     /// The row of point `index` from its result.
-    pub fn new(index: usize, values: Vec<f64>, dir: String, r: &PointResult) -> Self {
+    pub fn new(
+        index: usize,
+        values: Vec<f64>,
+        dir: String,
+        r: &PointResult,
+        stability: RowFigures,
+    ) -> Self {
         let last = r.last();
         let m = last.map(|s| &s.verification.metrics);
         let f = |g: fn(&planner::Metrics) -> f64| m.map_or(f64::NAN, g);
@@ -95,6 +113,9 @@ impl Row {
             cost_of_transport: f(|m| m.cost_of_transport),
             iterations: r.iterations,
             time_s: r.time.as_secs_f64(),
+            open_loop_rho: stability.open_loop_rho,
+            tracking_rho: stability.tracking_rho,
+            stability_note: stability.note,
             start: r.start,
             seed_from: r.seed_from,
             dir,
@@ -121,6 +142,9 @@ impl Row {
             cost_of_transport: f64::NAN,
             iterations: 0,
             time_s: 0.0,
+            open_loop_rho: f64::NAN,
+            tracking_rho: f64::NAN,
+            stability_note: "not verified".into(),
             start: Start::Cold,
             seed_from: None,
             dir,
@@ -129,7 +153,7 @@ impl Row {
     }
 
     /// The columns after the varied names.
-    pub const COLUMNS: [&'static str; 16] = [
+    pub const COLUMNS: [&'static str; 19] = [
         "status",
         "verified",
         "converged",
@@ -142,6 +166,9 @@ impl Row {
         "cost_of_transport",
         "iterations",
         "time_s",
+        "open_loop_rho",
+        "tracking_rho",
+        "stability_note",
         "start",
         "seed_from",
         "dir",
@@ -164,6 +191,9 @@ impl Row {
             self.cost_of_transport.to_string(),
             self.iterations.to_string(),
             format!("{:.3}", self.time_s),
+            cell(self.open_loop_rho),
+            cell(self.tracking_rho),
+            self.stability_note.clone(),
             self.start.as_str().to_string(),
             self.seed_from.map_or(String::new(), |k| k.to_string()),
             self.dir.clone(),
@@ -178,6 +208,15 @@ impl Row {
             time_s: 0.0,
             ..self.clone()
         }
+    }
+}
+
+/// A number, or an empty cell for NaN.
+fn cell(x: f64) -> String {
+    if x.is_nan() {
+        String::new()
+    } else {
+        x.to_string()
     }
 }
 

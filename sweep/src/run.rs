@@ -8,7 +8,8 @@ use crate::output::Manifest;
 use crate::point::{self, Seed};
 use crate::row::Row;
 use crate::spec::Spec;
-use crate::store::{self, PointFile};
+use crate::stability;
+use crate::store::{self, PointFile, Saved};
 use model_dsl::runtime::Model;
 use std::path::Path;
 use std::sync::Mutex;
@@ -103,10 +104,18 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
                 seed.cloned(),
             ),
             Ok((model, settings)) => match point::run_point(&model, &settings, seed) {
-                Ok(r) => {
-                    let row = Row::new(k, values, dir, &r);
+                Ok(mut r) => {
+                    let t0 = Instant::now();
+                    let stab = stability::of_point(&model, &settings, &r);
+                    r.time += t0.elapsed();
+                    let row = Row::new(k, values, dir, &r, stab.row_figures());
                     let s = r.seed_out(k, seed);
-                    (row, Some(r), Some(settings), s)
+                    let saved = Saved {
+                        result: r,
+                        stability: stab,
+                        parameters: model.parameters(),
+                    };
+                    (row, Some(saved), Some(settings), s)
                 }
                 Err(e) => (
                     Row::error(k, values, dir, &e.to_string()),

@@ -8,6 +8,7 @@ use crate::error::SweepError;
 use crate::grid::Grid;
 use crate::point::{PointResult, Seed};
 use crate::row::Row;
+use crate::stability::PointStability;
 use planner::PlanSettings;
 use serde::{Deserialize, Serialize};
 use std::fs;
@@ -22,6 +23,17 @@ pub struct PointFile {
     pub row: Row,
     /// The seed it hands on to the points that start from it.
     pub seed: Option<Seed>,
+}
+
+/// What a planned point's folder is written from.
+#[derive(Clone, Debug)]
+pub struct Saved {
+    /// The planner's result.
+    pub result: PointResult,
+    /// The multipliers of its verified stages.
+    pub stability: PointStability,
+    /// The point's model parameters (`model_parameters` of `stageK.json`).
+    pub parameters: Vec<(String, f64)>,
 }
 
 /// The point's file name.
@@ -66,7 +78,7 @@ pub fn clean_temps(out: &Path) {
 pub fn save(
     out: &Path,
     settings: &PlanSettings,
-    result: Option<&PointResult>,
+    result: Option<&Saved>,
     file: &PointFile,
     figures: bool,
 ) -> Result<(), SweepError> {
@@ -76,10 +88,18 @@ pub fn save(
         .prefix(&format!("{}{}-", temp_prefix(), file.row.index))
         .tempdir_in(&points)
         .map_err(SweepError::io(&points))?;
-    if let Some(r) = result {
-        for s in &r.stages {
-            planner::output::write_stage_with(tmp.path(), s, settings, figures)
-                .map_err(|e| SweepError::Output(format!("{}: {e}", file.row.dir)))?;
+    if let Some(saved) = result {
+        for s in &saved.result.stages {
+            let extra = saved.stability.stage_fields(s.stage.index());
+            planner::output::write_stage_with(
+                tmp.path(),
+                s,
+                settings,
+                figures,
+                &saved.parameters,
+                &extra,
+            )
+            .map_err(|e| SweepError::Output(format!("{}: {e}", file.row.dir)))?;
         }
     }
     let text = serde_json::to_string(file).map_err(|e| SweepError::Output(e.to_string()))?;

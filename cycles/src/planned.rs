@@ -1,0 +1,159 @@
+//! The stability of a planned gait as a planner reports it: the Floquet
+//! multipliers of the gait open loop (the planned `u(t)`, `t` since the last
+//! impact) and under flat tracking (default gains: the four error poles at −4),
+//! each found by Newton shooting from the planned post-impact state. The same
+//! computation as `flatwalk stability STAGE.json` with its default options, so a
+//! plan's `stability.json`, its `stageK.json` and a sweep's rows agree with it.
+
+use crate::control::{ControllerKind, Controllers, Gains};
+use crate::gait::PlannedGait;
+use crate::shooting::{LimitCycle, ShootingOptions, Status, find_limit_cycle};
+use model_dsl::runtime::{Model, ModelError};
+use serde::Serialize;
+
+/// One multiplier as `{re, im}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Complex {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+}
+
+/// The part of a limit-cycle search a plan reports.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// `converged`, `not-converged`, `no-step`.
+    pub status: Status,
+    /// Multipliers `[re, im]`, largest modulus first (empty unless converged).
+    pub multipliers: Vec<[f64; 2]>,
+    /// Largest modulus (NaN unless converged).
+    pub spectral_radius: f64,
+    /// Converged and inside the unit circle.
+    pub stable: bool,
+    /// `|P(x) − x|∞`.
+    pub residual: f64,
+}
+
+impl From<LimitCycle> for Summary {
+    fn from(l: LimitCycle) -> Self {
+        Self {
+            status: l.status,
+            multipliers: l.multipliers,
+            spectral_radius: l.spectral_radius,
+            stable: l.stable,
+            residual: l.residual,
+        }
+    }
+}
+
+impl Summary {
+    /// The largest |multiplier| if the cycle was found.
+    pub fn radius(&self) -> Option<f64> {
+        (self.status == Status::Converged && self.spectral_radius.is_finite())
+            .then_some(self.spectral_radius)
+    }
+
+    /// The multipliers as `{re, im}` if the cycle was found.
+    pub fn complex(&self) -> Option<Vec<Complex>> {
+        self.radius()?;
+        Some(
+            self.multipliers
+                .iter()
+                .map(|&[re, im]| Complex { re, im })
+                .collect(),
+        )
+    }
+
+    /// Why there is no radius (`None` when there is one): the status and residual.
+    pub fn why_not(&self) -> Option<String> {
+        if self.radius().is_some() {
+            return None;
+        }
+        let status = match self.status {
+            Status::Converged => "converged",
+            Status::NotConverged => "not-converged",
+            Status::NoStep => "no-step",
+        };
+        Some(format!("{status} at residual {:.1e}", self.residual))
+    }
+}
+
+/// One stage's multipliers under both controllers.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StageStability {
+    /// Stage index.
+    pub stage: usize,
+    /// Open loop.
+    pub open_loop: Summary,
+    /// Flat tracking with the default gains.
+    pub flat_tracking: Summary,
+}
+
+impl StageStability {
+    /// Both searches for `gait` on `model`, with the default shooting options.
+    pub fn of<M: Model>(model: &M, gait: &PlannedGait) -> Result<Self, ModelError> {
+        Ok(Self {
+            stage: gait.stage,
+            open_loop: summary(model, gait, ControllerKind::OpenLoop)?,
+            flat_tracking: summary(model, gait, ControllerKind::FlatTracking)?,
+        })
+    }
+
+    /// Why one of the two radii is missing (`None` when both are there).
+    pub fn note(&self) -> Option<String> {
+        let parts: Vec<String> = [
+            ("open loop", &self.open_loop),
+            ("flat tracking", &self.flat_tracking),
+        ]
+        .iter()
+        .filter_map(|(name, s)| Some(format!("{name}: no cycle ({})", s.why_not()?)))
+        .collect();
+        (!parts.is_empty()).then(|| parts.join("; "))
+    }
+}
+
+/// The search under one controller (default gains for flat tracking).
+pub fn summary<M: Model>(
+    model: &M,
+    gait: &PlannedGait,
+    kind: ControllerKind,
+) -> Result<Summary, ModelError> {
+    let c = Controllers::planned(model, kind, gait, Gains::default())?;
+    let x0 = gait.post_impact(model)?;
+    Ok(find_limit_cycle(model, &c, &x0, &ShootingOptions::default()).into())
+}
+
+/// The keys a verified stage's `stageK.json` gets: `floquet_open_loop`,
+/// `floquet_tracking` (multipliers `{re, im}`, largest modulus first; `null`
+/// when the cycle was not found) and `floquet_note` (why one is `null`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StageFloquet {
+    /// Open loop.
+    pub floquet_open_loop: Option<Vec<Complex>>,
+    /// Flat tracking, poles at −4.
+    pub floquet_tracking: Option<Vec<Complex>>,
+    /// Why one of them is missing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floquet_note: Option<String>,
+}
+
+impl StageFloquet {
+    /// From both searches.
+    pub fn of(s: &StageStability) -> Self {
+        Self {
+            floquet_open_loop: s.open_loop.complex(),
+            floquet_tracking: s.flat_tracking.complex(),
+            floquet_note: s.note(),
+        }
+    }
+
+    /// The computation could not run (`why`).
+    pub fn failed(why: &str) -> Self {
+        Self {
+            floquet_open_loop: None,
+            floquet_tracking: None,
+            floquet_note: Some(why.to_string()),
+        }
+    }
+}

@@ -1,0 +1,93 @@
+//! The stability of a point's gaits: for every verified stage the point kept,
+//! the Floquet multipliers open loop and under flat tracking (poles at −4),
+//! computed by [`cycles::planned`] exactly as `flatwalk plan` and `flatwalk
+//! stability` compute them. The final stage's largest moduli go into the row
+//! (`open_loop_rho`, `tracking_rho`, with `stability_note` saying why one is
+//! missing); every verified stage's multipliers go into its `stageK.json`.
+
+use crate::point::PointResult;
+use cycles::{PlannedGait, StageFloquet, StageStability};
+use model_dsl::runtime::Model;
+use planner::{PlanSettings, Stage};
+
+/// The multipliers of a point's verified stages.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PointStability {
+    /// `(stage index, both searches or why they could not run)`, verified stages only.
+    pub stages: Vec<(usize, Result<StageStability, String>)>,
+}
+
+/// Search the cycles of every verified stage of `r` (`model` and `settings`
+/// are the point's).
+pub fn of_point<M: Model>(model: &M, settings: &PlanSettings, r: &PointResult) -> PointStability {
+    let stages = r
+        .stages
+        .iter()
+        .filter(|s| s.verification.passed)
+        .map(|s| {
+            let g = PlannedGait {
+                stage: s.stage.index(),
+                settings: settings.clone(),
+                x: s.x.clone(),
+            };
+            (
+                g.stage,
+                StageStability::of(model, &g).map_err(|e| e.to_string()),
+            )
+        })
+        .collect();
+    PointStability { stages }
+}
+
+/// The row's stability figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RowFigures {
+    /// Largest |multiplier| open loop (NaN when not available).
+    pub open_loop_rho: f64,
+    /// Largest |multiplier| under flat tracking (NaN when not available).
+    pub tracking_rho: f64,
+    /// Why a figure is missing (empty when both are there).
+    pub note: String,
+}
+
+impl RowFigures {
+    /// No figures, because `why`.
+    pub fn none(why: &str) -> Self {
+        Self {
+            open_loop_rho: f64::NAN,
+            tracking_rho: f64::NAN,
+            note: why.to_string(),
+        }
+    }
+}
+
+impl PointStability {
+    /// The final stage's figures (the point's gait), or why there are none.
+    pub fn row_figures(&self) -> RowFigures {
+        let k = Stage::Final.index();
+        match self.stages.iter().find(|(s, _)| *s == k) {
+            None => RowFigures::none("not verified"),
+            Some((_, Err(e))) => RowFigures::none(&format!("cycle computation failed: {e}")),
+            Some((_, Ok(s))) => RowFigures {
+                open_loop_rho: s.open_loop.radius().unwrap_or(f64::NAN),
+                tracking_rho: s.flat_tracking.radius().unwrap_or(f64::NAN),
+                note: s.note().unwrap_or_default(),
+            },
+        }
+    }
+
+    /// The `floquet_*` keys of stage `k`'s `stageK.json` (none unless it verified).
+    pub fn stage_fields(&self, k: usize) -> planner::output::Extra {
+        let Some((_, s)) = self.stages.iter().find(|(s, _)| *s == k) else {
+            return Default::default();
+        };
+        let f = match s {
+            Ok(s) => StageFloquet::of(s),
+            Err(e) => StageFloquet::failed(&format!("cycle computation failed: {e}")),
+        };
+        serde_json::to_value(f)
+            .ok()
+            .and_then(|v| v.as_object().cloned())
+            .unwrap_or_default()
+    }
+}
