@@ -100,7 +100,25 @@ fn stability_of_the_planned_gait() {
 
 #[test]
 fn bad_input_is_a_clear_error() {
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 10] = [
+        // `--set` values are checked by the model's own rules, as `plan` does.
+        (
+            &["limit-cycle", "simplest_walker", "--set", "m=-1"],
+            "with m = -1: simplest_walker.model:",
+        ),
+        (
+            &[
+                "limit-cycle",
+                "models/simplest_walker.model",
+                "--set",
+                "m=-1",
+            ],
+            "must be ≥ 0",
+        ),
+        (
+            &["simulate", "biped2", "--steps", "2", "--set", "eps=0.5"],
+            "with eps = 0.5: biped2.model:13:9: `g` = inf",
+        ),
         (
             &["limit-cycle", "simplest_walker", "--set", "beta=1"],
             "no free parameter `beta`",

@@ -188,6 +188,68 @@ fn two_shards_as_processes_merge_to_the_unsharded_sweep() {
         "{}",
         text(&o.stderr)
     );
+    // A failed merge leaves nothing behind.
+    assert!(!tmp.path().join("half").exists());
+    let leftovers: Vec<_> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.contains(".tmp-"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn merge_and_sweep_take_the_output_folders_lock() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, merged) = (tmp.path().join("a"), tmp.path().join("merged"));
+    let mut args = vec!["sweep", "--vary", "eps=0.07:0.07:1"];
+    args.extend(FAST);
+    args.extend(["--set", "max_iter=1", "--out", a.to_str().unwrap()]);
+    let o = flatwalk(&args).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let merge = || {
+        flatwalk(&[
+            "sweep",
+            "merge",
+            a.to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap()
+    };
+    // As a running `plan --out …/merged` (or another merge) holds it.
+    let lock = std::fs::File::create(tmp.path().join(".merged.lock")).unwrap();
+    lock.try_lock().unwrap();
+    one_error(&merge(), "another flatwalk run is writing this folder");
+    assert!(!merged.exists());
+    // A sweep into a locked folder is refused the same way, before any point.
+    let lock_a = std::fs::File::create(tmp.path().join(".a.lock")).unwrap();
+    lock_a.try_lock().unwrap();
+    one_error(
+        &flatwalk(&args).output().unwrap(),
+        "another flatwalk run is writing this folder",
+    );
+    drop(lock_a);
+    drop(lock);
+    // Unlocked: the merge is written as one set (with the run manifest).
+    let o = merge();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(rows(&merged), rows(&a));
+    assert!(merged.join("flatwalk-run.json").is_file());
+    // Merging again replaces it; merging into one of its inputs is refused.
+    assert!(merge().status.success());
+    assert_eq!(rows(&merged), rows(&a));
+    let o = flatwalk(&[
+        "sweep",
+        "merge",
+        a.to_str().unwrap(),
+        "--out",
+        a.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    one_error(&o, "is one of the folders being merged");
 }
 
 /// Exit code 1 and one line naming the problem.
@@ -219,9 +281,17 @@ fn bad_inputs_are_one_clear_error_each() {
             vec!["--vary", "eps=0.05:0.1:2", "--set", "nope=1"],
             "unknown NAME `nope`",
         ),
-        // `eps = 0.6` was rejected as a plan setting; eps is now a model
-        // parameter and the model does not yet check its values at run
-        // time (negative leg mass 1/2 − eps): case removed, see issue 7's report.
+        // Model parameters are checked by the model's own rules, as `plan`
+        // checks them: a fixed one (leg mass 1/2 − eps < 0) …
+        (
+            vec!["--vary", "q1_minus_fixed=-0.2:-0.1:2", "--set", "eps=0.6"],
+            "--set: with eps = 0.6: biped2.model:21:26: mass = ",
+        ),
+        // … and a varied one, naming the first bad point (g = 1/(1 − 2 eps)).
+        (
+            vec!["--vary", "eps=0.3:0.6:4"],
+            "point 2 (eps = 0.5): with eps = 0.5: biped2.model:13:9: `g` = inf",
+        ),
         (vec![], "nothing to sweep"),
     ] {
         let mut a = vec!["sweep"];

@@ -164,8 +164,10 @@ impl Report {
 /// Run the subcommand.
 pub fn run(args: &LimitCycleArgs) -> Result<Outcome, CliError> {
     let mut loaded: Loaded = walker::load(&args.model)?;
+    let src = walker::source(&args.model, &loaded)?;
     with_model!(&mut loaded, m => {
         walker::set_parameters(m, &args.set)?;
+        src.check(&args.set)?;
         let guess = match &args.guess {
             Some(s) => walker::parse_state(m, "--guess", s)?,
             None => walker::default_guess(m.dof()),

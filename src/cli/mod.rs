@@ -3,6 +3,7 @@
 pub mod derive;
 pub mod limit_cycle;
 pub mod outdir;
+pub mod params;
 pub mod plan;
 pub mod plan_stability;
 pub mod simulate;

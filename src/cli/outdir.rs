@@ -43,48 +43,19 @@ fn failed(what: impl std::fmt::Display) -> CliError {
 impl Staged {
     /// Check `out`, take its lock and open a temporary sibling to write into.
     pub fn begin(out: &Path) -> Result<Self, CliError> {
-        let target = std::path::absolute(out)
-            .map_err(|e| failed(format!("--out {}: {e}", out.display())))?;
-        let name = target
-            .file_name()
-            .and_then(|n| n.to_str())
-            .filter(|n| !n.is_empty() && *n != "." && *n != "..")
-            .ok_or_else(|| {
-                failed(format!(
-                    "--out {}: give a folder name (UTF-8, not `.` or `..`)",
-                    out.display()
-                ))
-            })?
-            .to_string();
-        let parent = target
-            .parent()
-            .ok_or_else(|| failed(format!("--out {}: has no parent folder", out.display())))?
-            .to_path_buf();
-        std::fs::create_dir_all(&parent).map_err(|e| {
-            failed(format!(
-                "--out {}: creating {}: {e}",
-                out.display(),
-                parent.display()
-            ))
-        })?;
+        // Refused before anything is created beside it; checked again under the lock.
+        if out.exists() {
+            check_replaceable(out)?;
+        }
+        let Lock {
+            target,
+            parent,
+            name,
+            file,
+        } = Lock::take(out)?;
         if target.exists() {
             check_replaceable(&target)?;
         }
-        let lock_path = parent.join(format!(".{name}.lock"));
-        let lock = File::options()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&lock_path)
-            .map_err(|e| failed(format!("--out {}: cannot write here: {e}", out.display())))?;
-        lock.try_lock().map_err(|e| match e {
-            std::fs::TryLockError::WouldBlock => failed(format!(
-                "--out {}: another flatwalk run is writing this folder (lock {}); wait for it or choose another --out",
-                out.display(),
-                lock_path.display()
-            )),
-            std::fs::TryLockError::Error(e) => failed(format!("--out {}: lock: {e}", out.display())),
-        })?;
         // Holding the lock, leftovers of killed runs are safe to remove.
         remove_leftovers(&parent, &name);
         let tmp = tempfile::Builder::new()
@@ -96,7 +67,7 @@ impl Staged {
             parent,
             name,
             tmp: Some(tmp),
-            _lock: lock,
+            _lock: file,
         })
     }
 
@@ -150,6 +121,78 @@ impl Staged {
             let _ = std::fs::remove_dir_all(&old);
         }
         Ok(())
+    }
+}
+
+/// The lock of an output folder (`.NAME.lock` beside it, an OS advisory
+/// lock held until dropped or the process ends): taken by every command that
+/// writes the folder — `plan --out` and `sweep merge --out` (through
+/// [`Staged`]) and `sweep --out` (which writes its points in place, to be
+/// resumable) — so two of them never write one folder at once.
+pub struct Lock {
+    /// The folder, absolute.
+    pub target: PathBuf,
+    /// Its parent folder (created if missing).
+    pub parent: PathBuf,
+    /// Its name.
+    pub name: String,
+    file: File,
+}
+
+impl Lock {
+    /// Take the lock of `out`, or say which run holds it.
+    pub fn take(out: &Path) -> Result<Self, CliError> {
+        let target = std::path::absolute(out)
+            .map_err(|e| failed(format!("--out {}: {e}", out.display())))?;
+        let name = target
+            .file_name()
+            .and_then(|n| n.to_str())
+            .filter(|n| !n.is_empty() && *n != "." && *n != "..")
+            .ok_or_else(|| {
+                failed(format!(
+                    "--out {}: give a folder name (UTF-8, not `.` or `..`)",
+                    out.display()
+                ))
+            })?
+            .to_string();
+        let parent = target
+            .parent()
+            .ok_or_else(|| failed(format!("--out {}: has no parent folder", out.display())))?
+            .to_path_buf();
+        std::fs::create_dir_all(&parent).map_err(|e| {
+            failed(format!(
+                "--out {}: creating {}: {e}",
+                out.display(),
+                parent.display()
+            ))
+        })?;
+        if target.exists() && !target.is_dir() {
+            return Err(failed(format!(
+                "--out {}: exists and is not a folder",
+                target.display()
+            )));
+        }
+        let lock_path = parent.join(format!(".{name}.lock"));
+        let file = File::options()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&lock_path)
+            .map_err(|e| failed(format!("--out {}: cannot write here: {e}", out.display())))?;
+        file.try_lock().map_err(|e| match e {
+            std::fs::TryLockError::WouldBlock => failed(format!(
+                "--out {}: another flatwalk run is writing this folder (lock {}); wait for it or choose another --out",
+                out.display(),
+                lock_path.display()
+            )),
+            std::fs::TryLockError::Error(e) => failed(format!("--out {}: lock: {e}", out.display())),
+        })?;
+        Ok(Self {
+            target,
+            parent,
+            name,
+            file,
+        })
     }
 }
 

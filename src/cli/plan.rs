@@ -7,6 +7,7 @@
 //! transcription, an animation) as one output set ([`super::outdir`]).
 
 use super::outdir::Staged;
+use super::params::Source;
 use super::{CliError, Outcome};
 use crate::{out, outln};
 use model_dsl::runtime::Model;
@@ -87,7 +88,9 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
         None => {
             let mut m = models::Biped2::default();
             set_params(&mut m, &params)?;
-            check_params("biped2.model", model_dsl::BIPED2_SOURCE, &params)?;
+            if let Some(src) = Source::embedded("biped2") {
+                src.check(&params)?;
+            }
             run_model(&m, "embedded, compiled", asked, &config, &args.out)
         }
         Some(path) => {
@@ -95,8 +98,7 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
                 .map_err(|e| CliError::Failed(e.to_string()))?;
             set_params(&mut m, &params)?;
             if !params.is_empty() {
-                let src = model_dsl::derive::read_model_file(path).map_err(CliError::Failed)?;
-                check_params(&path.display().to_string(), &src, &params)?;
+                Source::file(path)?.check(&params)?;
             }
             run_model(
                 &m,
@@ -107,20 +109,6 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
             )
         }
     }
-}
-
-/// The model's own checks (finite derived parameters, masses and inertias
-/// ≥ 0, a regular impact …) with the parameters as set: the model file is
-/// validated again with those values as its defaults.
-fn check_params(file: &str, src: &str, params: &[(String, f64)]) -> Result<(), CliError> {
-    if params.is_empty() {
-        return Ok(());
-    }
-    let with = super::derive::apply_sets(src, params)?;
-    let shown: Vec<String> = params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
-    model_dsl::model::load(file, &with, &mut model_dsl::expr::Arena::new())
-        .map(|_| ())
-        .map_err(|e| CliError::Failed(format!("with {}: {e}", shown.join(", "))))
 }
 
 fn set_params<M: Model>(m: &mut M, params: &[(String, f64)]) -> Result<(), CliError> {

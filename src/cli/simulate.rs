@@ -121,8 +121,10 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
             ));
         }
         let mut loaded: Loaded = walker::load(&args.target)?;
+        let src = walker::source(&args.target, &loaded)?;
         with_model!(&mut loaded, m => {
             walker::set_parameters(m, &args.set)?;
+            src.check(&args.set)?;
             go(m, None, kind, args, staged.as_ref().map(Staged::path))?
         })
     };

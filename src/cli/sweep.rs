@@ -3,6 +3,8 @@
 //! `flatwalk sweep merge DIR… --out DIR` (issue 9): the solution space over
 //! model parameters and plan settings, through the `sweep` crate.
 
+use super::outdir::{Lock, Staged};
+use super::params::{Source, changed};
 use super::{CliError, Outcome};
 use crate::outln;
 use model_dsl::runtime::Model;
@@ -65,6 +67,13 @@ fn failed(e: impl std::fmt::Display) -> CliError {
     CliError::Failed(e.to_string())
 }
 
+fn same_folder(a: &std::path::Path, b: &std::path::Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    }
+}
+
 /// Ctrl-C: the first stops starting points, the second quits at once.
 static STOP: AtomicBool = AtomicBool::new(false);
 static PRESSES: AtomicUsize = AtomicUsize::new(0);
@@ -85,7 +94,17 @@ fn install_ctrlc() {
 /// Run the subcommand.
 pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
     if let Some(SweepCommand::Merge { dirs, out }) = &args.command {
-        let m = sweep::merge(dirs, out).map_err(failed)?;
+        // Like `plan --out`: locked, written beside, swapped in whole at the end
+        // (a failed merge leaves `out` as it was).
+        if dirs.iter().any(|d| same_folder(d, out)) {
+            return Err(failed(format!(
+                "sweep merge --out {}: is one of the folders being merged; give a new folder",
+                out.display()
+            )));
+        }
+        let staged = Staged::begin(out)?;
+        let m = sweep::merge(dirs, staged.path()).map_err(failed)?;
+        staged.commit("sweep merge")?;
         outln!(
             "flatwalk sweep merge: {} folders → {}: {} points, {} verified ({:.0} %)",
             dirs.len(),
@@ -105,17 +124,46 @@ pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
         None => PlanSettings::default(),
     };
     match &args.model {
-        None => go(models::Biped2::default(), settings, args),
+        None => {
+            let src = Source::embedded("biped2").ok_or_else(|| failed("no biped2 source"))?;
+            go(models::Biped2::default(), &src, settings, args)
+        }
         Some(p) => {
             let m = model_dsl::Interpreted::from_file(p)
                 .map_err(|e| format!("--model {}: {e}", p.display()))?;
-            go(m, settings, args)
+            go(m, &Source::file(p)?, settings, args)
         }
     }
 }
 
+/// The model parameters of the base (`--set`) and of every point (the
+/// varied ones), checked by the model's own rules as `plan` checks them:
+/// once per distinct set of values, before anything runs.
+fn check_parameters<M: Model + Clone>(
+    spec: &Spec,
+    defaults: &[(String, f64)],
+    base: &M,
+    src: &Source,
+) -> Result<(), CliError> {
+    let at_base = changed(&base.parameters(), defaults);
+    src.check(&at_base)
+        .map_err(|e| failed(format!("--set: {e}")))?;
+    let mut seen = vec![at_base];
+    for k in 0..spec.grid.len() {
+        let (m, _) = spec.point(base, k).map_err(failed)?;
+        let at = changed(&m.parameters(), defaults);
+        if !seen.contains(&at) {
+            src.check(&at)
+                .map_err(|e| failed(format!("{}: {e}", spec.describe(k))))?;
+            seen.push(at);
+        }
+    }
+    Ok(())
+}
+
 fn go<M: Model + Clone + Send>(
     model: M,
+    src: &Source,
     settings: PlanSettings,
     args: &SweepArgs,
 ) -> Result<Outcome, CliError> {
@@ -134,7 +182,9 @@ fn go<M: Model + Clone + Send>(
     if args.jobs == Some(0) {
         return Err(failed("--jobs 0: give at least 1 worker thread"));
     }
+    let defaults = model.parameters();
     let (spec, model) = Spec::new(&model, settings, &args.set, axes).map_err(failed)?;
+    check_parameters(&spec, &defaults, &model, src)?;
     let jobs = args.jobs.unwrap_or_else(rayon::current_num_threads);
     outln!(
         "flatwalk sweep: model {}, {} point(s) ({}){}, {jobs} thread(s) → {}",
@@ -149,6 +199,9 @@ fn go<M: Model + Clone + Send>(
         shard.map_or(String::new(), |s| format!(", shard {}/{}", s.k, s.n)),
         args.out.display()
     );
+    // The folder's lock, as `plan --out` and `sweep merge --out` take it
+    // (the sweep itself writes in place, to be resumable).
+    let _lock = Lock::take(&args.out)?;
     install_ctrlc();
     let opts = RunOptions {
         jobs: Some(jobs),

@@ -3,6 +3,7 @@
 //! biped2), `NAME=VALUE` arguments, and states by coordinate name.
 
 use super::CliError;
+use super::params::Source;
 use cycles::PlannedGait;
 use model_dsl::runtime::Model;
 use std::path::Path;
@@ -75,6 +76,20 @@ pub fn load(arg: &Path) -> Result<Loaded, CliError> {
             Ok(Loaded::File(Box::new(m)))
         }
     }
+}
+
+/// The source of a loaded model (to check `--set` values by its own rules).
+pub fn source(arg: &Path, loaded: &Loaded) -> Result<Source, CliError> {
+    let name = match loaded {
+        Loaded::File(_) => return Source::file(arg),
+        Loaded::Biped2(_) => "biped2",
+        Loaded::Biped2Dim(_) => "biped2_dim",
+        Loaded::Compass(_) => "compass",
+        Loaded::SimplestWalker(_) => "simplest_walker",
+        Loaded::CompassSlope(_) => "compass_slope",
+    };
+    Source::embedded(name)
+        .ok_or_else(|| CliError::Failed(format!("no source for the built-in model `{name}`")))
 }
 
 /// Whether the argument names a planner stage result (`*.json`).
