@@ -4,7 +4,7 @@
 
 use model_dsl::runtime::{Model, ModelError, Scalar};
 use planner::gait::{self, Basis, Trajectory};
-use planner::output::{spline_variable_names, variable_names};
+use planner::report::{spline_variable_names, variable_names};
 use planner::{BasisKind, PlanSettings};
 use serde::Serialize;
 

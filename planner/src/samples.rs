@@ -38,12 +38,15 @@ impl Sample {
     pub fn swing_angle(&self) -> f64 {
         self.q[0] + self.q[1] - std::f64::consts::PI
     }
-    /// CSV header matching [`Sample::csv_row`].
-    pub const CSV_HEADER: &'static str =
-        "t,q1,q2,dq1,dq2,ddq1,ddq2,u,y,dy,ddy,d3y,d4y,h,foot_x,N,F_T,phi,dphi";
-    /// One CSV line.
-    pub fn csv_row(&self) -> String {
-        let v = [
+    /// The columns of a stage's sample table (`stageK.csv`), in the order of
+    /// [`Sample::values`].
+    pub const COLUMNS: [&'static str; 19] = [
+        "t", "q1", "q2", "dq1", "dq2", "ddq1", "ddq2", "u", "y", "dy", "ddy", "d3y", "d4y", "h",
+        "foot_x", "N", "F_T", "phi", "dphi",
+    ];
+    /// The sample's values in the order of [`Sample::COLUMNS`].
+    pub fn values(&self) -> [f64; 19] {
+        [
             self.t,
             self.q[0],
             self.q[1],
@@ -63,11 +66,7 @@ impl Sample {
             self.tangential,
             self.swing_angle(),
             self.swing_rate(),
-        ];
-        v.iter()
-            .map(|x| format!("{x:.10e}"))
-            .collect::<Vec<_>>()
-            .join(",")
+        ]
     }
 }
 

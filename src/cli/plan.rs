@@ -229,8 +229,7 @@ fn run_collocation<M: Model>(
     out!("{}", report::table(&plan));
     outln!("total plan time {:.2}s", t0.elapsed().as_secs_f64());
     let write = |name: &str, text: &str| -> Result<(), CliError> {
-        viz::atomic_write(&out.join(name), text.as_bytes())
-            .map_err(|e| CliError::Failed(format!("writing {name}: {e}")))
+        output::write(&out.join(name), text.as_bytes()).map_err(|e| CliError::Failed(e.to_string()))
     };
     for r in &plan.stages {
         let k = r.stage;
@@ -238,8 +237,7 @@ fn run_collocation<M: Model>(
         let doc = serde_json::to_string_pretty(&report::json(&plan, r)).unwrap_or_default();
         write(&format!("collocation{k}.json"), &doc)?;
         for (stem, fig) in report::figures(&plan, r) {
-            fig.write(&out, &stem)
-                .map_err(|e| CliError::Failed(e.to_string()))?;
+            output::write_figure(&out, &stem, &fig).map_err(|e| CliError::Failed(e.to_string()))?;
         }
         for f in &r.verification.failures {
             outln!("  stage c{k}: {f}");
@@ -291,14 +289,14 @@ fn run_flat<M: Model>(
     })
     .map_err(|e| e.to_string())?;
     let total = t0.elapsed().as_secs_f64();
-    out!("{}", planner::output::table(&results));
+    out!("{}", output::table(&results));
     outln!("total plan time {total:.2}s");
     // Floquet multipliers of every verified stage, open loop and flat tracking
     // (also written into that stage's `stageK.json`).
     let stab = super::plan_stability::stabilities(model, &results, settings)?;
     for r in &results {
         let extra = super::plan_stability::stage_fields(&stab, r.stage.index());
-        planner::output::write_stage(&out, r, settings, &model.parameters(), &extra)
+        output::write_stage(&out, r, settings, &model.parameters(), &extra, true)
             .map_err(|e| e.to_string())?;
         for f in &r.verification.failures {
             outln!("  stage {}: {f}", r.stage.index());
@@ -306,15 +304,13 @@ fn run_flat<M: Model>(
     }
     out!("{}", super::plan_stability::table(&stab));
     let text = serde_json::to_string_pretty(&stab).map_err(|e| e.to_string())?;
-    viz::atomic_write(&out.join("stability.json"), text.as_bytes())
-        .map_err(|e| format!("writing stability.json: {e}"))?;
+    output::write(&out.join("stability.json"), text.as_bytes()).map_err(|e| e.to_string())?;
     // The animation shows the last verified stage; without one there is no
     // gait to show (the CSV/JSON/figures of every stage are still written).
     match results.iter().rev().find(|r| r.verification.passed) {
         None => super::term::note("no stage verified: no animation written"),
         Some(r) => {
-            let gif =
-                planner::output::write_animation(&out, model, r, 4).map_err(|e| e.to_string())?;
+            let gif = output::write_animation(&out, model, r, 4).map_err(|e| e.to_string())?;
             let m = &r.verification.metrics;
             outln!(
                 "gait shown: stage {} — T = {:.4}, L = {:.4}, back-swing left {:.4} rad, t_r = {:.4}, required friction {:.3}, impact friction {:.3}, sim deviation {:.1e}, periodicity error {:.1e}",

@@ -28,7 +28,7 @@ pub fn stabilities<M: Model>(
 }
 
 /// The `floquet_*` keys of stage `k`'s `stageK.json` (none unless it verified).
-pub fn stage_fields(rows: &[StageStability], k: usize) -> planner::output::Extra {
+pub fn stage_fields(rows: &[StageStability], k: usize) -> output::Extra {
     rows.iter()
         .find(|s| s.stage == k)
         .and_then(|s| serde_json::to_value(cycles::StageFloquet::of(s)).ok())

@@ -1,5 +1,5 @@
 //! A point's folder `points/NNNN`: its `stageK.{csv,json}` (written by the
-//! planner's own output code, as `flatwalk plan` writes them) and
+//! `output` crate, as `flatwalk plan` writes them) and
 //! `point.json` (its row and the seed it hands on). The folder is filled
 //! under a temporary name and renamed into place, so it is either complete
 //! or absent: a rerun skips exactly the points that are there.
@@ -91,15 +91,8 @@ pub fn save(
     if let Some(saved) = result {
         for s in &saved.result.stages {
             let extra = saved.stability.stage_fields(s.stage.index());
-            planner::output::write_stage_with(
-                tmp.path(),
-                s,
-                settings,
-                figures,
-                &saved.parameters,
-                &extra,
-            )
-            .map_err(|e| SweepError::Output(format!("{}: {e}", file.row.dir)))?;
+            output::write_stage(tmp.path(), s, settings, &saved.parameters, &extra, figures)
+                .map_err(|e| SweepError::Output(format!("{}: {e}", file.row.dir)))?;
         }
     }
     let text = serde_json::to_string(file).map_err(|e| SweepError::Output(e.to_string()))?;

@@ -1,0 +1,46 @@
+//! The files flatwalk writes, from the typed `Serialize` results of its
+//! libraries (the libraries write none of them): per plan stage
+//! `stageK.csv` (dense samples, through the csv crate), `stageK.json`
+//! ([`planner::report::StageReport`] through serde, plus what the caller
+//! adds, e.g. Floquet multipliers), the report-style figures (`stageK_q`,
+//! `_dq`, `_y`, `_hN`, `_u`; SVG + PNG) and `walk.gif`; every file written
+//! atomically through tempfile ([`atomic`]). Used by the CLI (`flatwalk
+//! plan`) and by the sweep's point folders, so both write the same bytes.
+#![warn(missing_docs)]
+
+pub mod atomic;
+pub mod figures;
+pub mod stage;
+pub mod table;
+pub mod walk;
+
+pub use atomic::{write, write_figure};
+pub use stage::{Extra, write_stage};
+pub use table::table;
+pub use walk::{walk_frames, write_animation};
+
+use std::path::PathBuf;
+
+/// Something could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// File system.
+    #[error("writing {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Figure or animation.
+    #[error("figure: {0}")]
+    Viz(#[from] viz::VizError),
+    /// A table or document could not be encoded.
+    #[error("encoding {what}: {reason}")]
+    Encode {
+        /// The file.
+        what: String,
+        /// The cause.
+        reason: String,
+    },
+}
