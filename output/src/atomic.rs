@@ -5,7 +5,41 @@
 use crate::OutputError;
 use std::io::Write;
 use std::path::Path;
-use viz::Figure;
+use viz::{Figure, Heatmap, VizError};
+
+/// Something drawn that renders to SVG and PNG (a figure of plots, a heatmap).
+pub trait Drawing {
+    /// Pixel size of the PNG.
+    fn default_size(&self) -> (u32, u32);
+    /// The SVG document.
+    fn to_svg(&self) -> String;
+    /// The PNG bytes at `width` × `height`.
+    fn to_png(&self, width: u32, height: u32) -> Result<Vec<u8>, VizError>;
+}
+
+impl Drawing for Figure {
+    fn default_size(&self) -> (u32, u32) {
+        Figure::default_size(self)
+    }
+    fn to_svg(&self) -> String {
+        Figure::to_svg(self)
+    }
+    fn to_png(&self, width: u32, height: u32) -> Result<Vec<u8>, VizError> {
+        Figure::to_png(self, width, height)
+    }
+}
+
+impl Drawing for Heatmap {
+    fn default_size(&self) -> (u32, u32) {
+        Heatmap::default_size(self)
+    }
+    fn to_svg(&self) -> String {
+        Heatmap::to_svg(self)
+    }
+    fn to_png(&self, width: u32, height: u32) -> Result<Vec<u8>, VizError> {
+        Heatmap::to_png(self, width, height)
+    }
+}
 
 /// Write `bytes` to `path` atomically (the folder must exist).
 pub fn write(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
@@ -30,7 +64,11 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 
 /// Write `dir/stem.svg` and `dir/stem.png` (the figure's default size),
 /// each atomically; returns the two file names.
-pub fn write_figure(dir: &Path, stem: &str, fig: &Figure) -> Result<[String; 2], OutputError> {
+pub fn write_figure(
+    dir: &Path,
+    stem: &str,
+    fig: &impl Drawing,
+) -> Result<[String; 2], OutputError> {
     if stem.is_empty() || stem.contains(['/', '\\']) {
         return Err(OutputError::Encode {
             what: format!("figure `{stem}`"),

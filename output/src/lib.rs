@@ -14,7 +14,7 @@ pub mod stage;
 pub mod table;
 pub mod walk;
 
-pub use atomic::{write, write_figure};
+pub use atomic::{Drawing, write, write_figure};
 pub use stage::{Extra, write_stage};
 pub use table::table;
 pub use walk::{walk_frames, write_animation};

@@ -241,7 +241,11 @@ fn write_files<M: Model>(
     change: &[f64],
 ) -> Result<(), CliError> {
     let names = walker::state_names(m);
-    let mut csv = format!("step,t_step,t,{}\n", names.join(","));
+    let p = dir.join("simulate.csv");
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let head = ["step", "t_step", "t"].into_iter().map(String::from);
+    w.write_record(head.chain(names.iter().cloned()))
+        .map_err(|e| io(&p, e))?;
     let mut t0 = 0.0;
     let mut last_step = 0;
     let starts: Vec<f64> = std::iter::once(0.0)
@@ -255,11 +259,13 @@ fn write_files<M: Model>(
             last_step = *k;
             t0 = starts[*k];
         }
-        let zs: Vec<String> = z.iter().map(|v| format!("{v:.12e}")).collect();
-        csv.push_str(&format!("{k},{t:.9},{:.9},{}\n", t0 + t, zs.join(",")));
+        let fields = [k.to_string(), format!("{t:.9}"), format!("{:.9}", t0 + t)];
+        let zs = z.iter().map(|v| format!("{v:.12e}"));
+        w.write_record(fields.into_iter().chain(zs))
+            .map_err(|e| io(&p, e))?;
     }
-    let p = dir.join("simulate.csv");
-    viz::atomic_write(&p, csv.as_bytes()).map_err(|e| io(&p, e))?;
+    let bytes = w.into_inner().map_err(|e| io(&p, e.error()))?;
+    output::write(&p, &bytes).map_err(|e| CliError::Failed(e.to_string()))?;
     let summary = Summary {
         model: m.name().to_string(),
         parameters: m.parameters().into_iter().collect(),
@@ -272,6 +278,6 @@ fn write_files<M: Model>(
     };
     let p = dir.join("simulate.json");
     let text = serde_json::to_string_pretty(&summary).map_err(|e| io(&p, e))?;
-    viz::atomic_write(&p, text.as_bytes()).map_err(|e| io(&p, e))?;
+    output::write(&p, text.as_bytes()).map_err(|e| CliError::Failed(e.to_string()))?;
     super::simulate_figures::write(dir, m, sim)
 }

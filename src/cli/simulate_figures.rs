@@ -51,7 +51,7 @@ pub fn write<M: Model>(dir: &Path, m: &M, sim: &Simulation) -> Result<(), CliErr
             panels,
             n.min(2),
         );
-        fig.write(dir, "phase").map_err(fail)?;
+        output::write_figure(dir, "phase", &fig).map_err(|e| CliError::Failed(e.to_string()))?;
     }
     let frames = frames(m, sim);
     if frames.len() >= 2 {
@@ -63,7 +63,8 @@ pub fn write<M: Model>(dir: &Path, m: &M, sim: &Simulation) -> Result<(), CliErr
         // Keep within the frame budget by speeding up long runs.
         let budget = (opts.max_frames - 10) as f64;
         opts.speed = (total * opts.fps as f64 / budget).max(1.0);
-        viz::write_gif(&dir.join("walk.gif"), &frames, &opts).map_err(fail)?;
+        let gif = viz::animate_gif(&frames, &opts).map_err(fail)?;
+        output::write(&dir.join("walk.gif"), &gif).map_err(|e| CliError::Failed(e.to_string()))?;
     }
     Ok(())
 }

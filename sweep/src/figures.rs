@@ -15,12 +15,13 @@ pub enum Map {
 }
 
 impl Map {
-    /// Write `dir/stem.{svg,png}`.
-    pub fn write(&self, dir: &std::path::Path, stem: &str) -> Result<(), viz::VizError> {
+    /// Write `dir/stem.{svg,png}` (atomically, through the `output` crate).
+    pub fn write(&self, dir: &std::path::Path, stem: &str) -> Result<(), ::output::OutputError> {
         match self {
-            Map::Heat(h) => h.write(dir, stem),
-            Map::Lines(f) => f.write(dir, stem),
+            Map::Heat(h) => ::output::write_figure(dir, stem, h),
+            Map::Lines(f) => ::output::write_figure(dir, stem, f),
         }
+        .map(|_| ())
     }
 }
 

@@ -162,7 +162,7 @@ impl Manifest {
         let text =
             serde_json::to_string_pretty(self).map_err(|e| SweepError::Output(e.to_string()))?;
         let path = dir.join("sweep.json");
-        viz::atomic_write(&path, text.as_bytes()).map_err(SweepError::io(&path))
+        ::output::write(&path, text.as_bytes()).map_err(|e| SweepError::Output(e.to_string()))
     }
 }
 
@@ -192,7 +192,7 @@ pub fn write_results(out: &Path, manifest: &mut Manifest, rows: &[Row]) -> Resul
         .collect();
     let csv = csv_text(&names, rows).map_err(|e| SweepError::Output(e.to_string()))?;
     let path = out.join("sweep.csv");
-    viz::atomic_write(&path, csv.as_bytes()).map_err(SweepError::io(&path))?;
+    ::output::write(&path, csv.as_bytes()).map_err(|e| SweepError::Output(e.to_string()))?;
     let mut files = vec!["sweep.csv".to_string()];
     if manifest.shard.is_none() {
         for (stem, fig) in crate::figures::maps(&manifest.spec.grid, rows, &[]) {

@@ -77,7 +77,7 @@ impl PointStability {
     }
 
     /// The `floquet_*` keys of stage `k`'s `stageK.json` (none unless it verified).
-    pub fn stage_fields(&self, k: usize) -> output::Extra {
+    pub fn stage_fields(&self, k: usize) -> ::output::Extra {
         let Some((_, s)) = self.stages.iter().find(|(s, _)| *s == k) else {
             return Default::default();
         };

@@ -91,13 +91,13 @@ pub fn save(
     if let Some(saved) = result {
         for s in &saved.result.stages {
             let extra = saved.stability.stage_fields(s.stage.index());
-            output::write_stage(tmp.path(), s, settings, &saved.parameters, &extra, figures)
+            ::output::write_stage(tmp.path(), s, settings, &saved.parameters, &extra, figures)
                 .map_err(|e| SweepError::Output(format!("{}: {e}", file.row.dir)))?;
         }
     }
     let text = serde_json::to_string(file).map_err(|e| SweepError::Output(e.to_string()))?;
     let pf = tmp.path().join(POINT_FILE);
-    viz::atomic_write(&pf, text.as_bytes()).map_err(SweepError::io(&pf))?;
+    ::output::write(&pf, text.as_bytes()).map_err(|e| SweepError::Output(e.to_string()))?;
     let target = out.join(&file.row.dir);
     if target.exists() {
         fs::remove_dir_all(&target).map_err(SweepError::io(&target))?;
