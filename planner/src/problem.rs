@@ -212,7 +212,8 @@ impl<'a, M: Model> GaitProblem<'a, M> {
     }
 
     /// Every row, in order, into `out`: rows of one flat-output sample
-    /// through [`Out::sample`], node rows through [`Out::node`], the rest
+    /// through [`Out::rows`] (rows the stage does not impose are not
+    /// evaluated, except on the dry run that records them), node rows through [`Out::node`], the rest
     /// (functions of the boundary variables) through [`Out::push`].
     pub(crate) fn emit<D: Scalar, O: Out<D>>(&self, x: &[D], out: &mut O) -> Result<(), EvalError> {
         let st = self.settings;
@@ -243,7 +244,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             .map(|j| out.at(tr, D::from(j as f64 / n as f64)))
             .collect();
         for y in &grid {
-            out.sample(model, &flags, SampleRows::YddBound { lim }, y)?;
+            out.rows(model, &flags, SampleRows::YddBound { lim }, y)?;
         }
         if let Some(v) = st.speed {
             out.push(
@@ -257,26 +258,24 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             return Ok(());
         }
         for y in &grid {
-            out.sample(model, &flags, SampleRows::StanceRate, y)?;
+            out.rows(model, &flags, SampleRows::StanceRate, y)?;
         }
         let s_r = x[gait::S_REV];
         let nb = (n / 3).max(4);
         for j in 1..=nb {
             let s = s_r * (j as f64 / nb as f64);
-            let y = out.at(tr, s);
-            out.sample(model, &flags, SampleRows::SwingBack, &y)?;
+            out.rows_at(model, &flags, SampleRows::SwingBack, tr, s)?;
         }
         // Forward part: 2n + 1 points clustered at both ends (Chebyshev–Lobatto),
         // where retraction before impact hides between uniform points.
         for j in 0..=2 * n {
             let sigma = 0.5 * (1.0 - (PI * j as f64 / (2 * n) as f64).cos());
             let s = s_r + (-s_r + 1.0) * sigma;
-            let y = out.at(tr, s);
-            out.sample(model, &flags, SampleRows::SwingForward, &y)?;
+            out.rows_at(model, &flags, SampleRows::SwingForward, tr, s)?;
         }
         for (j, y) in grid.iter().enumerate() {
             let interior = j > 0 && j < n;
-            out.sample(model, &flags, SampleRows::Contact { interior }, y)?;
+            out.rows(model, &flags, SampleRows::Contact { interior }, y)?;
         }
         // h near the feet passing (h = O((t − t_m)²) there): n/2 extra points
         // within ±0.1 of s_m (moving with it), s_m itself excluded.
@@ -285,8 +284,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         for j in 1..=nh {
             for sign in [-1.0, 1.0] {
                 let s = s_m + sign * 0.1 * (j as f64 / nh as f64);
-                let y = out.at(tr, s);
-                out.sample(model, &flags, SampleRows::Height, &y)?;
+                out.rows_at(model, &flags, SampleRows::Height, tr, s)?;
             }
         }
         const INF: f64 = f64::INFINITY;

@@ -58,6 +58,27 @@ pub(crate) enum SampleRows {
 }
 
 impl SampleRows {
+    /// Whether the stage imposes these rows (else their bounds are infinite
+    /// and the solver drops them: their values are never read).
+    pub(crate) fn imposed(self, flags: &RowFlags) -> bool {
+        match self {
+            SampleRows::YddBound { .. } => true,
+            SampleRows::StanceRate => flags.forward_stance,
+            SampleRows::SwingBack | SampleRows::SwingForward => flags.swing,
+            SampleRows::Contact { .. } | SampleRows::Height => flags.contact,
+        }
+    }
+
+    /// Number of rows of this group.
+    pub(crate) fn len(self, flags: &RowFlags) -> usize {
+        match self {
+            SampleRows::Contact { interior } => {
+                1 + 2 * usize::from(flags.friction.is_some()) + usize::from(interior)
+            }
+            _ => 1,
+        }
+    }
+
     /// Push this group's rows at the sample `y` (time derivatives).
     pub(crate) fn eval<M: Model, E: Scalar>(
         self,
@@ -158,6 +179,45 @@ pub(crate) trait Out<D: Scalar> {
     ) -> Result<(), EvalError>;
     /// A node row `v = y⁽ᵏ⁾(s) − (node data, free of the coefficients)`.
     fn node(&mut self, v: D, s: D, k: usize);
+    /// `n` rows the stage does not impose, left at zero (not evaluated).
+    fn skip(&mut self, n: usize);
+    /// Whether the rows `kind` are evaluated (by default: when imposed).
+    fn wants(&self, kind: SampleRows, flags: &RowFlags) -> bool {
+        kind.imposed(flags)
+    }
+    /// The rows `kind` at the sample `y`, or zeros when not wanted.
+    fn rows<M: Model>(
+        &mut self,
+        model: &M,
+        flags: &RowFlags,
+        kind: SampleRows,
+        y: &Self::Sample,
+    ) -> Result<(), EvalError> {
+        if self.wants(kind, flags) {
+            self.sample(model, flags, kind, y)
+        } else {
+            self.skip(kind.len(flags));
+            Ok(())
+        }
+    }
+    /// The rows `kind` at normalised time `s` of `tr`, the sample evaluated
+    /// only when the rows are wanted.
+    fn rows_at<M: Model>(
+        &mut self,
+        model: &M,
+        flags: &RowFlags,
+        kind: SampleRows,
+        tr: &Trajectory<D>,
+        s: D,
+    ) -> Result<(), EvalError> {
+        if self.wants(kind, flags) {
+            let y = self.at(tr, s);
+            self.sample(model, flags, kind, &y)
+        } else {
+            self.skip(kind.len(flags));
+            Ok(())
+        }
+    }
 }
 
 /// The plain destination: values in `D` (and, on the dry run, the rows).
@@ -192,5 +252,12 @@ impl<D: Scalar> Out<D> for Sink<'_, D> {
     }
     fn node(&mut self, v: D, _s: D, _k: usize) {
         self.push(Row::Node, v, 0.0, 0.0);
+    }
+    fn skip(&mut self, n: usize) {
+        self.values.extend(std::iter::repeat_n(D::from(0.0), n));
+    }
+    fn wants(&self, kind: SampleRows, flags: &RowFlags) -> bool {
+        // The dry run records every row and its bounds.
+        self.rows.is_some() || kind.imposed(flags)
     }
 }

@@ -322,6 +322,9 @@ impl Out<H10> for HessChain<'_> {
         self.acc.sample(p, &g, &w);
         Ok(())
     }
+    fn skip(&mut self, n: usize) {
+        self.row += n;
+    }
     fn node(&mut self, v: H10, s: H10, k: usize) {
         let l = self.lambda[self.row];
         self.row += 1;

@@ -191,6 +191,11 @@ impl Out<Da> for Chain<'_> {
             chain(&eps(&v), p, jac);
         })
     }
+    fn skip(&mut self, n: usize) {
+        self.values.extend(std::iter::repeat_n(0.0, n));
+        self.jac
+            .extend(std::iter::repeat_n(0.0, n * (NA + self.nc)));
+    }
     fn node(&mut self, v: Da, s: Da, k: usize) {
         self.values.push(v.re);
         self.jac.extend(eps(&v));
