@@ -2,18 +2,8 @@
 
 use model_dsl::runtime::Model;
 use planner::ReferenceBiped2;
-
-/// A small deterministic generator (no extra dependency).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed, TestRunner};
 
 fn close(a: f64, b: f64, what: &str) {
     assert!(
@@ -22,16 +12,33 @@ fn close(a: f64, b: f64, what: &str) {
     );
 }
 
+/// One random state: `q, q̇, q̈`, a fourth flat derivative and a pre-impact `q1`.
+type State = ([f64; 2], [f64; 2], [f64; 2], f64, f64);
+
+fn states() -> impl Strategy<Value = State> {
+    (
+        (-0.8..0.8f64, 2.0..4.2f64),
+        (-2.0..2.0f64, -3.0..3.0f64),
+        (-2.0..2.0f64, -3.0..3.0f64),
+        -1.0..1.0f64,
+        -0.6..-0.05f64,
+    )
+        .prop_map(|(q, dq, ddq, y4, q1)| ([q.0, q.1], [dq.0, dq.1], [ddq.0, ddq.1], y4, q1))
+}
+
 #[test]
 fn agree_at_random_states() {
     let r = ReferenceBiped2::default();
     let d = models::Biped2::default();
     assert_eq!(d.parameters(), r.parameters());
-    let mut g = Lcg(7);
-    for _ in 0..200 {
-        let q = [g.next(-0.8, 0.8), g.next(2.0, 4.2)];
-        let dq = [g.next(-2.0, 2.0), g.next(-3.0, 3.0)];
-        let ddq = [g.next(-2.0, 2.0), g.next(-3.0, 3.0)];
+    let config = Config {
+        cases: 200,
+        rng_seed: RngSeed::Fixed(7),
+        failure_persistence: None,
+        ..Config::default()
+    };
+    // A failure is shrunk to the smallest state found and reported.
+    let run = TestRunner::new(config).run(&states(), |(q, dq, ddq, y4, q1)| {
         for (a, b) in r.mass_matrix(&q).iter().zip(d.mass_matrix(&q)) {
             close(*a, b, "D");
         }
@@ -55,7 +62,7 @@ fn agree_at_random_states() {
         for k in 0..4 {
             close(yr[k], yd[k], "flat derivatives");
         }
-        let y = [yr[0], yr[1], yr[2], yr[3], g.next(-1.0, 1.0)];
+        let y = [yr[0], yr[1], yr[2], yr[3], y4];
         let (pr, pd) = (r.flat_inverse(&y).unwrap(), d.flat_inverse(&y).unwrap());
         for i in 0..2 {
             close(pr.q[i], pd.q[i], "q");
@@ -64,7 +71,6 @@ fn agree_at_random_states() {
         }
         close(pr.u[0], pd.u[0], "u");
         // Impact on the switching surface.
-        let q1 = g.next(-0.6, -0.05);
         let qs = [q1, std::f64::consts::PI - 2.0 * q1];
         let (ir, id) = (r.impact(&qs, &dq).unwrap(), d.impact(&qs, &dq).unwrap());
         for i in 0..2 {
@@ -77,5 +83,9 @@ fn agree_at_random_states() {
                 "trailing foot",
             );
         }
+        Ok(())
+    });
+    if let Err(e) = run {
+        panic!("{e}");
     }
 }
