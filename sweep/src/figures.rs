@@ -1,5 +1,6 @@
 //! The sweep's maps: for a 2-D grid, heatmaps of the verified region, the
-//! cost of transport and the period `T` (the latter two on verified points
+//! cost of transport, the period `T` and the largest |Floquet multiplier|
+//! open loop and under flat tracking (all but the first on verified points
 //! only); for a 1-D grid, the same as line plots. Higher dimensions get none.
 
 use crate::grid::Grid;
@@ -121,6 +122,28 @@ pub fn heatmaps(
                 },
             ),
         ),
+        (
+            "map_open_loop_rho".into(),
+            heat(
+                "open loop: largest |Floquet multiplier| (verified points)",
+                column(grid, rows, |r| r.open_loop_rho),
+                ColorScale::Continuous {
+                    label: "rho (> 1: unstable)".into(),
+                    log: true,
+                },
+            ),
+        ),
+        (
+            "map_tracking_rho".into(),
+            heat(
+                "flat tracking (poles -4): largest |Floquet multiplier|",
+                column(grid, rows, |r| r.tracking_rho),
+                ColorScale::Continuous {
+                    label: "rho (< 1: stable)".into(),
+                    log: true,
+                },
+            ),
+        ),
     ]
 }
 
@@ -155,8 +178,72 @@ pub fn maps(grid: &Grid, rows: &[Row], marks: &[(f64, f64, String)]) -> Vec<(Str
                 "T",
                 column(grid, rows, on_verified(|r| r.period)),
             ),
+            line(
+                "open loop: largest |Floquet multiplier|",
+                "rho",
+                column(grid, rows, |r| r.open_loop_rho),
+            ),
+            line(
+                "flat tracking (poles -4): largest |Floquet multiplier|",
+                "rho",
+                column(grid, rows, |r| r.tracking_rho),
+            ),
         ],
         3,
     );
     vec![("map_lines".into(), Map::Lines(fig))]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Axis;
+
+    fn fake_rows(grid: &Grid) -> Vec<Row> {
+        (0..grid.len())
+            .map(|k| {
+                let mut r = Row::error(k, grid.values(k), grid.dir_name(k), "x");
+                if k % 2 == 1 {
+                    r.verified = true;
+                    r.open_loop_rho = 4.0 + k as f64;
+                    r.tracking_rho = 0.1 * k as f64;
+                }
+                r
+            })
+            .collect()
+    }
+
+    #[test]
+    fn stability_maps_show_each_points_largest_multiplier() {
+        let grid = Grid::new(vec![
+            Axis::parse("eps=0.06:0.07:2").unwrap(),
+            Axis::parse("q1_minus_fixed=-0.1:-0.09:2").unwrap(),
+        ])
+        .unwrap();
+        let rows = fake_rows(&grid);
+        let all = maps(&grid, &rows, &[]);
+        let get = |stem: &str| match all.iter().find(|(s, _)| s == stem) {
+            Some((_, Map::Heat(h))) => h.values.clone(),
+            _ => panic!("no heatmap {stem}"),
+        };
+        let (ol, tr) = (get("map_open_loop_rho"), get("map_tracking_rho"));
+        for (k, r) in rows.iter().enumerate() {
+            if r.verified {
+                assert_eq!(ol[k], r.open_loop_rho);
+                assert_eq!(tr[k], r.tracking_rho);
+            } else {
+                assert!(ol[k].is_nan() && tr[k].is_nan());
+            }
+        }
+        // 1-D: the same as line plots beside the other three.
+        let line = Grid::new(vec![Axis::parse("eps=0.06:0.09:4").unwrap()]).unwrap();
+        let rows1 = fake_rows(&line);
+        match &maps(&line, &rows1, &[])[..] {
+            [(stem, Map::Lines(f))] => {
+                assert_eq!(stem, "map_lines");
+                assert_eq!(f.panels.len(), 5);
+            }
+            _ => panic!("one line figure expected"),
+        }
+    }
 }
