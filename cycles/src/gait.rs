@@ -57,7 +57,18 @@ impl PlannedGait {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let stage = doc.get("stage").and_then(|v| v.as_u64()).unwrap_or(0) as usize;
+        // `stage` is the planner's stage name (`"final"`); an index is accepted too.
+        let stage = match doc.get("stage") {
+            Some(v) => match (
+                v.as_u64(),
+                serde_json::from_value::<planner::Stage>(v.clone()),
+            ) {
+                (Some(k), _) => k as usize,
+                (None, Ok(s)) => s.index(),
+                (None, Err(e)) => return Err(GaitError::Format(format!("`stage`: {e}"))),
+            },
+            None => 0,
+        };
         Ok(Self { stage, settings, x })
     }
 

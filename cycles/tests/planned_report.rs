@@ -75,3 +75,16 @@ fn no_cycle_is_a_note_not_a_number() {
     assert_eq!(v["floquet_tracking"].as_array().unwrap().len(), 3);
     assert_eq!(v["floquet_note"].as_str(), Some(note.as_str()));
 }
+
+#[test]
+fn a_stage_file_names_its_stage() {
+    // `flatwalk plan` writes `"stage": "final"`; that is stage 4.
+    assert_eq!(gait().stage, 4);
+    let mut doc: serde_json::Value =
+        serde_json::from_str(include_str!("fixtures/biped2_stage4.json")).unwrap();
+    doc["stage"] = serde_json::json!("sideways");
+    let e = PlannedGait::from_json(&doc.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`stage`"), "{e}");
+}

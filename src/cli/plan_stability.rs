@@ -63,3 +63,34 @@ pub fn table(rows: &[StageStability]) -> String {
     }
     t
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_verified_stage_gets_its_multipliers_and_the_others_nothing() {
+        let gait = PlannedGait::from_json(include_str!(
+            "../../cycles/tests/fixtures/biped2_stage4.json"
+        ))
+        .unwrap();
+        let mut m = models::Biped2::default();
+        m.set_parameter("eps", 0.07).unwrap();
+        let rows = [StageStability::of(&m, &gait).unwrap()];
+        let f = stage_fields(&rows, 4);
+        let ol = f["floquet_open_loop"].as_array().unwrap();
+        assert_eq!(ol.len(), 3);
+        assert_eq!(
+            ol[0]["re"].as_f64().unwrap().abs(),
+            rows[0].open_loop.spectral_radius
+        );
+        assert_eq!(f["floquet_tracking"].as_array().unwrap().len(), 3);
+        assert!(!f.contains_key("floquet_note"));
+        // Stage 2 did not verify (it is not among the rows): no keys at all.
+        assert!(stage_fields(&rows, 2).is_empty());
+        assert!(
+            table(&rows)
+                .contains("stage 4: open loop 4.0171 (unstable), flat tracking 0.1260 (stable)")
+        );
+    }
+}
