@@ -7,6 +7,7 @@
 //! transcription, an animation) as one output set ([`super::outdir`]).
 
 use super::outdir::Staged;
+use super::params::Source;
 use super::{CliError, Outcome};
 use crate::{out, outln};
 use model_dsl::runtime::Model;
@@ -87,7 +88,9 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
         None => {
             let mut m = models::Biped2::default();
             set_params(&mut m, &params)?;
-            check_params("biped2.model", model_dsl::BIPED2_SOURCE, &params)?;
+            if let Some(src) = Source::embedded("biped2") {
+                src.check(&params)?;
+            }
             run_model(&m, "embedded, compiled", asked, &config, &args.out)
         }
         Some(path) => {
@@ -95,8 +98,7 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
                 .map_err(|e| CliError::Failed(e.to_string()))?;
             set_params(&mut m, &params)?;
             if !params.is_empty() {
-                let src = model_dsl::derive::read_model_file(path).map_err(CliError::Failed)?;
-                check_params(&path.display().to_string(), &src, &params)?;
+                Source::file(path)?.check(&params)?;
             }
             run_model(
                 &m,
@@ -107,20 +109,6 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
             )
         }
     }
-}
-
-/// The model's own checks (finite derived parameters, masses and inertias
-/// ≥ 0, a regular impact …) with the parameters as set: the model file is
-/// validated again with those values as its defaults.
-fn check_params(file: &str, src: &str, params: &[(String, f64)]) -> Result<(), CliError> {
-    if params.is_empty() {
-        return Ok(());
-    }
-    let with = super::derive::apply_sets(src, params)?;
-    let shown: Vec<String> = params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
-    model_dsl::model::load(file, &with, &mut model_dsl::expr::Arena::new())
-        .map(|_| ())
-        .map_err(|e| CliError::Failed(format!("with {}: {e}", shown.join(", "))))
 }
 
 fn set_params<M: Model>(m: &mut M, params: &[(String, f64)]) -> Result<(), CliError> {
@@ -241,8 +229,7 @@ fn run_collocation<M: Model>(
     out!("{}", report::table(&plan));
     outln!("total plan time {:.2}s", t0.elapsed().as_secs_f64());
     let write = |name: &str, text: &str| -> Result<(), CliError> {
-        viz::atomic_write(&out.join(name), text.as_bytes())
-            .map_err(|e| CliError::Failed(format!("writing {name}: {e}")))
+        output::write(&out.join(name), text.as_bytes()).map_err(|e| CliError::Failed(e.to_string()))
     };
     for r in &plan.stages {
         let k = r.stage;
@@ -250,8 +237,7 @@ fn run_collocation<M: Model>(
         let doc = serde_json::to_string_pretty(&report::json(&plan, r)).unwrap_or_default();
         write(&format!("collocation{k}.json"), &doc)?;
         for (stem, fig) in report::figures(&plan, r) {
-            fig.write(&out, &stem)
-                .map_err(|e| CliError::Failed(e.to_string()))?;
+            output::write_figure(&out, &stem, &fig).map_err(|e| CliError::Failed(e.to_string()))?;
         }
         for f in &r.verification.failures {
             outln!("  stage c{k}: {f}");
@@ -303,28 +289,28 @@ fn run_flat<M: Model>(
     })
     .map_err(|e| e.to_string())?;
     let total = t0.elapsed().as_secs_f64();
-    out!("{}", planner::output::table(&results));
+    out!("{}", output::table(&results));
     outln!("total plan time {total:.2}s");
+    // Floquet multipliers of every verified stage, open loop and flat tracking
+    // (also written into that stage's `stageK.json`).
+    let stab = super::plan_stability::stabilities(model, &results, settings)?;
     for r in &results {
-        planner::output::write_stage(&out, r, settings, &model.parameters())
+        let extra = super::plan_stability::stage_fields(&stab, r.stage.index());
+        output::write_stage(&out, r, settings, &model.parameters(), &extra, true)
             .map_err(|e| e.to_string())?;
         for f in &r.verification.failures {
             outln!("  stage {}: {f}", r.stage.index());
         }
     }
-    // Floquet multipliers of every verified stage, open loop and flat tracking.
-    let stab = super::plan_stability::stabilities(model, &results, settings)?;
     out!("{}", super::plan_stability::table(&stab));
     let text = serde_json::to_string_pretty(&stab).map_err(|e| e.to_string())?;
-    viz::atomic_write(&out.join("stability.json"), text.as_bytes())
-        .map_err(|e| format!("writing stability.json: {e}"))?;
+    output::write(&out.join("stability.json"), text.as_bytes()).map_err(|e| e.to_string())?;
     // The animation shows the last verified stage; without one there is no
     // gait to show (the CSV/JSON/figures of every stage are still written).
     match results.iter().rev().find(|r| r.verification.passed) {
         None => super::term::note("no stage verified: no animation written"),
         Some(r) => {
-            let gif =
-                planner::output::write_animation(&out, model, r, 4).map_err(|e| e.to_string())?;
+            let gif = output::write_animation(&out, model, r, 4).map_err(|e| e.to_string())?;
             let m = &r.verification.metrics;
             outln!(
                 "gait shown: stage {} — T = {:.4}, L = {:.4}, back-swing left {:.4} rad, t_r = {:.4}, required friction {:.3}, impact friction {:.3}, sim deviation {:.1e}, periodicity error {:.1e}",

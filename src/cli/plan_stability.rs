@@ -1,55 +1,11 @@
 //! The stability lines of `flatwalk plan` (issue 10): for every verified stage, the
 //! Floquet multipliers of its gait open loop (planned `u(t)`) and under flat tracking
-//! (default gains, poles at −4), printed as a table and written as `stability.json`.
+//! (default gains, poles at −4), printed as a table and written as `stability.json`
+//! (computed by [`cycles::planned`]).
 
-use cycles::{ControllerKind, Controllers, Gains, LimitCycle, PlannedGait, ShootingOptions};
+use cycles::{PlannedGait, StageStability, Summary};
 use model_dsl::runtime::Model;
 use planner::{PlanSettings, StageResult};
-use serde::Serialize;
-
-/// One stage's multipliers under both controllers.
-#[derive(Debug, Serialize)]
-pub struct StageStability {
-    /// Stage index.
-    pub stage: usize,
-    /// Open loop.
-    pub open_loop: Summary,
-    /// Flat tracking with the default gains.
-    pub flat_tracking: Summary,
-}
-
-/// The part of a limit-cycle search the plan reports.
-#[derive(Debug, Serialize)]
-pub struct Summary {
-    /// `converged`, `not-converged`, `no-step`.
-    pub status: cycles::Status,
-    /// Multipliers `[re, im]`, largest modulus first.
-    pub multipliers: Vec<[f64; 2]>,
-    /// Largest modulus (NaN unless converged).
-    pub spectral_radius: f64,
-    /// Converged and inside the unit circle.
-    pub stable: bool,
-    /// `|P(x) − x|∞`.
-    pub residual: f64,
-}
-
-impl From<LimitCycle> for Summary {
-    fn from(l: LimitCycle) -> Self {
-        Self {
-            status: l.status,
-            multipliers: l.multipliers,
-            spectral_radius: l.spectral_radius,
-            stable: l.stable,
-            residual: l.residual,
-        }
-    }
-}
-
-fn one<M: Model>(m: &M, g: &PlannedGait, kind: ControllerKind) -> Result<Summary, String> {
-    let c = Controllers::planned(m, kind, g, Gains::default()).map_err(|e| e.to_string())?;
-    let x0 = g.post_impact(m).map_err(|e| e.to_string())?;
-    Ok(cycles::find_limit_cycle(m, &c, &x0, &ShootingOptions::default()).into())
-}
 
 /// Multipliers of every verified stage.
 pub fn stabilities<M: Model>(
@@ -66,13 +22,18 @@ pub fn stabilities<M: Model>(
                 settings: settings.clone(),
                 x: r.x.clone(),
             };
-            Ok(StageStability {
-                stage: g.stage,
-                open_loop: one(m, &g, ControllerKind::OpenLoop)?,
-                flat_tracking: one(m, &g, ControllerKind::FlatTracking)?,
-            })
+            StageStability::of(m, &g).map_err(|e| e.to_string())
         })
         .collect()
+}
+
+/// The `floquet_*` keys of stage `k`'s `stageK.json` (none unless it verified).
+pub fn stage_fields(rows: &[StageStability], k: usize) -> output::Extra {
+    rows.iter()
+        .find(|s| s.stage == k)
+        .and_then(|s| serde_json::to_value(cycles::StageFloquet::of(s)).ok())
+        .and_then(|v| v.as_object().cloned())
+        .unwrap_or_default()
 }
 
 fn radius(s: &Summary) -> String {
@@ -101,4 +62,35 @@ pub fn table(rows: &[StageStability]) -> String {
         ));
     }
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_verified_stage_gets_its_multipliers_and_the_others_nothing() {
+        let gait = PlannedGait::from_json(include_str!(
+            "../../cycles/tests/fixtures/biped2_stage4.json"
+        ))
+        .unwrap();
+        let mut m = models::Biped2::default();
+        m.set_parameter("eps", 0.07).unwrap();
+        let rows = [StageStability::of(&m, &gait).unwrap()];
+        let f = stage_fields(&rows, 4);
+        let ol = f["floquet_open_loop"].as_array().unwrap();
+        assert_eq!(ol.len(), 3);
+        assert_eq!(
+            ol[0]["re"].as_f64().unwrap().abs(),
+            rows[0].open_loop.spectral_radius
+        );
+        assert_eq!(f["floquet_tracking"].as_array().unwrap().len(), 3);
+        assert!(!f.contains_key("floquet_note"));
+        // Stage 2 did not verify (it is not among the rows): no keys at all.
+        assert!(stage_fields(&rows, 2).is_empty());
+        assert!(
+            table(&rows)
+                .contains("stage 4: open loop 4.0171 (unstable), flat tracking 0.1260 (stable)")
+        );
+    }
 }
