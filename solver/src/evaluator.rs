@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use crate::matrix::{Coo, SymCoo};
 use crate::nlp::Nlp;
-use crate::problem::EvalError;
+use crate::problem::{EvalError, finite};
 use crate::solution::Stats;
 
 /// Scaled evaluations of the kept rows, as dense matrices.
@@ -31,13 +31,6 @@ pub(crate) struct Evaluator<'a> {
     hess_vals: Vec<f64>,
     lam_full: Vec<f64>,
     pub(crate) stats: Stats,
-}
-
-fn finite(v: &[f64], what: &str) -> Result<(), EvalError> {
-    match v.iter().find(|x| !x.is_finite()) {
-        Some(x) => Err(EvalError(format!("{what} is not finite ({x})"))),
-        None => Ok(()),
-    }
 }
 
 impl<'a> Evaluator<'a> {

@@ -76,6 +76,6 @@ mod solve;
 pub use autodiff::AutoDiff;
 pub use nlp::Nlp;
 pub use options::{HessianApprox, LinearSolverChoice, MuStrategy, Options, OptionsError};
-pub use problem::{EvalError, Problem};
+pub use problem::{EvalError, Problem, finite};
 pub use solution::{IterLog, Solution, Stats, Status, WarmStart};
 pub use solve::solve;

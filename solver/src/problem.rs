@@ -19,6 +19,15 @@ use num_dual::DualNum;
 #[error("evaluation failed: {0}")]
 pub struct EvalError(pub String);
 
+/// `Ok` when every value is finite, else an error naming `what` and the
+/// first non-finite value (how an evaluation reports NaN or Inf).
+pub fn finite(values: &[f64], what: &str) -> Result<(), EvalError> {
+    match values.iter().find(|x| !x.is_finite()) {
+        Some(x) => Err(EvalError(format!("{what} is not finite ({x})"))),
+        None => Ok(()),
+    }
+}
+
 /// An NLP stated once, generic over the scalar type.
 pub trait Problem {
     /// Number of variables.

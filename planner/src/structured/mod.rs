@@ -33,7 +33,7 @@ use crate::sample_rows::{Out, RowFlags, SampleRows};
 use crate::seed_basis::SeedTrajectory;
 use model_dsl::runtime::Model;
 use num_dual::DualSVec64;
-use solver::{AutoDiff, EvalError, Nlp};
+use solver::{AutoDiff, EvalError, Nlp, finite};
 
 mod hessian;
 
@@ -282,13 +282,6 @@ impl<'a, M: Model + Sync> StructuredGait<'a, M> {
             }
         }
         Ok((factor.re * acc + extra.re, grad))
-    }
-}
-
-fn finite(v: &[f64], what: &str) -> Result<(), EvalError> {
-    match v.iter().find(|x| !x.is_finite()) {
-        Some(x) => Err(EvalError(format!("{what} is not finite ({x})"))),
-        None => Ok(()),
     }
 }
 
