@@ -14,7 +14,7 @@
 //! conditions move with it. The seed family has no such rows.
 
 use crate::gait::{self, Basis, Gait};
-use crate::sample_rows::{Out, RowFlags, SampleRows, Sink, Term};
+use crate::sample_rows::{Out, RowFlags, SampleRows, Sink, Term, bounds as b};
 use crate::settings::{Objective, PlanSettings};
 use crate::stage::Stage;
 use model_dsl::runtime::{Model, Scalar};
@@ -213,8 +213,9 @@ impl<'a, M: Model> GaitProblem<'a, M> {
 
     /// Every row, in order, into `out`: rows of one flat-output sample
     /// through [`Out::rows`] (rows the stage does not impose are not
-    /// evaluated, except on the dry run that records them), node rows through [`Out::node`], the rest
-    /// (functions of the boundary variables) through [`Out::push`].
+    /// evaluated, except on the dry run that records them), node rows
+    /// through [`Out::node`], the rest (functions of the boundary
+    /// variables) through [`Out::push`].
     pub(crate) fn emit<D: Scalar, O: Out<D>>(&self, x: &[D], out: &mut O) -> Result<(), EvalError> {
         let st = self.settings;
         let gait = self.decode(x)?;
@@ -288,7 +289,6 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             }
         }
         const INF: f64 = f64::INFINITY;
-        let b = |on: bool, lo: f64, hi: f64| if on { (lo, hi) } else { (-INF, INF) };
         let ct = flags.contact;
         let (lo, hi) = b(ct, 0.0, 0.0);
         out.push(Row::PinQ1, x[gait::Q1_MID], lo, hi);

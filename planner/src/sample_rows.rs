@@ -30,7 +30,7 @@ pub(crate) struct RowFlags {
 }
 
 /// `(lo, hi)` when `on`, free otherwise.
-fn bounds(on: bool, lo: f64, hi: f64) -> (f64, f64) {
+pub(crate) fn bounds(on: bool, lo: f64, hi: f64) -> (f64, f64) {
     if on { (lo, hi) } else { (-INF, INF) }
 }
 

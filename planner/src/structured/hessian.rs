@@ -21,7 +21,7 @@
 //! Boundary rows and the node data `D(a)` come from one second-order dual
 //! sweep in the 10 boundary variables (once per point).
 
-use super::{D3, NA, eps};
+use super::{D3, NA, data_directions, eps, trajectory_in};
 use crate::gait::{self, Gait, Trajectory};
 use crate::problem::{GaitProblem, Row};
 use crate::sample_rows::{Out, RowFlags, SampleRows};
@@ -79,29 +79,19 @@ struct Dirs2 {
 impl Dirs2 {
     fn new(basis: &gait::Basis, x: &[f64], lifted: &Gait<H10>) -> Self {
         let nodes = lifted.nodes.map(|d| d.map(|v| v.re));
-        let c = &x[NA..];
         let (t, tm) = (x[gait::PERIOD], x[gait::T_MID]);
-        let c2: Vec<H3> = c.iter().map(|&v| H3::from_re(v)).collect();
-        let tr = Trajectory::new(
+        let tr = trajectory_in(
             basis,
+            x,
+            nodes,
             H3::from_re(t).derivative(0),
             H3::from_re(tm).derivative(1),
-            nodes.map(|d| d.map(H3::from_re)),
-            &c2,
         );
-        let c3: Vec<D3> = c.iter().map(|&v| D3::from_re(v)).collect();
         let (t3, tm3) = (D3::from_re(t).derivative(0), D3::from_re(tm).derivative(1));
-        let coef = Trajectory::new(basis, t3, tm3, nodes.map(|d| d.map(D3::from_re)), &c3);
+        let coef = trajectory_in(basis, x, nodes, t3, tm3);
         let (mut data, mut cardinal) = (Vec::new(), Vec::new());
         if let Trajectory::Seed(_) = coef {
-            let d1 = lifted.nodes.map(|d| d.map(|v| grad(&v)));
-            for j in 0..NA {
-                let dj = d1.map(|n| n.map(|e| D3::from_re(e[j])));
-                if dj.iter().flatten().any(|v| v.re != 0.0) {
-                    let [a, b, e] = dj;
-                    data.push((j, SeedTrajectory::raw(t3, tm3, a, b, e, vec![], vec![])));
-                }
-            }
+            data = data_directions(t3, tm3, lifted.nodes.map(|d| d.map(|v| grad(&v))));
             for l in 0..12 {
                 let mut unit = [[0.0; 4]; 3];
                 unit[l / 4][l % 4] = 1.0;

@@ -31,7 +31,7 @@ use crate::gait::{self, Gait, Trajectory};
 use crate::problem::{GaitProblem, Row};
 use crate::sample_rows::{Out, RowFlags, SampleRows};
 use crate::seed_basis::SeedTrajectory;
-use model_dsl::runtime::Model;
+use model_dsl::runtime::{Model, Scalar};
 use num_dual::DualSVec64;
 use solver::{AutoDiff, EvalError, Nlp, finite};
 
@@ -87,31 +87,49 @@ struct Directions {
     data: Vec<(usize, SeedTrajectory<f64>)>,
 }
 
+/// The trajectory of `x` in the scalar `D`, with `T` and `t_m` given (the
+/// caller seeds their directions) and node data and coefficients constant.
+fn trajectory_in<D: Scalar>(
+    basis: &gait::Basis,
+    x: &[f64],
+    nodes: [[f64; 4]; 3],
+    t: D,
+    tm: D,
+) -> Trajectory<D> {
+    let c: Vec<D> = x[NA..].iter().map(|&v| D::from(v)).collect();
+    Trajectory::new(basis, t, tm, nodes.map(|d| d.map(D::from)), &c)
+}
+
+/// The seed family's Hermite part with node data `∂D/∂a_j` (from `d`, the
+/// node data's derivatives in the boundary variables), for each `a_j` the
+/// node data depend on; `T`, `t_m` in the scalar `D`.
+fn data_directions<D: Scalar>(
+    t: D,
+    tm: D,
+    d: [[[f64; NA]; 4]; 3],
+) -> Vec<(usize, SeedTrajectory<D>)> {
+    (0..NA)
+        .filter_map(|j| {
+            let dj = d.map(|n| n.map(|e| e[j]));
+            dj.iter().flatten().any(|&v| v != 0.0).then(|| {
+                let [a, b, e] = dj.map(|n| n.map(D::from));
+                (j, SeedTrajectory::raw(t, tm, a, b, e, vec![], vec![]))
+            })
+        })
+        .collect()
+}
+
 impl Directions {
     fn new(basis: &gait::Basis, x: &[f64], lifted: &Gait<Da>) -> Self {
         let nodes = lifted.nodes.map(|d| d.map(|v| v.re));
-        let c = &x[NA..];
         let (t, tm) = (x[gait::PERIOD], x[gait::T_MID]);
-        let traj = Trajectory::new(basis, t, tm, nodes, c);
-        let c3: Vec<D3> = c.iter().map(|&v| D3::from_re(v)).collect();
-        let tr3 = Trajectory::new(
-            basis,
-            D3::from_re(t).derivative(0),
-            D3::from_re(tm).derivative(1),
-            nodes.map(|d| d.map(D3::from_re)),
-            &c3,
-        );
-        let mut data = Vec::new();
-        if let Trajectory::Seed(_) = traj {
-            let d = lifted.nodes.map(|d| d.map(|v| eps(&v)));
-            for j in 0..NA {
-                let dj = d.map(|n| n.map(|e| e[j]));
-                if dj.iter().flatten().any(|&v| v != 0.0) {
-                    let [a, b, e] = dj;
-                    data.push((j, SeedTrajectory::raw(t, tm, a, b, e, vec![], vec![])));
-                }
-            }
-        }
+        let traj = trajectory_in(basis, x, nodes, t, tm);
+        let (t3, tm3) = (D3::from_re(t).derivative(0), D3::from_re(tm).derivative(1));
+        let tr3 = trajectory_in(basis, x, nodes, t3, tm3);
+        let data = match traj {
+            Trajectory::Seed(_) => data_directions(t, tm, lifted.nodes.map(|d| d.map(|v| eps(&v)))),
+            Trajectory::Spline(_) => Vec::new(),
+        };
         Self { traj, tr3, data }
     }
 
