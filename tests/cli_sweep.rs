@@ -443,6 +443,13 @@ fn a_verified_point_has_the_stability_of_flatwalk_stability() {
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&stage).unwrap()).unwrap();
     assert_eq!(doc["model_parameters"]["eps"], 0.07);
+    // Only the point's gait (the final stage) is searched for a cycle; the
+    // intermediate stages are continuation steps.
+    let s3: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("points/0000/stage3.json")).unwrap(),
+    )
+    .unwrap();
+    assert!(s3.get("floquet_open_loop").is_none(), "{s3}");
     for (col, controller, key) in [
         ("open_loop_rho", "open-loop", "floquet_open_loop"),
         ("tracking_rho", "flat-tracking", "floquet_tracking"),

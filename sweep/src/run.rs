@@ -96,6 +96,8 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
         }
         let grid = &self.spec.grid;
         let (values, dir) = (grid.values(k), grid.dir_name(k));
+        // The chain parameter: continuation runs along the last axis.
+        let at = values.last().copied().unwrap_or(0.0);
         let (row, result, settings, seed_out) = match self.spec.point(self.model, k) {
             Err(e) => (
                 Row::error(k, values, dir, &e.to_string()),
@@ -103,13 +105,13 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
                 None,
                 seed.cloned(),
             ),
-            Ok((model, settings)) => match point::run_point(&model, &settings, seed) {
+            Ok((model, settings)) => match point::run_point(&model, &settings, seed, at) {
                 Ok(mut r) => {
                     let t0 = Instant::now();
                     let stab = stability::of_point(&model, &settings, &r);
                     r.time += t0.elapsed();
                     let row = Row::new(k, values, dir, &r, stab.row_figures());
-                    let s = r.seed_out(k, seed);
+                    let s = r.seed_out(k, at, seed);
                     let saved = Saved {
                         result: r,
                         stability: stab,

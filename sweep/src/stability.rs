@@ -1,9 +1,12 @@
-//! The stability of a point's gaits: for every verified stage the point kept,
-//! the Floquet multipliers open loop and under flat tracking (poles at −4),
-//! computed by [`cycles::planned`] exactly as `flatwalk plan` and `flatwalk
-//! stability` compute them. The final stage's largest moduli go into the row
-//! (`open_loop_rho`, `tracking_rho`, with `stability_note` saying why one is
-//! missing); every verified stage's multipliers go into its `stageK.json`.
+//! The stability of a point's gait: if its final stage verified, the Floquet
+//! multipliers open loop and under flat tracking (poles at −4), computed by
+//! [`cycles::planned`] exactly as `flatwalk plan` and `flatwalk stability`
+//! compute them. The largest moduli go into the row (`open_loop_rho`,
+//! `tracking_rho`, with `stability_note` saying why one is missing), the
+//! multipliers into the final `stageK.json`. The intermediate stages of a
+//! cold point are continuation steps, not results of the sweep: their cycles
+//! are not searched here (two Newton searches per stage, up to 0.15 s each;
+//! `flatwalk stability points/NNNN/stageK.json` computes them on demand).
 
 use crate::point::PointResult;
 use cycles::{PlannedGait, StageFloquet, StageStability};
@@ -13,17 +16,18 @@ use planner::{PlanSettings, Stage};
 /// The multipliers of a point's verified stages.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PointStability {
-    /// `(stage index, both searches or why they could not run)`, verified stages only.
+    /// `(stage index, both searches or why they could not run)`: the final
+    /// stage, if it verified.
     pub stages: Vec<(usize, Result<StageStability, String>)>,
 }
 
-/// Search the cycles of every verified stage of `r` (`model` and `settings`
-/// are the point's).
+/// Search the cycles of the final stage of `r` if it verified (`model` and
+/// `settings` are the point's).
 pub fn of_point<M: Model>(model: &M, settings: &PlanSettings, r: &PointResult) -> PointStability {
     let stages = r
         .stages
         .iter()
-        .filter(|s| s.verification.passed)
+        .filter(|s| s.stage == Stage::Final && s.verification.passed)
         .map(|s| {
             let g = PlannedGait {
                 stage: s.stage.index(),
