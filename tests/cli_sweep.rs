@@ -292,6 +292,10 @@ fn bad_inputs_are_one_clear_error_each() {
             vec!["--vary", "eps=0.3:0.6:4"],
             "point 2 (eps = 0.5): with eps = 0.5: biped2.model:13:9: `g` = inf",
         ),
+        (
+            vec!["--vary", "eps=0.05:0.1:2", "--chain", "q1_minus_fixed"],
+            "--chain `q1_minus_fixed`: not a varied name; the axes are `eps`",
+        ),
         (vec![], "nothing to sweep"),
     ] {
         let mut a = vec!["sweep"];

@@ -1,5 +1,5 @@
 //! `flatwalk sweep [--model FILE] [--config FILE.toml] --vary NAME=START:STOP:COUNT …
-//! [--set NAME=VALUE]… [--out DIR] [--jobs N] [--shard K/N]` and
+//! [--set NAME=VALUE]… [--out DIR] [--jobs N] [--chain NAME] [--shard K/N]` and
 //! `flatwalk sweep merge DIR… --out DIR` (issue 9): the solution space over
 //! model parameters and plan settings, through the `sweep` crate.
 
@@ -28,7 +28,7 @@ pub struct SweepArgs {
     pub config: Option<PathBuf>,
     /// A varied model parameter or plan setting: COUNT values from START to
     /// STOP inclusive; several give the Cartesian product (the last varies
-    /// fastest; continuation runs along it).
+    /// fastest).
     #[arg(long, value_name = "NAME=START:STOP:COUNT")]
     pub vary: Vec<String>,
     /// A fixed model parameter or plan setting for every point (a number,
@@ -41,6 +41,11 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
+    /// The varied NAME continuation runs along (each point warm-starts from
+    /// its neighbour on that axis). Default: the last varied model
+    /// parameter, else the last axis.
+    #[arg(long, value_name = "NAME")]
+    pub chain: Option<String>,
     /// Run only the K-th of N deterministic slices (1 ≤ K ≤ N).
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
@@ -184,10 +189,14 @@ fn go<M: Model + Clone + Send>(
     }
     let defaults = model.parameters();
     let (spec, model) = Spec::new(&model, settings, &args.set, axes).map_err(failed)?;
+    let spec = match &args.chain {
+        Some(name) => spec.with_chain(name).map_err(failed)?,
+        None => spec,
+    };
     check_parameters(&spec, &defaults, &model, src)?;
     let jobs = args.jobs.unwrap_or_else(rayon::current_num_threads);
     outln!(
-        "flatwalk sweep: model {}, {} point(s) ({}){}, {jobs} thread(s) → {}",
+        "flatwalk sweep: model {}, {} point(s) ({}), chains along {}{}, {jobs} thread(s) → {}",
         spec.model,
         spec.grid.len(),
         spec.grid
@@ -196,6 +205,7 @@ fn go<M: Model + Clone + Send>(
             .map(|a| format!("{} = {}..{} ×{}", a.name, a.start, a.stop, a.count))
             .collect::<Vec<_>>()
             .join(", "),
+        spec.grid.axes[spec.chain()].name,
         shard.map_or(String::new(), |s| format!(", shard {}/{}", s.k, s.n)),
         args.out.display()
     );

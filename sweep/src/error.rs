@@ -46,6 +46,14 @@ pub enum SweepError {
         /// The matching dotted paths.
         paths: String,
     },
+    /// `--chain NAME` where NAME is not a varied axis.
+    #[error("--chain `{name}`: not a varied name; the axes are {axes}")]
+    Chain {
+        /// The name asked for.
+        name: String,
+        /// The axes' names.
+        axes: String,
+    },
     /// A `--set` argument that does not parse or does not fit its setting.
     #[error("--set `{arg}`: {reason}")]
     Set {

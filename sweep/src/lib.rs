@@ -37,7 +37,7 @@ pub use grid::{Axis, Grid};
 pub use merge::merge;
 pub use order::{Schedule, Shard};
 pub use output::{Manifest, Provenance, Totals};
-pub use point::{PointResult, Prior, Seed, Start, run_point};
+pub use point::{PointResult, Seed, Start, run_point};
 pub use row::Row;
 pub use run::{Observer, Quiet, RunOptions, Summary, run};
 pub use spec::Spec;

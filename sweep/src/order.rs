@@ -1,13 +1,14 @@
 //! The continuation order, fixed before anything runs: a forest of chains
-//! along the last axis. Each row (all other axes fixed) has a root column,
-//! solved cold; every other point warm-starts from its neighbour one column
-//! nearer the root. So a point's seed depends only on the grid, never on
-//! which point finished first, and rows are independent (parallel, and
-//! whole units of work for `--shard`).
+//! along one axis, the chain axis. Each line of the grid along it (all other
+//! axes fixed) has a root, solved cold; every other point warm-starts from
+//! its neighbour one step nearer the root. So a point's seed depends only on
+//! the grid, never on which point finished first, and lines are independent
+//! (parallel, and whole units of work for `--shard`).
 //!
-//! The root column is the one nearest the base value of the last axis's
-//! name (the configured plan, where a cold start is known to work) when
-//! that lies inside the axis's range, else the middle one.
+//! The root is the point nearest the base value of the chain axis's name
+//! (the configured plan, where a cold start is known to work) when that lies
+//! inside the axis's range, else the middle one. Which axis chains is the
+//! spec's choice ([`crate::Spec::chain`]).
 
 use crate::error::SweepError;
 use crate::grid::Grid;
@@ -55,44 +56,62 @@ impl Shard {
 pub struct Schedule {
     /// `pred[k]`: the point whose seed point `k` starts from (`None`: cold root).
     pub pred: Vec<Option<usize>>,
-    /// Root column of every row.
+    /// Root position along the chain axis (the same on every line).
     pub root: usize,
-    /// Points per row (the last axis's count).
-    pub row_len: usize,
+    /// Points per chain line (the chain axis's count).
+    pub line_len: usize,
+    /// Index distance between neighbours along the chain axis (the product
+    /// of the counts of the axes after it; row-major points).
+    pub stride: usize,
 }
 
 impl Schedule {
-    /// The schedule of `grid`; `base` is the last axis's base value, if any.
-    pub fn new(grid: &Grid, base: Option<f64>) -> Self {
-        let last = grid.axes.last().expect("a grid has an axis");
-        let n = last.count;
-        let (lo, hi) = (last.start.min(last.stop), last.start.max(last.stop));
+    /// The schedule of `grid` with chains along axis `chain`; `base` is that
+    /// axis's base value, if any.
+    pub fn new(grid: &Grid, chain: usize, base: Option<f64>) -> Self {
+        let axis = &grid.axes[chain.min(grid.axes.len() - 1)];
+        let n = axis.count;
+        let stride: usize = grid.axes[chain.min(grid.axes.len() - 1) + 1..]
+            .iter()
+            .map(|a| a.count)
+            .product();
+        let (lo, hi) = (axis.start.min(axis.stop), axis.start.max(axis.stop));
         let root = match base {
             Some(b) if b >= lo && b <= hi => (0..n)
                 .min_by(|&i, &j| {
-                    (last.value(i) - b)
+                    (axis.value(i) - b)
                         .abs()
-                        .total_cmp(&(last.value(j) - b).abs())
+                        .total_cmp(&(axis.value(j) - b).abs())
                 })
                 .unwrap_or(0),
             _ => (n - 1) / 2,
         };
         let pred = (0..grid.len())
             .map(|k| {
-                let c = k % n;
-                let row = k - c;
+                let c = (k / stride) % n;
                 match c.cmp(&root) {
                     std::cmp::Ordering::Equal => None,
-                    std::cmp::Ordering::Greater => Some(row + c - 1),
-                    std::cmp::Ordering::Less => Some(row + c + 1),
+                    std::cmp::Ordering::Greater => Some(k - stride),
+                    std::cmp::Ordering::Less => Some(k + stride),
                 }
             })
             .collect();
         Self {
             pred,
             root,
-            row_len: n,
+            line_len: n,
+            stride,
         }
+    }
+
+    /// Position of point `k` along the chain axis.
+    fn position(&self, k: usize) -> usize {
+        (k / self.stride) % self.line_len
+    }
+
+    /// The chain line point `k` lies on (`0..len / line_len`).
+    fn line(&self, k: usize) -> usize {
+        (k / (self.stride * self.line_len)) * self.stride + k % self.stride
     }
 
     /// Number of points.
@@ -116,16 +135,16 @@ impl Schedule {
         ch
     }
 
-    /// Unit of work of point `k` when there are `shards` slices: its row if
-    /// there are at least as many rows as slices, else its half-row (the
-    /// root and the columns after it, or the columns before it).
+    /// Unit of work of point `k` when there are `shards` slices: its chain
+    /// line if there are at least as many lines as slices, else its half-line
+    /// (the root and the points after it, or the points before it).
     fn unit(&self, k: usize, shards: usize) -> usize {
-        let rows = self.len() / self.row_len;
-        let row = k / self.row_len;
-        if rows >= shards {
-            row
+        let lines = self.len() / self.line_len;
+        let line = self.line(k);
+        if lines >= shards {
+            line
         } else {
-            2 * row + usize::from(k % self.row_len < self.root)
+            2 * line + usize::from(self.position(k) < self.root)
         }
     }
 
@@ -170,7 +189,7 @@ mod tests {
     fn chains_run_from_the_root_outwards() {
         let g = grid(&["a=0:1:2", "b=-0.3:-0.05:6"]);
         // Base -0.1 is nearest column 4 (-0.1).
-        let s = Schedule::new(&g, Some(-0.1));
+        let s = Schedule::new(&g, 1, Some(-0.1));
         assert_eq!(s.root, 4);
         assert_eq!(
             &s.pred[..6],
@@ -179,8 +198,24 @@ mod tests {
         assert_eq!(s.pred[10], None);
         assert_eq!(s.pred[6], Some(7));
         // Outside the range: the middle.
-        assert_eq!(Schedule::new(&g, Some(3.0)).root, 2);
-        assert_eq!(Schedule::new(&g, None).root, 2);
+        assert_eq!(Schedule::new(&g, 1, Some(3.0)).root, 2);
+        assert_eq!(Schedule::new(&g, 1, None).root, 2);
+    }
+
+    #[test]
+    fn chains_can_run_along_the_first_axis() {
+        // 3 x 4, chains along a (stride 4): root a = 1 (base 1.0).
+        let g = grid(&["a=0:2:3", "b=0:1:4"]);
+        let s = Schedule::new(&g, 0, Some(1.0));
+        assert_eq!((s.root, s.line_len, s.stride), (1, 3, 4));
+        for b in 0..4 {
+            assert_eq!(s.pred[4 + b], None);
+            assert_eq!(s.pred[b], Some(4 + b));
+            assert_eq!(s.pred[8 + b], Some(4 + b));
+        }
+        // Each line (fixed b) is one unit when there are enough slices.
+        let own = s.owned(Some(Shard { k: 2, n: 4 }));
+        assert_eq!(own, vec![1, 5, 9]);
     }
 
     #[test]
@@ -192,24 +227,26 @@ mod tests {
             (vec!["a=0:1:4", "b=0:1:3", "c=0:1:2"], 5),
         ] {
             let g = grid(&spec);
-            let s = Schedule::new(&g, None);
-            let mut seen = vec![0; g.len()];
-            for k in 1..=n {
-                let own = s.owned(Some(Shard { k, n }));
-                for &p in &own {
-                    seen[p] += 1;
-                }
-                let need = s.needed(&own);
-                for &p in &need {
-                    if let Some(q) = s.pred[p] {
-                        assert!(need.contains(&q), "{spec:?}: {p} needs {q}");
+            for chain in 0..g.axes.len() {
+                let s = Schedule::new(&g, chain, None);
+                let mut seen = vec![0; g.len()];
+                for k in 1..=n {
+                    let own = s.owned(Some(Shard { k, n }));
+                    for &p in &own {
+                        seen[p] += 1;
+                    }
+                    let need = s.needed(&own);
+                    for &p in &need {
+                        if let Some(q) = s.pred[p] {
+                            assert!(need.contains(&q), "{spec:?}: {p} needs {q}");
+                        }
                     }
                 }
+                assert!(seen.iter().all(|&c| c == 1), "{spec:?}: {seen:?}");
             }
-            assert!(seen.iter().all(|&c| c == 1), "{spec:?}: {seen:?}");
         }
         // A 1-D sweep in two slices: one half each; the lower half needs the root.
-        let s = Schedule::new(&grid(&["b=0:1:7"]), None);
+        let s = Schedule::new(&grid(&["b=0:1:7"]), 0, None);
         assert_eq!(s.owned(Some(Shard { k: 1, n: 2 })), vec![3, 4, 5, 6]);
         assert_eq!(
             s.needed(&s.owned(Some(Shard { k: 2, n: 2 }))),

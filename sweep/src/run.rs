@@ -96,8 +96,6 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
         }
         let grid = &self.spec.grid;
         let (values, dir) = (grid.values(k), grid.dir_name(k));
-        // The chain parameter: continuation runs along the last axis.
-        let at = values.last().copied().unwrap_or(0.0);
         let (row, result, settings, seed_out) = match self.spec.point(self.model, k) {
             Err(e) => (
                 Row::error(k, values, dir, &e.to_string()),
@@ -105,13 +103,13 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
                 None,
                 seed.cloned(),
             ),
-            Ok((model, settings)) => match point::run_point(&model, &settings, seed, at) {
+            Ok((model, settings)) => match point::run_point(&model, &settings, seed) {
                 Ok(mut r) => {
                     let t0 = Instant::now();
                     let stab = stability::of_point(&model, &settings, &r);
                     r.time += t0.elapsed();
                     let row = Row::new(k, values, dir, &r, stab.row_figures());
-                    let s = r.seed_out(k, at, seed);
+                    let s = r.seed_out(k, seed);
                     let saved = Saved {
                         result: r,
                         stability: stab,
@@ -203,7 +201,7 @@ pub fn run<M: Model + Clone + Send>(
     store::clean_temps(out);
     let mut manifest = Manifest::new(spec, opts.shard, 0, &[]);
     manifest.provenance = opts.provenance.clone();
-    let sched = Schedule::new(&spec.grid, spec.base_of_last(model));
+    let sched = Schedule::new(&spec.grid, spec.chain(), spec.base_of_chain(model));
     let owned = sched.owned(opts.shard);
     manifest.points_owned = owned.len();
     manifest.complete = false;

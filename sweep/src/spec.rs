@@ -25,6 +25,10 @@ pub struct Spec {
     pub grid: Grid,
     /// What each axis's name refers to (same order as the axes).
     pub targets: Vec<Target>,
+    /// The axis continuation chains run along, when it is not the last one
+    /// (`None`: the last; so specs written before the choice keep their id).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chain: Option<usize>,
 }
 
 /// FNV-1a, 64 bit (a stable fingerprint; not for security).
@@ -79,6 +83,12 @@ impl Spec {
             .iter()
             .map(|a| Target::resolve(&a.name, &model, &settings))
             .collect::<Result<Vec<_>, _>>()?;
+        // Chains along the last model parameter by default: a neighbour's gait
+        // stays nearly feasible when the dynamics change a little, while a
+        // plan setting that fixes a variable (a step length) moves the start
+        // off the feasible set (measured in `docs/sweep.md`).
+        let last = grid.axes.len() - 1;
+        let chain = targets.iter().rposition(|t| t.model).unwrap_or(last);
         let spec = Self {
             model: model.name().to_string(),
             parameters: model.parameters(),
@@ -86,6 +96,7 @@ impl Spec {
             sets: sets.to_vec(),
             grid,
             targets,
+            chain: (chain != last).then_some(chain),
         };
         for k in 0..spec.grid.len() {
             spec.point(&model, k)?;
@@ -133,9 +144,37 @@ impl Spec {
         Ok((model, settings))
     }
 
-    /// The base value of the last axis's name (where its chains start).
-    pub fn base_of_last<M: Model>(&self, base: &M) -> Option<f64> {
-        self.targets.last()?.current(base, &self.settings)
+    /// The axis continuation chains run along.
+    pub fn chain(&self) -> usize {
+        self.chain.unwrap_or(self.grid.axes.len() - 1)
+    }
+
+    /// `self` with chains along the axis named `name` (`--chain NAME`).
+    pub fn with_chain(mut self, name: &str) -> Result<Self, SweepError> {
+        let i = self
+            .grid
+            .axes
+            .iter()
+            .position(|a| a.name == name)
+            .ok_or_else(|| SweepError::Chain {
+                name: name.to_string(),
+                axes: self
+                    .grid
+                    .axes
+                    .iter()
+                    .map(|a| format!("`{}`", a.name))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })?;
+        self.chain = (i + 1 != self.grid.axes.len()).then_some(i);
+        Ok(self)
+    }
+
+    /// The base value of the chain axis's name (where its chains start).
+    pub fn base_of_chain<M: Model>(&self, base: &M) -> Option<f64> {
+        self.targets
+            .get(self.chain())?
+            .current(base, &self.settings)
     }
 
     /// Why `other` is not the same sweep, if it is not.
@@ -166,5 +205,39 @@ impl Spec {
         } else {
             None
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(axes: &[&str]) -> Spec {
+        let axes = axes.iter().map(|a| Axis::parse(a).unwrap()).collect();
+        Spec::new(
+            &models::Biped2::default(),
+            PlanSettings::default(),
+            &[],
+            axes,
+        )
+        .unwrap()
+        .0
+    }
+
+    #[test]
+    fn chains_run_along_the_last_model_parameter_unless_told() {
+        let s = spec(&["eps=0.05:0.1:2", "q1_minus_fixed=-0.2:-0.1:2"]);
+        assert_eq!(s.chain(), 0);
+        let t = s.clone().with_chain("q1_minus_fixed").unwrap();
+        assert_eq!((t.chain(), t.chain), (1, None));
+        assert_ne!(s.id(), t.id(), "the chain axis is part of the sweep");
+        // No model parameter varied: the last axis.
+        let p = spec(&["period_max=2.5:3:2", "q1_minus_fixed=-0.2:-0.1:2"]);
+        assert_eq!((p.chain(), p.chain), (1, None));
+        let e = s.with_chain("nope").unwrap_err().to_string();
+        assert!(
+            e.contains("`nope`") && e.contains("`eps`, `q1_minus_fixed`"),
+            "{e}"
+        );
     }
 }
