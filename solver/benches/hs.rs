@@ -1,5 +1,7 @@
 //! `cargo bench -p solver --bench hs`: iterations and wall time per
-//! Hock–Schittkowski problem (the test set), as a Markdown table.
+//! Hock–Schittkowski problem (the test set), as a Markdown table, with
+//! ripopt 0.8.2 on the same problems and the same exact derivatives as the
+//! baseline (same run, same timing rule).
 
 // Each family file carries its own copy of the tiny `common` builders.
 #![allow(clippy::duplicate_mod)]
@@ -26,6 +28,7 @@ mod hs_more_a;
 #[allow(dead_code)]
 #[path = "../tests/hs_more_b.rs"]
 mod hs_more_b;
+mod ripopt_nlp;
 
 /// Literature optima where the tests assert another minimiser: hs002
 /// (x* = (1.2244, 1.5)), hs016 (x* = (0.5, 0.25)), hs020 (x* = (0.5, √3/2)).
@@ -35,19 +38,25 @@ const LITERATURE: [(&str, f64); 3] = [
     ("hs020", 38.198729811),
 ];
 
-fn time_solve(nlp: &dyn Nlp, opt: &Options) -> (solver::Solution, Duration) {
+/// Best wall time of at least 5 runs of `run` (more, up to 2000, while
+/// under 200 ms in all), with the last result.
+fn best_of<T>(mut run: impl FnMut() -> T) -> (T, Duration) {
     let mut best = Duration::MAX;
     let mut reps = 0;
     let start = Instant::now();
     let mut last = None;
     while reps < 5 || (start.elapsed() < Duration::from_millis(200) && reps < 2000) {
         let t = Instant::now();
-        let s = solve(nlp, opt, None);
+        let s = run();
         best = best.min(t.elapsed());
         last = Some(s);
         reps += 1;
     }
     (last.expect("at least one run"), best)
+}
+
+fn time_solve(nlp: &dyn Nlp, opt: &Options) -> (solver::Solution, Duration) {
+    best_of(|| solve(nlp, opt, None))
 }
 
 fn main() {
@@ -80,26 +89,44 @@ fn main() {
     };
     // Reached: a success status and f no more than 1e-6 max(1, |f*|) above
     // the literature value (hs059 and hs116 end slightly below it).
-    let reached = |s: &solver::Solution, f_star: f64| {
-        s.status.is_success() && s.objective - f_star <= 1e-6 * f_star.abs().max(1.0)
-    };
+    let below = |f: f64, f_star: f64| f - f_star <= 1e-6 * f_star.abs().max(1.0);
+    let reached = |s: &solver::Solution, f_star: f64| s.status.is_success() && below(s.objective, f_star);
+    let ropt = ripopt_nlp::options();
     println!(
-        "| problem | n | m | status | f* reached | iter | time (µs) | objective | f - f* | sparse: reached, iter | L-BFGS iter | L-BFGS time (µs) |"
+        "| problem | n | m | status | f* reached | iter | time (µs) | objective | f - f* | sparse: reached, iter | L-BFGS iter | L-BFGS time (µs) | ripopt status | ripopt f* reached | ripopt iter | ripopt time (µs) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let (mut tot_it, mut tot_t, mut solved) = (0, Duration::ZERO, 0);
     let (mut sp_it, mut sp_t, mut sp_solved) = (0, Duration::ZERO, 0);
-    let mut misses = Vec::new();
+    let (mut rp_it, mut rp_t, mut rp_solved) = (0, Duration::ZERO, 0);
+    // Over the problems both reach: (flatwalk iterations, time; ripopt's).
+    let (mut both, mut both_it, mut both_t) = (0, (0, 0), (Duration::ZERO, Duration::ZERO));
+    let (mut misses, mut rp_misses) = (Vec::new(), Vec::new());
     for (name, nlp, f_star) in &all {
         let (s, t) = time_solve(nlp.as_ref(), &exact);
         let (ss, ts) = time_solve(nlp.as_ref(), &sparse);
         let (sl, tl) = time_solve(nlp.as_ref(), &lbfgs);
+        let (r, tr) = best_of(|| ripopt_nlp::solve(nlp.as_ref(), &ropt));
         let ok = reached(&s, *f_star);
         let sok = reached(&ss, *f_star);
+        let rok = ripopt_nlp::is_success(r.status) && below(r.objective, *f_star);
         solved += ok as usize;
         sp_solved += sok as usize;
+        rp_solved += rok as usize;
         if !ok {
             misses.push(*name);
+        }
+        if !rok {
+            rp_misses.push(*name);
+        }
+        rp_it += r.iterations;
+        rp_t += tr;
+        if ok && rok {
+            both += 1;
+            both_it.0 += s.stats.iterations;
+            both_it.1 += r.iterations;
+            both_t.0 += t;
+            both_t.1 += tr;
         }
         tot_it += s.stats.iterations;
         tot_t += t;
@@ -112,7 +139,7 @@ fn main() {
         };
         let yes = |b: bool| if b { "yes" } else { "**no**" };
         println!(
-            "| {name} | {} | {} | {:?} | {} | {} | {:.0} | {:.8} | {:.1e} | {}, {} | {lb} | {:.0} |",
+            "| {name} | {} | {} | {:?} | {} | {} | {:.0} | {:.8} | {:.1e} | {}, {} | {lb} | {:.0} | {:?} | {} | {} | {:.0} |",
             nlp.n_vars(),
             nlp.n_cons(),
             s.status,
@@ -124,6 +151,10 @@ fn main() {
             yes(sok),
             ss.stats.iterations,
             tl.as_secs_f64() * 1e6,
+            r.status,
+            yes(rok),
+            r.iterations,
+            tr.as_secs_f64() * 1e6,
         );
     }
     println!();
@@ -138,5 +169,20 @@ fn main() {
         all.len(),
         sp_t.as_secs_f64() * 1e3,
         sp_t.as_secs_f64() / tot_t.as_secs_f64()
+    );
+    println!(
+        "ripopt 0.8.2: {rp_solved}/{} at the literature optimum, {rp_it} iterations, {:.2} ms in total; not reached: {}. Time ratio flatwalk dense / ripopt: {:.3}.",
+        all.len(),
+        rp_t.as_secs_f64() * 1e3,
+        rp_misses.join(", "),
+        tot_t.as_secs_f64() / rp_t.as_secs_f64()
+    );
+    println!(
+        "on the {both} problems both reach: flatwalk {} iterations, {:.2} ms; ripopt {} iterations, {:.2} ms (time ratio {:.3}).",
+        both_it.0,
+        both_t.0.as_secs_f64() * 1e3,
+        both_it.1,
+        both_t.1.as_secs_f64() * 1e3,
+        both_t.0.as_secs_f64() / both_t.1.as_secs_f64()
     );
 }

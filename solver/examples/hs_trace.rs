@@ -1,5 +1,8 @@
 //! Print the iteration log of named Hock–Schittkowski test problems:
-//! `cargo run --release -p solver --example hs_trace -- [--sparse] [--max-iter N] hs109 hs054`
+//! `cargo run --release -p solver --example hs_trace -- [--sparse] [--max-iter N] hs109 hs054`,
+//! or one line per problem (status, iterations and objective with the dense,
+//! sparse and L-BFGS paths; deterministic, for before/after comparisons):
+//! `cargo run --release -p solver --example hs_trace -- --all`
 //! (`RUST_LOG`-style tracing is the `log` crate's, if a logger is installed).
 #![allow(clippy::duplicate_mod)]
 
@@ -24,6 +27,36 @@ mod hs_more_a;
 #[path = "../tests/hs_more_b.rs"]
 mod hs_more_b;
 
+/// One line per problem: dense, sparse and L-BFGS status, iterations
+/// (restoration iterations) and objective.
+fn summary(all: &[(&str, Box<dyn solver::Nlp>, f64)], opt: &Options) {
+    let sparse = Options {
+        linear_solver: solver::LinearSolverChoice::Sparse,
+        ..opt.clone()
+    };
+    let lbfgs = Options {
+        hessian: solver::HessianApprox::LimitedMemory { memory: 6 },
+        ..opt.clone()
+    };
+    let mut totals = [0usize; 3];
+    for (name, nlp, _) in all {
+        let mut line = format!("{name}");
+        for (k, o) in [opt, &sparse, &lbfgs].into_iter().enumerate() {
+            let s = solve(nlp.as_ref(), o, None);
+            totals[k] += s.stats.iterations;
+            line += &format!(
+                " | {:?} {} ({}) {:.10e}",
+                s.status, s.stats.iterations, s.stats.restoration_iterations, s.objective
+            );
+        }
+        println!("{line}");
+    }
+    println!(
+        "total iterations: dense {}, sparse {}, L-BFGS {}",
+        totals[0], totals[1], totals[2]
+    );
+}
+
 fn main() {
     let mut all = hs_bounds::all();
     all.extend(hs_equality::all());
@@ -47,6 +80,11 @@ fn main() {
             }
         }
         names.remove(k);
+    }
+    if names.iter().any(|a| a == "--all") {
+        all.sort_by(|a, b| a.0.cmp(b.0));
+        summary(&all, &opt);
+        return;
     }
     if names.is_empty() {
         eprintln!("usage: hs_trace [--sparse] [--max-iter N] NAME... (e.g. hs109)");
