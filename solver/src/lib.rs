@@ -52,6 +52,7 @@
 mod autodiff;
 mod colour;
 mod core;
+mod driver;
 mod evaluator;
 mod filter;
 mod inertia;
@@ -72,6 +73,7 @@ mod resto_target;
 mod restoration;
 mod solution;
 mod solve;
+mod watchdog;
 
 pub use autodiff::AutoDiff;
 pub use nlp::Nlp;

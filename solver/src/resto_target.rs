@@ -1,19 +1,13 @@
 //! What the interior-point loop needs to know about restoration, without
-//! depending on it: when a restoration run may stop ([`RestoTarget`]), how a
-//! restoration phase ends ([`RestoOutcome`]), and the signature of the phase
-//! itself ([`Restorer`], passed in by the driver). `ipm` depends on this
-//! module, `restoration` on both: no import circle.
+//! depending on it: when a restoration run may stop ([`RestoTarget`]).
+//! `ipm` depends on this module only; `restoration` builds the problem and
+//! reads the run's result; `driver` runs the loop on either.
 
-use crate::core::{Core, Ctx, Derivs, Iterate, Point};
+use crate::core::{Core, Ctx, Point};
 use crate::filter::Filter;
-use crate::solution::Status;
 
 /// Restoration may stop once `θ <= KAPPA_RESTO θ_R` (and the filter agrees).
 const KAPPA_RESTO: f64 = 0.9;
-
-/// A restoration phase: from the iterate, its values, `μ` and the filter of
-/// the original problem.
-pub(crate) type Restorer = fn(&mut Ctx, &Core, &Iterate, &Point, f64, &Filter) -> RestoOutcome;
 
 /// When restoration may stop.
 pub(crate) struct RestoTarget<'a> {
@@ -58,17 +52,4 @@ impl<'a> RestoTarget<'a> {
         let phi = self.orig.phi(wo, &pt, self.mu);
         self.filter.acceptable(theta, phi)
     }
-}
-
-/// Result of a restoration phase.
-pub(crate) enum RestoOutcome {
-    /// A point acceptable to the original problem.
-    Success {
-        it: Iterate,
-        point: Point,
-        derivs: Derivs,
-    },
-    /// A final status (infeasible, limits, failure), the last restoration
-    /// point's values and its `w` in the original layout.
-    Failed(Status, Option<Point>, Vec<f64>),
 }

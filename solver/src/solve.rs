@@ -3,14 +3,14 @@
 use std::time::Instant;
 
 use crate::core::{Core, Ctx, Iterate, Obj};
+use crate::driver;
 use crate::evaluator::Evaluator;
-use crate::ipm::{self, Outcome};
+use crate::ipm::Outcome;
 use crate::kkt::Backend;
 use crate::layout::Layout;
 use crate::multipliers::ls_multipliers;
 use crate::nlp::{Nlp, NlpRef};
 use crate::options::Options;
-use crate::restoration;
 use crate::solution::{Solution, Stats, Status, WarmStart};
 
 /// Solve `nlp`, optionally from a primal-dual `warm` start. Never panics on a
@@ -177,17 +177,10 @@ fn solve_dyn(nlp: &dyn Nlp, opt: &Options, warm: Option<&WarmStart>) -> Solution
     } else if let Some(d) = core.eval_derivs(&mut ctx, &it.w) {
         it.lam = ls_multipliers(&mut ctx, &core, &it, &d);
     }
-    let res = ipm::run(
-        &mut ctx,
-        &core,
-        &mut it,
-        opt.mu_init,
-        None,
-        restoration::restore,
-    );
+    let res = driver::optimise(&mut ctx, &core, &mut it, opt.mu_init);
     let status = match res.outcome {
         Outcome::Done(s) => s,
-        Outcome::Restored => Status::RestorationFailed,
+        Outcome::Restored | Outcome::NeedsRestoration => Status::RestorationFailed,
     };
     let mut sol = finish(
         nlp,
