@@ -11,32 +11,9 @@ use std::time::{Duration, Instant};
 use solver::{Nlp, Options, solve};
 
 #[allow(dead_code)]
-#[path = "../tests/hs_bounds.rs"]
-mod hs_bounds;
-#[allow(dead_code)]
-#[path = "../tests/hs_equality.rs"]
-mod hs_equality;
-#[allow(dead_code)]
-#[path = "../tests/hs_hard.rs"]
-mod hs_hard;
-#[allow(dead_code)]
-#[path = "../tests/hs_inequality.rs"]
-mod hs_inequality;
-#[allow(dead_code)]
-#[path = "../tests/hs_more_a.rs"]
-mod hs_more_a;
-#[allow(dead_code)]
-#[path = "../tests/hs_more_b.rs"]
-mod hs_more_b;
+#[path = "../tests/common/hs_set.rs"]
+mod hs_set;
 mod ripopt_nlp;
-
-/// Literature optima where the tests assert another minimiser: hs002
-/// (x* = (1.2244, 1.5)), hs016 (x* = (0.5, 0.25)), hs020 (x* = (0.5, √3/2)).
-const LITERATURE: [(&str, f64); 3] = [
-    ("hs002", 0.0504261879),
-    ("hs016", 0.25),
-    ("hs020", 38.198729811),
-];
 
 /// Best wall time of at least 5 runs of `run` (more, up to 2000, while
 /// under 200 ms in all), with the last result.
@@ -60,21 +37,9 @@ fn time_solve(nlp: &dyn Nlp, opt: &Options) -> (solver::Solution, Duration) {
 }
 
 fn main() {
-    let mut all = hs_bounds::all();
-    all.extend(hs_equality::all());
-    all.extend(hs_inequality::all());
-    all.extend(hs_hard::all());
-    all.extend(hs_more_a::all());
-    all.extend(hs_more_b::all());
-    all.sort_by(|a, b| a.0.cmp(b.0));
-    // The tests hold these three to the documented other local minimiser
-    // they reach from the standard start; the table compares with the
-    // literature optimum.
-    for (name, _, f_star) in all.iter_mut() {
-        if let Some(&(_, lit)) = LITERATURE.iter().find(|(n, _)| n == name) {
-            *f_star = lit;
-        }
-    }
+    // With the literature optimum, also where the tests hold a problem to
+    // the documented other local minimiser it reaches.
+    let all = hs_set::all();
     let exact = Options {
         log: false,
         ..Options::default()
@@ -90,7 +55,8 @@ fn main() {
     // Reached: a success status and f no more than 1e-6 max(1, |f*|) above
     // the literature value (hs059 and hs116 end slightly below it).
     let below = |f: f64, f_star: f64| f - f_star <= 1e-6 * f_star.abs().max(1.0);
-    let reached = |s: &solver::Solution, f_star: f64| s.status.is_success() && below(s.objective, f_star);
+    let reached =
+        |s: &solver::Solution, f_star: f64| s.status.is_success() && below(s.objective, f_star);
     let ropt = ripopt_nlp::options();
     println!(
         "| problem | n | m | status | f* reached | iter | time (µs) | objective | f - f* | sparse: reached, iter | L-BFGS iter | L-BFGS time (µs) | ripopt status | ripopt f* reached | ripopt iter | ripopt time (µs) |"

@@ -1,5 +1,6 @@
 //! Print the iteration log of named Hock–Schittkowski test problems:
-//! `cargo run --release -p solver --example hs_trace -- [--sparse] [--max-iter N] hs109 hs054`,
+//! `cargo run --release -p solver --example hs_trace -- [--sparse] [--max-iter N] [--ripopt] hs109 hs054`
+//! (`--ripopt`: ripopt 0.8.2's log and result instead, same derivatives),
 //! or one line per problem (status, iterations and objective with the dense,
 //! sparse and L-BFGS paths; deterministic, for before/after comparisons):
 //! `cargo run --release -p solver --example hs_trace -- --all`
@@ -9,27 +10,15 @@
 use solver::{Options, solve};
 
 #[allow(dead_code)]
-#[path = "../tests/hs_bounds.rs"]
-mod hs_bounds;
+#[path = "../tests/common/hs_set.rs"]
+mod hs_set;
 #[allow(dead_code)]
-#[path = "../tests/hs_equality.rs"]
-mod hs_equality;
-#[allow(dead_code)]
-#[path = "../tests/hs_hard.rs"]
-mod hs_hard;
-#[allow(dead_code)]
-#[path = "../tests/hs_inequality.rs"]
-mod hs_inequality;
-#[allow(dead_code)]
-#[path = "../tests/hs_more_a.rs"]
-mod hs_more_a;
-#[allow(dead_code)]
-#[path = "../tests/hs_more_b.rs"]
-mod hs_more_b;
+#[path = "../benches/ripopt_nlp.rs"]
+mod ripopt_nlp;
 
 /// One line per problem: dense, sparse and L-BFGS status, iterations
 /// (restoration iterations) and objective.
-fn summary(all: &[(&str, Box<dyn solver::Nlp>, f64)], opt: &Options) {
+fn summary(all: &[hs_set::Entry], opt: &Options) {
     let sparse = Options {
         linear_solver: solver::LinearSolverChoice::Sparse,
         ..opt.clone()
@@ -58,18 +47,15 @@ fn summary(all: &[(&str, Box<dyn solver::Nlp>, f64)], opt: &Options) {
 }
 
 fn main() {
-    let mut all = hs_bounds::all();
-    all.extend(hs_equality::all());
-    all.extend(hs_inequality::all());
-    all.extend(hs_hard::all());
-    all.extend(hs_more_a::all());
-    all.extend(hs_more_b::all());
+    let all = hs_set::all();
     let mut names: Vec<String> = std::env::args().skip(1).collect();
     let mut opt = Options::default();
     if let Some(k) = names.iter().position(|a| a == "--sparse") {
         names.remove(k);
         opt.linear_solver = solver::LinearSolverChoice::Sparse;
     }
+    let ripopt = names.iter().any(|a| a == "--ripopt");
+    names.retain(|a| a != "--ripopt");
     if let Some(k) = names.iter().position(|a| a == "--max-iter") {
         names.remove(k);
         match names.get(k).map(|v| v.parse::<usize>()) {
@@ -82,12 +68,11 @@ fn main() {
         names.remove(k);
     }
     if names.iter().any(|a| a == "--all") {
-        all.sort_by(|a, b| a.0.cmp(b.0));
         summary(&all, &opt);
         return;
     }
     if names.is_empty() {
-        eprintln!("usage: hs_trace [--sparse] [--max-iter N] NAME... (e.g. hs109)");
+        eprintln!("usage: hs_trace [--sparse] [--max-iter N] [--ripopt] NAME... (e.g. hs109)");
         std::process::exit(2);
     }
     for name in names {
@@ -95,6 +80,19 @@ fn main() {
             eprintln!("no problem named {name}");
             std::process::exit(2);
         };
+        if ripopt {
+            // ripopt prints its own iteration log at print level 5.
+            let o = ripopt::SolverOptions {
+                print_level: 5,
+                ..ripopt_nlp::options()
+            };
+            let r = ripopt_nlp::solve(nlp.as_ref(), &o);
+            println!(
+                "{name} (ripopt): {:?} f = {:.10} (literature {f_star}) iterations {}\nx = {:?}",
+                r.status, r.objective, r.iterations, r.x
+            );
+            continue;
+        }
         let s = solve(nlp.as_ref(), &opt, None);
         for line in &s.log {
             println!("{line}");
