@@ -29,7 +29,7 @@ fn summary(all: &[hs_set::Entry], opt: &Options) {
     };
     let mut totals = [0usize; 3];
     for (name, nlp, _) in all {
-        let mut line = format!("{name}");
+        let mut line = name.to_string();
         for (k, o) in [opt, &sparse, &lbfgs].into_iter().enumerate() {
             let s = solve(nlp.as_ref(), o, None);
             totals[k] += s.stats.iterations;

@@ -19,9 +19,7 @@ use crate::options::HessianApprox;
 use crate::resto_target::RestoTarget;
 use crate::solution::{IterLog, Status};
 use crate::watchdog::{self, Verdict, Watch};
-
-/// `κ_Σ`: bound multipliers stay within `[μ/(κ_Σ s), κ_Σ μ/s]`.
-const KAPPA_SIGMA: f64 = 1e10;
+use crate::zstep;
 
 /// Successive filter-blocked iterations that trigger a filter reset.
 const FILTER_RESET_TRIGGER: usize = 5;
@@ -103,18 +101,6 @@ pub(crate) struct Loop<'c> {
 fn grad_lag_x(core: &Core, d: &Derivs, lam: &[f64]) -> Vec<f64> {
     let a = core.at_lam(d, lam);
     (0..core.n()).map(|j| d.grad[j] + a[j]).collect()
-}
-
-fn reset_z(core: &Core, it: &mut Iterate, mu: f64) {
-    let (sl, su) = core.slacks(&it.w);
-    for j in 0..it.w.len() {
-        if core.has_l[j] {
-            it.zl[j] = it.zl[j].clamp(mu / (KAPPA_SIGMA * sl[j]), KAPPA_SIGMA * mu / sl[j]);
-        }
-        if core.has_u[j] {
-            it.zu[j] = it.zu[j].clamp(mu / (KAPPA_SIGMA * su[j]), KAPPA_SIGMA * mu / su[j]);
-        }
-    }
 }
 
 fn max_step(dw: &[f64]) -> f64 {
@@ -499,25 +485,8 @@ impl<'c> Loop<'c> {
         } else {
             self.filter_blocked = 0;
         }
-        let (sl, su) = core.slacks(&it.w);
         let dw = &acc.dir.dw;
-        let mut dzl = vec![0.0; it.w.len()];
-        let mut dzu = vec![0.0; it.w.len()];
-        let mut alpha_z: f64 = 1.0;
-        for j in 0..it.w.len() {
-            if core.has_l[j] {
-                dzl[j] = mu / sl[j] - it.zl[j] - it.zl[j] / sl[j] * dw[j];
-                if dzl[j] < 0.0 {
-                    alpha_z = alpha_z.min(-tau * it.zl[j] / dzl[j]);
-                }
-            }
-            if core.has_u[j] {
-                dzu[j] = mu / su[j] - it.zu[j] + it.zu[j] / su[j] * dw[j];
-                if dzu[j] < 0.0 {
-                    alpha_z = alpha_z.min(-tau * it.zu[j] / dzu[j]);
-                }
-            }
-        }
+        let (dzl, dzu, alpha_z) = zstep::direction(core, it, dw, mu, tau);
         let new_lam: Vec<f64> = it
             .lam
             .iter()
@@ -537,7 +506,7 @@ impl<'c> Loop<'c> {
             it.zl[j] += alpha_z * dzl[j];
             it.zu[j] += alpha_z * dzu[j];
         }
-        reset_z(core, it, mu);
+        zstep::clamp(core, it, mu);
         let tiny = dw
             .iter()
             .zip(&it.w)

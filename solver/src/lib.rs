@@ -74,6 +74,7 @@ mod restoration;
 mod solution;
 mod solve;
 mod watchdog;
+mod zstep;
 
 pub use autodiff::AutoDiff;
 pub use nlp::Nlp;
