@@ -52,6 +52,7 @@
 mod autodiff;
 mod colour;
 mod core;
+mod driver;
 mod evaluator;
 mod filter;
 mod inertia;
@@ -72,6 +73,8 @@ mod resto_target;
 mod restoration;
 mod solution;
 mod solve;
+mod watchdog;
+mod zstep;
 
 pub use autodiff::AutoDiff;
 pub use nlp::Nlp;
