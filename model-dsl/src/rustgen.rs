@@ -94,12 +94,39 @@ fn block(d: &Derivation, roots: &[Id]) -> String {
 
 /// Rust source of the module for a derivation. `source_path` (absolute) is embedded with
 /// `include_bytes!` so that cargo rebuilds when the model file changes.
+///
+/// The steps, in output order: the module header and parameter struct
+/// ([`struct_items`]), the `Model` impl's identity methods ([`identity_fns`]), the swing
+/// dynamics ([`dynamics_fns`]), the contact quantities ([`contact_fns`]), the impact map
+/// (`impact_fn`), the flat output and inverse ([`flat_fns`]) and the closing lines.
 pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
     let m = &d.mechanism;
-    let n = m.coords.len();
     let sname = struct_name(&m.name);
     let mut s = String::new();
     let w = &mut s;
+    struct_items(w, d, &sname, source_path);
+    let _ = writeln!(w, "impl Model for {sname} {{");
+    identity_fns(w, d);
+    dynamics_fns(w, d);
+    contact_fns(w, d);
+    impact_fn(w, d);
+    flat_fns(w, d);
+    let _ = writeln!(w, "}}");
+    let _ = writeln!(w, "}}");
+    let _ = writeln!(w, "pub use {}::{sname};", module_name(&m.name));
+    s
+}
+
+/// `assert!` that slice `what` has `n` values.
+fn len_check(what: &str, n: usize) -> String {
+    format!(
+        "assert!({what}.len() == {n}, \"{what}: expected {n} values, got {{}}\", {what}.len());"
+    )
+}
+
+/// The module's opening lines, imports, the parameter struct and its `Default`.
+fn struct_items(w: &mut String, d: &Derivation, sname: &str, source_path: Option<&str>) {
+    let m = &d.mechanism;
     let _ = writeln!(
         w,
         "/// The `{}` model, derived and compiled from its model file by `codegen::model!`.",
@@ -139,19 +166,17 @@ pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
         let _ = writeln!(w, "{}: {},", field(p), rust_f64(*v));
     }
     let _ = writeln!(w, "}} }} }}");
+}
+
+/// `name`, `coordinates`, `inputs`, `parameters`, `set_parameter`, `dof`.
+fn identity_fns(w: &mut String, d: &Derivation) {
+    let m = &d.mechanism;
     let strs = |v: Vec<String>| {
         v.iter()
             .map(|x| format!("{x:?}.to_string()"))
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let dy = &d.dynamics;
-    let chk = |what: &str| {
-        format!(
-            "assert!({what}.len() == {n}, \"{what}: expected {n} values, got {{}}\", {what}.len());"
-        )
-    };
-    let _ = writeln!(w, "impl Model for {sname} {{");
     let _ = writeln!(w, "fn name(&self) -> &str {{ {:?} }}", m.name);
     let _ = writeln!(
         w,
@@ -185,7 +210,14 @@ pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
         "_ => Err(ModelError::UnknownParameter {{ model: {:?}.to_string(), name: name.to_string() }}) }} }}",
         m.name
     );
-    let _ = writeln!(w, "fn dof(&self) -> usize {{ {n} }}");
+    let _ = writeln!(w, "fn dof(&self) -> usize {{ {} }}", m.coords.len());
+}
+
+/// `mass_matrix`, `bias`, `input_map`, `kinetic_energy`, `potential_energy`.
+fn dynamics_fns(w: &mut String, d: &Derivation) {
+    let n = d.mechanism.coords.len();
+    let chk = |what: &str| len_check(what, n);
+    let dy = &d.dynamics;
     let _ = writeln!(
         w,
         "fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D> {{ {} let v: [D; {}] = {}; v.to_vec() }}",
@@ -219,6 +251,12 @@ pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
         chk("q"),
         block(d, &[dy.potential])
     );
+}
+
+/// `swing_foot` (NaN without a contact) and `ground_reaction`.
+fn contact_fns(w: &mut String, d: &Derivation) {
+    let n = d.mechanism.coords.len();
+    let chk = |what: &str| len_check(what, n);
     let foot = match &d.contact.swing_foot {
         Some(f) => block(d, f),
         None => "[D::from(f64::NAN); 2]".to_string(),
@@ -236,7 +274,13 @@ pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
         chk("ddq"),
         block(d, &d.contact.ground_reaction)
     );
-    impact_fn(w, d);
+}
+
+/// `is_flat`, `flat_output`, `flat_derivatives`, `flat_inverse` (errors naming the
+/// failed condition when the model is not flat).
+fn flat_fns(w: &mut String, d: &Derivation) {
+    let m = &d.mechanism;
+    let n = m.coords.len();
     match &d.flat {
         Ok(f) => {
             let mut inv = f.q.clone();
@@ -286,10 +330,6 @@ pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
             );
         }
     }
-    let _ = writeln!(w, "}}");
-    let _ = writeln!(w, "}}");
-    let _ = writeln!(w, "pub use {}::{sname};", module_name(&m.name));
-    s
 }
 
 /// Module name for a model: its name, lowercased.
