@@ -1,5 +1,6 @@
 //! The flatness check and the flat inverse (seed eqs (19)–(25)), for the Sangwan–Agrawal
-//! class of two-coordinate models with one unactuated coordinate `k`:
+//! class of two-coordinate models with one unactuated coordinate `k` (the class checked,
+//! exactly; `models/README.md` states it for users):
 //!
 //! 1. row `k` of `D` is constant, so `D_k·q̈ = −h_k`;
 //! 2. `h_k` has no velocity terms and depends on one coordinate `q_j` through an invertible
@@ -103,7 +104,11 @@ pub fn flat(arena: &mut Arena, m: &Mechanism, dynamics: &Dynamics) -> Result<Fla
     }
     if n != 2 {
         return Err(format!(
-            "the flatness check (Sangwan-Agrawal class) handles 2 coordinates, the model has {n}"
+            "the flatness check covers two coordinates only, the model has {n}: with one \
+             unactuated coordinate a flat output would be {} scalars (this one and {} of the \
+             actuated coordinates), and `flat` declares one",
+            n - 1,
+            n - 2
         ));
     }
     let k = unact[0];

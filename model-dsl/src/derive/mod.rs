@@ -7,6 +7,7 @@
 //! ```
 
 pub mod calc;
+pub mod compact;
 pub mod contact;
 pub mod euler_lagrange;
 #[cfg(test)]

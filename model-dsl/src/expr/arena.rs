@@ -8,7 +8,7 @@
 
 use super::node::Id;
 use super::nodes::Nodes;
-use super::simplify::{Simplifier, SimplifyCache};
+use super::simplify::{Basis, Factored, Simplifier, SimplifyCache};
 use std::collections::HashMap;
 use std::ops::{Deref, DerefMut};
 
@@ -70,6 +70,30 @@ impl Arena {
     /// (`(1 - 2*eps)*(1 + cos(q2))/(1 - eps)`). It simplifies back to `simplify(e)`.
     pub fn collect(&mut self, e: Id, params: &[&str]) -> Id {
         self.simplifier(|s| s.collect(e, params))
+    }
+
+    /// The grouped form of `e` for compact printing: a sum over state monomials (atoms
+    /// that are not all in `params`), each with one canonical constant coefficient, over
+    /// state denominators with leading constant 1. It simplifies back to `simplify(e)`.
+    /// `memo` (canonical id → grouped id) is shared by the caller across expressions.
+    pub fn grouped_form(&mut self, e: Id, params: &[&str], memo: &mut HashMap<Id, Id>) -> Id {
+        self.simplifier(|s| s.grouped_form(e, params, memo))
+    }
+
+    /// Factor each expression as `c · Π bᵢ^eᵢ` over one basis of atoms and primitive
+    /// polynomials (none dividing another); `None` for zero, NaN, or an expression whose
+    /// factors do not split exactly.
+    pub fn common_factors(&mut self, exprs: &[Id]) -> (Basis, Vec<Option<Factored>>) {
+        self.simplifier(|s| s.common_factors(exprs))
+    }
+
+    /// Whether the canonical form of `e` reads as negative (its first term's
+    /// coefficient is negative).
+    pub fn reads_negative(&mut self, e: Id) -> bool {
+        self.simplifier(|s| {
+            let c = s.simplify(e);
+            s.reads_negative(c)
+        })
     }
 
     /// `e` with every `sin`/`cos` of a sum or of a small integer multiple

@@ -47,6 +47,7 @@ pub use diff::{DIFF_RULES, DiffRule};
 pub use node::{FloatBits, Func, Id, Node, Rational, parse_decimal, rat_from_f64, rat_to_f64};
 pub use nodes::Nodes;
 pub use parse::{MAX_NESTING, ParseError, parse_expr, parse_expr_at};
-pub use print::{PrintMode, PrintOptions, Printed};
+pub use print::{PrintMode, PrintOptions, Printed, latex_symbol};
 pub use simplify::rules::{FUNC_RULES as SIMPLIFY_RULES, FuncRule, POWER_RULES, PowerRule};
+pub use simplify::{Basis, Factored};
 pub use tape::{EvalError, Op, Tape};

@@ -10,7 +10,7 @@ mod validate;
 pub use diag::{Diagnostic, Span};
 pub use parse::parse;
 pub use validate::{
-    Mechanism, PI_NAME, ResolvedBody, ResolvedDamper, ResolvedInput, eval_const, validate,
+    LetDef, Mechanism, PI_NAME, ResolvedBody, ResolvedDamper, ResolvedInput, eval_const, validate,
 };
 
 use crate::expr::Arena;

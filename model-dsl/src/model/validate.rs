@@ -67,6 +67,23 @@ pub struct Mechanism {
     pub relabel_span: Span,
     /// Declared flat output: name, definition, where.
     pub flat: Option<(String, Id, Span)>,
+    /// The `let`s, in declaration order (the compact report prints them as written).
+    pub lets: Vec<LetDef>,
+}
+
+/// A `let` as declared: what the user wrote and what it stands for.
+#[derive(Clone, Debug)]
+pub struct LetDef {
+    /// The name.
+    pub name: String,
+    /// The expression as written (it may use parameters, coordinates and earlier lets).
+    pub written: Id,
+    /// The value with every earlier let substituted, simplified (parameters and
+    /// coordinates only).
+    pub value: Id,
+    /// Whether the value is constant (no coordinates): a derived parameter, not a
+    /// named subexpression of the coordinates.
+    pub constant: bool,
 }
 
 impl Mechanism {
@@ -342,6 +359,7 @@ impl Validator<'_> {
         }
         // `let`s: substitute earlier ones so each value is in parameters only.
         let mut lets: Vec<(String, Id)> = Vec::new();
+        let mut let_defs = Vec::new();
         for l in &m.lets {
             self.check_names(
                 arena,
@@ -353,7 +371,14 @@ impl Validator<'_> {
             self.check_finite_literal(arena, &l.value, "a derived parameter")?;
             let v = subst_all(arena, l.value.id, &lets);
             let coords: Vec<String> = m.coordinates.iter().map(|c| c.text.clone()).collect();
-            if crate::derive::calc::coord_deps(arena, v, &coords).is_empty() {
+            let constant = crate::derive::calc::coord_deps(arena, v, &coords).is_empty();
+            let_defs.push(LetDef {
+                name: l.name.text.clone(),
+                written: l.value.id,
+                value: arena.simplify(v),
+                constant,
+            });
+            if constant {
                 self.declare(&mut names, &l.name, Let)?;
                 self.check_at_defaults(arena, v, &params, l.value.span, |x| {
                     format!("`{}` = {x}", l.name.text)
@@ -461,6 +486,7 @@ impl Validator<'_> {
             relabel,
             relabel_span,
             flat,
+            lets: let_defs,
         })
     }
 

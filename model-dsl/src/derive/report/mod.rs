@@ -32,6 +32,19 @@ impl std::str::FromStr for Format {
     }
 }
 
+/// How expressions are laid out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Layout {
+    /// Named subexpressions kept: the lets the model uses and shared or long
+    /// subexpressions (`w1`, `w2`, …) are defined in a `where` block under each item
+    /// (text, LaTeX) or in the top-level `definitions` list (JSON).
+    #[default]
+    Compact,
+    /// Every expression fully expanded in the parameters and coordinates (the
+    /// canonical form the derivation works with).
+    Expanded,
+}
+
 /// A derived quantity's value.
 #[derive(Clone, Debug)]
 pub enum Value {
@@ -428,10 +441,16 @@ fn flat_items(d: &Derivation, m: &crate::model::Mechanism) -> Vec<Item> {
             "flatness check",
             "flat",
             "flat",
-            Value::Note(format!("not flat: {reason}")),
+            Value::Note(format!(
+                "not flat: {reason} (checked class: two coordinates, one of them unactuated, \
+                 with a constant unactuated row of D, its gravity term a function of one \
+                 coordinate and the output proportional to that row times q; see models/README.md)"
+            )),
         )],
     }
 }
 
 mod render;
-pub use render::render;
+#[cfg(test)]
+pub(crate) use render::ids;
+pub use render::{render, render_with};

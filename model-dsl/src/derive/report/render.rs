@@ -1,16 +1,50 @@
-//! Renderers of a report: plain text, LaTeX, JSON.
+//! Renderers of a report: plain text, LaTeX, JSON; compact (named subexpressions in
+//! `where` blocks) or fully expanded.
 
-use super::{Format, Section, Value, sections};
+use super::{Format, Item, Layout, Section, Value, sections};
 use crate::derive::Derivation;
+use crate::derive::compact::{Compact, DefKind};
+use crate::expr::Id;
 use std::fmt::Write;
 
-/// Render the report of a derivation.
+/// Render the report of a derivation in the compact layout (lets and shared
+/// subexpressions named, defined in a `where` block under each item).
 pub fn render(d: &mut Derivation, format: Format) -> String {
-    let secs = sections(d);
+    render_with(d, format, Layout::Compact)
+}
+
+/// Render the report of a derivation in the given layout.
+pub fn render_with(d: &mut Derivation, format: Format, layout: Layout) -> String {
+    let mut secs = sections(d);
+    let compact = match layout {
+        Layout::Compact => {
+            let items: Vec<Vec<Id>> = secs.iter().flat_map(|s| &s.items).map(ids).collect();
+            let m = d.mechanism.clone();
+            let c = Compact::new(&mut d.arena, &m, &items);
+            for (i, it) in secs.iter_mut().flat_map(|s| s.items.iter_mut()).enumerate() {
+                match &mut it.value {
+                    Value::Expr(e) => *e = c.item(i)[0],
+                    Value::Matrix(_, _, v) => v.copy_from_slice(c.item(i)),
+                    Value::Note(_) => {}
+                }
+            }
+            c
+        }
+        Layout::Expanded => Compact::default(),
+    };
     match format {
-        Format::Text => text(d, &secs),
-        Format::Latex => latex(d, &secs),
-        Format::Json => json(d, &secs),
+        Format::Text => text(d, &secs, &compact),
+        Format::Latex => latex(d, &secs, &compact),
+        Format::Json => json(d, &secs, &compact),
+    }
+}
+
+/// The expressions of an item.
+pub(crate) fn ids(it: &Item) -> Vec<Id> {
+    match &it.value {
+        Value::Expr(e) => vec![*e],
+        Value::Matrix(_, _, v) => v.clone(),
+        Value::Note(_) => vec![],
     }
 }
 
@@ -25,7 +59,7 @@ fn header(d: &Derivation) -> (String, String, String) {
     (m.coords.join(", "), inputs.join(", "), params.join(", "))
 }
 
-fn text(d: &Derivation, secs: &[Section]) -> String {
+fn text(d: &Derivation, secs: &[Section], cmp: &Compact) -> String {
     let m = &d.mechanism;
     let (c, i, p) = header(d);
     let mut s = format!(
@@ -55,12 +89,17 @@ fn text(d: &Derivation, secs: &[Section]) -> String {
                     let _ = writeln!(s, "{t}");
                 }
             }
+            for (k, i) in cmp.uses(&d.arena, &ids(it)).into_iter().enumerate() {
+                let def = &cmp.defs[i];
+                let head = if k == 0 { "  where " } else { "        " };
+                let _ = writeln!(s, "{head}{} = {}", def.name, d.text(def.value));
+            }
         }
     }
     s
 }
 
-fn latex(d: &Derivation, secs: &[Section]) -> String {
+fn latex(d: &Derivation, secs: &[Section], cmp: &Compact) -> String {
     let m = &d.mechanism;
     let (c, i, p) = header(d);
     let mut s = format!(
@@ -95,6 +134,12 @@ fn latex(d: &Derivation, secs: &[Section]) -> String {
                 "  {lhs} &= {body} && \\text{{{}}} \\\\",
                 it.label.replace('_', "\\_")
             );
+            for (k, i) in cmp.uses(&d.arena, &ids(it)).into_iter().enumerate() {
+                let def = &cmp.defs[i];
+                let head = if k == 0 { "\\text{where } " } else { "" };
+                let name = latex_name(&def.name, d);
+                let _ = writeln!(s, "  {head}{name} &= {} \\\\", d.latex(def.value));
+            }
         }
         let _ = writeln!(s, "\\end{{align*}}");
     }
@@ -117,6 +162,16 @@ fn latex_lhs(lhs: &str, d: &Derivation) -> String {
     }
 }
 
+/// LaTeX of a defined name (a let or a temporary such as `w3` → `w_{3}`).
+fn latex_name(name: &str, d: &Derivation) -> String {
+    let mut o = crate::expr::PrintOptions::mode(crate::expr::PrintMode::Latex);
+    o.coordinates = d.mechanism.coords.clone();
+    if let Ok(f) = &d.flat {
+        o.derivative_bases = vec![f.names[0].clone()];
+    }
+    crate::expr::latex_symbol(name, &o)
+}
+
 fn json_str(s: &str) -> String {
     let mut o = String::with_capacity(s.len() + 2);
     o.push('"');
@@ -135,7 +190,7 @@ fn json_str(s: &str) -> String {
     o
 }
 
-fn json(d: &Derivation, secs: &[Section]) -> String {
+fn json(d: &Derivation, secs: &[Section], c: &Compact) -> String {
     let m = &d.mechanism;
     let strs = |v: &[String]| v.iter().map(|x| json_str(x)).collect::<Vec<_>>().join(", ");
     let mut s = String::from("{\n");
@@ -150,6 +205,26 @@ fn json(d: &Derivation, secs: &[Section]) -> String {
         .collect();
     let _ = writeln!(s, "  \"parameters\": {{{}}},", params.join(", "));
     let _ = writeln!(s, "  \"flat\": {},", d.flat.is_ok());
+    let defs: Vec<String> = c
+        .defs
+        .iter()
+        .map(|def| {
+            let kind = match def.kind {
+                DefKind::Let => "let",
+                DefKind::Temporary => "temporary",
+            };
+            format!(
+                "    {{\"name\": {}, \"kind\": \"{kind}\", \"value\": {}}}",
+                json_str(&def.name),
+                json_str(&d.text(def.value))
+            )
+        })
+        .collect();
+    if defs.is_empty() {
+        let _ = writeln!(s, "  \"definitions\": [],");
+    } else {
+        let _ = writeln!(s, "  \"definitions\": [\n{}\n  ],", defs.join(",\n"));
+    }
     let _ = writeln!(s, "  \"sections\": [");
     for (si, sec) in secs.iter().enumerate() {
         let _ = writeln!(s, "    {{\"title\": {}, \"items\": [", json_str(&sec.title));
@@ -173,11 +248,17 @@ fn json(d: &Derivation, secs: &[Section]) -> String {
                 Value::Note(t) => format!("{{\"note\": {}}}", json_str(t)),
             };
             let comma = if ii + 1 < sec.items.len() { "," } else { "" };
+            let uses: Vec<String> = c
+                .uses(&d.arena, &ids(it))
+                .into_iter()
+                .map(|i| json_str(&c.defs[i].name))
+                .collect();
             let _ = writeln!(
                 s,
-                "      {{\"key\": {}, \"label\": {}, \"value\": {value}}}{comma}",
+                "      {{\"key\": {}, \"label\": {}, \"value\": {value}, \"where\": [{}]}}{comma}",
                 json_str(&it.key),
-                json_str(&it.label)
+                json_str(&it.label),
+                uses.join(", ")
             );
         }
         let comma = if si + 1 < secs.len() { "," } else { "" };

@@ -67,6 +67,12 @@ impl PrintOptions {
     }
 }
 
+/// LaTeX of a symbol name with the given options (`w3` → `w_3`, `eps` →
+/// `\varepsilon`, `dq1` → `\dot q_1`), as the LaTeX printer writes it.
+pub fn latex_symbol(name: &str, opts: &PrintOptions) -> String {
+    latex::symbol(name, opts)
+}
+
 /// Display adapter returned by [`Nodes::display`].
 pub struct Printed<'a> {
     arena: &'a Nodes,

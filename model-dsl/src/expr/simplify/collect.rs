@@ -11,13 +11,13 @@ use num_traits::One;
 use std::collections::BTreeMap;
 
 /// A numerator over denominator factors.
-type Part = (Poly, Vec<(Poly, u32)>);
+pub(super) type Part = (Poly, Vec<(Poly, u32)>);
 
 impl Simplifier<'_> {
     /// `V*sqrt(A)/A` written `V/sqrt(A)`: terms with `sqrt(a)` over a
     /// denominator factor equal to `a` (up to a constant) move to a part with
     /// `1/sqrt(a)` and that factor's multiplicity lowered.
-    fn split_sqrt(&mut self, part: Part) -> Vec<Part> {
+    pub(super) fn split_sqrt(&mut self, part: Part) -> Vec<Part> {
         let (num, den) = part;
         for (i, (f, k)) in den.iter().enumerate() {
             let sqrt_atoms: Vec<Id> = num
@@ -68,7 +68,7 @@ impl Simplifier<'_> {
 
     /// Split off the polynomial part of a numerator over each simple
     /// denominator factor that depends on non-parameters.
-    fn split_state_den(&mut self, part: Part, params: &[&str]) -> Vec<Part> {
+    pub(super) fn split_state_den(&mut self, part: Part, params: &[&str]) -> Vec<Part> {
         let (num, den) = part;
         for (f, k) in &den {
             if *k != 1 || self.poly_is_param(f, params) {
@@ -130,13 +130,13 @@ impl Simplifier<'_> {
         }
     }
 
-    fn atom_is_param(&self, x: Id, params: &[&str]) -> bool {
+    pub(super) fn atom_is_param(&self, x: Id, params: &[&str]) -> bool {
         self.free_symbols(x)
             .iter()
             .all(|s| params.contains(&s.as_str()))
     }
 
-    fn poly_is_param(&self, p: &Poly, params: &[&str]) -> bool {
+    pub(super) fn poly_is_param(&self, p: &Poly, params: &[&str]) -> bool {
         p.terms
             .keys()
             .all(|m| m.iter().all(|&(x, _)| self.atom_is_param(x, params)))

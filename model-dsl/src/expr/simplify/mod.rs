@@ -16,13 +16,16 @@
 
 mod build;
 mod collect;
+mod display;
 mod expand;
+mod factor;
 mod order;
 mod poly;
 pub(crate) mod rules;
 mod sqrt;
 mod trig;
 
+pub use factor::{Basis, Factored};
 pub(crate) use order::cmp as structural_cmp;
 use poly::{Mono, Poly};
 
