@@ -12,6 +12,8 @@
 //! * [`TorsoBiped`], [`KneedBiped`], [`Acrobot`], [`CounterweightBiped`] — the designs of
 //!   issue 13: motors between bodies, five links, no contact (with elbow friction), and a
 //!   flat biped of point masses with counterweights.
+//! * [`SpringCompass`] — `spring_compass.model`, a compass biped with a spring-loaded hip
+//!   (a torsion spring and a hardening potential between the legs) and a hip motor.
 //!
 //! ```
 //! use model_dsl::runtime::Model;
@@ -29,3 +31,4 @@ codegen::model!("torso_biped.model");
 codegen::model!("kneed_biped.model");
 codegen::model!("acrobot.model");
 codegen::model!("counterweight_biped.model");
+codegen::model!("spring_compass.model");
