@@ -204,3 +204,38 @@ fn a_wrong_relabelling_names_the_failing_condition() {
     let line = src.lines().position(|l| l.starts_with("relabel")).unwrap() + 1;
     assert!(e.starts_with(&format!("b.model:{line}:1:")), "{e}");
 }
+
+#[test]
+fn the_flat_check_covers_two_coordinates_and_one_input_and_says_so() {
+    use crate::derive::Derivation;
+    // In the class: the report's biped.
+    assert!(
+        Derivation::from_source("b.model", crate::BIPED2_SOURCE)
+            .unwrap()
+            .flat
+            .is_ok()
+    );
+    // Two coordinates, one input, but the unactuated row of D depends on q2.
+    let d = Derivation::from_source("c.model", crate::COMPASS_SOURCE).unwrap();
+    let e = d.flat.unwrap_err();
+    assert!(e.contains("D[0][0]") && e.contains("depends on q2"), "{e}");
+    // Three links (centres of mass at the joints above) with two motors: a flat output
+    // would have two components, a scalar `flat` cannot be one.
+    let src = "model three\ncoordinates q1, q2, q3\nparam g = 1\ngravity g\n\
+               point p1 = [sin(q1), cos(q1)]\npoint p2 = p1 + [sin(q1 + q2), cos(q1 + q2)]\n\
+               body a { mass = 1, com = p1, inertia = 0.1, angle = q1 }\n\
+               body b { mass = 1, com = p2, inertia = 0.1, angle = q1 + q2 }\n\
+               body c { mass = 1, com = p2, inertia = 0.1, angle = q1 + q2 + q3 }\n\
+               input u2 on q2\ninput u3 on q3\nflat y = q1\n";
+    let d = Derivation::from_source("three.model", src).unwrap();
+    let e = d.flat.unwrap_err();
+    assert!(
+        e.contains("3 coordinates and 2 inputs") && e.contains("has 2 components"),
+        "{e}"
+    );
+    let note = crate::derive::report::render(
+        &mut Derivation::from_source("three.model", src).unwrap(),
+        crate::derive::report::Format::Text,
+    );
+    assert!(note.contains("checked class: two coordinates"), "{note}");
+}

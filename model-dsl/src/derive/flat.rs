@@ -104,11 +104,9 @@ pub fn flat(arena: &mut Arena, m: &Mechanism, dynamics: &Dynamics) -> Result<Fla
     }
     if n != 2 {
         return Err(format!(
-            "the flatness check covers two coordinates only, the model has {n}: with one \
-             unactuated coordinate a flat output would be {} scalars (this one and {} of the \
-             actuated coordinates), and `flat` declares one",
-            n - 1,
-            n - 2
+            "the flatness check covers models with two coordinates and one input; this one has \
+             {n} coordinates and {nu} inputs, and a flat output of a model with {nu} independent \
+             inputs has {nu} components, while `flat` declares one"
         ));
     }
     let k = unact[0];
