@@ -1,5 +1,6 @@
 //! insta snapshots of every model in `models/`: the derived equations as text and LaTeX
-//! and the generated Rust (through prettyplease). Review changes with `cargo insta review`.
+//! (compact, with `where` blocks) and the generated Rust (through prettyplease). Review
+//! changes with `cargo insta review`.
 
 use model_dsl::Derivation;
 use model_dsl::derive::report::{Format, render};
@@ -56,8 +57,17 @@ fn json_expressions_parse_back_in_the_model_language() {
                 .unwrap_or_else(|e| panic!("`{s}` does not parse: {}", e.message));
             n += 1;
         };
+        // The definitions parse, and every name an item's `where` lists is defined.
+        let mut defined = std::collections::HashSet::new();
+        for def in v["definitions"].as_array().unwrap() {
+            check(def["value"].as_str().unwrap());
+            defined.insert(def["name"].as_str().unwrap().to_string());
+        }
         for sec in v["sections"].as_array().unwrap() {
             for it in sec["items"].as_array().unwrap() {
+                for name in it["where"].as_array().unwrap() {
+                    assert!(defined.contains(name.as_str().unwrap()), "{name} undefined");
+                }
                 match &it["value"] {
                     serde_json::Value::String(s) => check(s),
                     serde_json::Value::Array(rows) => {
