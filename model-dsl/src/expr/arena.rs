@@ -8,7 +8,7 @@
 
 use super::node::Id;
 use super::nodes::Nodes;
-use super::simplify::{Basis, Factored, Simplifier, SimplifyCache};
+use super::simplify::{Basis, Factored, Simplifier, SimplifyCache, SumSplit};
 use std::collections::HashMap;
 use std::ops::{Deref, DerefMut};
 
@@ -85,6 +85,13 @@ impl Arena {
     /// factors do not split exactly.
     pub fn common_factors(&mut self, exprs: &[Id]) -> (Basis, Vec<Option<Factored>>) {
         self.simplifier(|s| s.common_factors(exprs))
+    }
+
+    /// The polynomial `p` written as `ν·(Σ cᵢ μᵢ Lᵢ + rest)` over the expressions `lets`
+    /// (Laurent polynomials in the parameters), each copy `c μ Lᵢ` taken out only when
+    /// all its terms occur in `p`; `None` if there is none.
+    pub fn split_over(&mut self, p: Id, lets: &[Id]) -> Option<SumSplit> {
+        self.simplifier(|s| s.split_over(p, lets))
     }
 
     /// Whether the canonical form of `e` reads as negative (its first term's

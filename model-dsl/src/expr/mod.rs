@@ -49,5 +49,5 @@ pub use nodes::Nodes;
 pub use parse::{MAX_NESTING, ParseError, parse_expr, parse_expr_at};
 pub use print::{PrintMode, PrintOptions, Printed, latex_symbol};
 pub use simplify::rules::{FUNC_RULES as SIMPLIFY_RULES, FuncRule, POWER_RULES, PowerRule};
-pub use simplify::{Basis, Factored};
+pub use simplify::{Basis, Factored, SumSplit};
 pub use tape::{EvalError, Op, Tape};

@@ -8,7 +8,7 @@
 //! has a polynomial factor are used (a let that is a monomial of parameters, `I = eps`,
 //! would only rename a parameter).
 
-use crate::expr::{Arena, Factored, Id, Node, Rational};
+use crate::expr::{Arena, Factored, Id, Node, Rational, SumSplit};
 use crate::model::Mechanism;
 use num_traits::{One, Signed};
 
@@ -113,10 +113,43 @@ pub(super) fn const_forms(arena: &mut Arena, m: &Mechanism, consts: &[Id]) -> Ve
                 let (coeff, resid) = residual(f, &n, &relevant, &let_f, nb);
                 let negated = coeff.is_negative();
                 let coeff = coeff.abs();
-                let tree = build(arena, &coeff, &resid, &n, &relevant, &lets, &basis.elems);
+                let mut fs = factors(arena, &n, &relevant, &lets, &resid, &basis.elems);
+                let tree = build(arena, &coeff, &fs);
                 let len = arena.to_text(tree).len();
                 if len <= best.len {
                     best = ConstForm { tree, negated, len };
+                }
+                // A polynomial factor that is a sum of lets times monomials: `J + M*l^2`.
+                let let_values: Vec<Id> = lets.iter().map(|l| l.1).collect();
+                let mut changed = false;
+                for (i, &e) in resid.iter().enumerate() {
+                    if e == 0 || !basis.is_poly[i] {
+                        continue;
+                    }
+                    let Some(sp) = arena.split_over(basis.elems[i], &let_values) else {
+                        continue;
+                    };
+                    let sum = sum_tree(arena, &sp, &lets);
+                    for fx in fs.iter_mut() {
+                        if fx.0 == basis.elems[i] {
+                            fx.0 = sum;
+                        }
+                    }
+                    for &(x, k) in &sp.content {
+                        match fs.iter_mut().find(|fx| fx.0 == x) {
+                            Some(fx) => fx.1 += k * e,
+                            None => fs.push((x, k * e)),
+                        }
+                    }
+                    fs.retain(|fx| fx.1 != 0);
+                    changed = true;
+                }
+                if changed {
+                    let tree = build(arena, &coeff, &fs);
+                    let len = arena.to_text(tree).len();
+                    if len < best.len {
+                        best = ConstForm { tree, negated, len };
+                    }
                 }
             }
         }
@@ -190,31 +223,56 @@ fn approx_len(
     len
 }
 
-fn build(
+/// The factors `(expression, exponent)` of `Π L_j^n_j Π b_i^r_i`.
+fn factors(
     arena: &mut Arena,
-    coeff: &Rational,
-    resid: &[i32],
     n: &[i32],
     relevant: &[usize],
     lets: &[(String, Id)],
+    resid: &[i32],
     elems: &[Id],
-) -> Id {
-    let mut fs = Vec::new();
-    if !coeff.is_one() {
-        fs.push(arena.rat(coeff.clone()));
-    }
-    let mut factors: Vec<(Id, i32)> = Vec::new();
+) -> Vec<(Id, i32)> {
+    let mut out: Vec<(Id, i32)> = Vec::new();
     for (&nj, &j) in n.iter().zip(relevant) {
         if nj != 0 {
-            factors.push((arena.sym(&lets[j].0), nj));
+            out.push((arena.sym(&lets[j].0), nj));
         }
     }
     for (i, &e) in resid.iter().enumerate() {
         if e != 0 {
-            factors.push((elems[i], e));
+            out.push((elems[i], e));
         }
     }
-    // numerator factors first, then the denominator
+    out
+}
+
+/// `Σ cᵢ Lᵢ μᵢ + rest` of a [`SumSplit`] as a printed tree.
+fn sum_tree(arena: &mut Arena, sp: &SumSplit, lets: &[(String, Id)]) -> Id {
+    let mut terms = Vec::new();
+    for (c, mu, j) in &sp.terms {
+        let mut fs = vec![(arena.sym(&lets[*j].0), 1)];
+        fs.extend(mu.iter().copied());
+        terms.push(build(arena, c, &fs));
+    }
+    match arena.node(sp.rest) {
+        Node::Add(v) => terms.extend(v.clone()),
+        _ if arena.is_zero(sp.rest) => {}
+        _ => terms.push(sp.rest),
+    }
+    match terms.len() {
+        1 => terms[0],
+        _ => arena.insert(Node::Add(terms)),
+    }
+}
+
+/// `coeff · Π x^e` as a printed tree: the coefficient first, then the factors with
+/// positive exponents, then those with negative ones (the denominator).
+fn build(arena: &mut Arena, coeff: &Rational, factors: &[(Id, i32)]) -> Id {
+    let mut fs = Vec::new();
+    if !coeff.is_one() {
+        fs.push(arena.rat(coeff.clone()));
+    }
+    let mut factors = factors.to_vec();
     factors.sort_by_key(|&(_, e)| e < 0);
     for (x, e) in factors {
         fs.push(if e == 1 {

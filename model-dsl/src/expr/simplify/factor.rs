@@ -41,7 +41,91 @@ enum Raw {
     Poly(Poly, i32),
 }
 
+/// A monomial of atoms: `(atom, exponent)`.
+pub type Monomial = Vec<(Id, i32)>;
+
+/// One term `cᵢ μᵢ Lᵢ` of a [`SumSplit`]: coefficient, monomial and the index of `Lᵢ`.
+pub type SplitTerm = (Rational, Monomial, usize);
+
+/// A polynomial written as `ν · (Σ cᵢ μᵢ Lᵢ + rest)` over given expressions `Lᵢ`.
+#[derive(Clone, Debug)]
+pub struct SumSplit {
+    /// The monomial `ν` taken out of every term.
+    pub content: Monomial,
+    /// The terms `(cᵢ, μᵢ, i)`: coefficient, monomial `(atom, exponent)` and the index of
+    /// `Lᵢ` among the expressions given.
+    pub terms: Vec<SplitTerm>,
+    /// What is left (canonical; 0 if nothing).
+    pub rest: Id,
+}
+
 impl Simplifier<'_> {
+    /// Write the canonical polynomial `p` as `ν·(Σ cᵢ μᵢ Lᵢ + rest)`, taking out each
+    /// time a scaled copy `c μ Lᵢ` whose terms all occur in what is left (greedy, the
+    /// largest first). `lets` are canonical Laurent polynomials (no denominator
+    /// factors); `None` if no copy is found.
+    pub(crate) fn split_over(&mut self, p: Id, lets: &[Id]) -> Option<SumSplit> {
+        let rp = self.rf(p);
+        if !rp.den.is_empty() {
+            return None;
+        }
+        let polys: Vec<Option<Poly>> = lets
+            .iter()
+            .map(|&l| {
+                let r = self.rf(l);
+                (r.den.is_empty() && r.num.len() >= 2).then_some(r.num)
+            })
+            .collect();
+        let mut rest = rp.num;
+        let mut terms: Vec<SplitTerm> = Vec::new();
+        for _ in 0..16 {
+            // (terms taken out, what is left, the term)
+            let mut best: Option<(usize, Poly, SplitTerm)> = None;
+            for (j, l) in polys.iter().enumerate() {
+                let Some(l) = l else { continue };
+                if l.len() > rest.len() {
+                    continue;
+                }
+                let Some((ml, cl)) = l.terms.iter().next().map(|(m, c)| (m.clone(), c.clone()))
+                else {
+                    continue;
+                };
+                for (mp, cp) in &rest.terms {
+                    let mu = super::poly::mono_div(mp, &ml);
+                    let c = cp / &cl;
+                    let r = rest.add(&l.mul_mono(&mu, &-c.clone()));
+                    if r.len() + l.len() == rest.len()
+                        && best.as_ref().is_none_or(|b| l.len() > b.0)
+                    {
+                        best = Some((l.len(), r, (c, mu, j)));
+                    }
+                }
+            }
+            let Some((_, r, term)) = best else { break };
+            terms.push(term);
+            rest = r;
+        }
+        if terms.is_empty() {
+            return None;
+        }
+        let mut all = rest.clone();
+        for (_, mu, _) in &terms {
+            all.add_term(mu.clone(), Rational::one());
+        }
+        let content = all.mono_content();
+        let inv: Monomial = content.iter().map(|&(x, e)| (x, -e)).collect();
+        for t in terms.iter_mut() {
+            t.1 = super::poly::mono_mul(&t.1, &inv);
+        }
+        let rest = rest.mul_mono(&inv, &Rational::one());
+        let rest = self.build_poly(&rest);
+        Some(SumSplit {
+            content,
+            terms,
+            rest,
+        })
+    }
+
     /// Factor every expression of `exprs` over one basis. `None` for an expression that
     /// is zero, NaN or whose factors cannot be split exactly (then it has no factored
     /// form; the caller prints it as it is).
@@ -220,5 +304,28 @@ mod tests {
             f[2].coeff.clone() / f[1].coeff.clone(),
             crate::expr::Rational::from_integer(3.into())
         );
+    }
+
+    #[test]
+    fn a_sum_of_lets_times_monomials_is_split_off() {
+        let mut a = Arena::new();
+        let j = parse_expr("a^2*m + a^2*m^2/mc", &mut a).unwrap();
+        let big_m = parse_expr("mh + 2*m + 2*mc", &mut a).unwrap();
+        let (j, big_m) = (a.simplify(j), a.simplify(big_m));
+        // mc*J + l^2*mc*M, expanded
+        let p = parse_expr(
+            "a^2*m^2 + a^2*m*mc + 2*l^2*m*mc + 2*l^2*mc^2 + l^2*mc*mh",
+            &mut a,
+        )
+        .unwrap();
+        let p = a.simplify(p);
+        let sp = a.split_over(p, &[j, big_m]).unwrap();
+        let mc = a.sym("mc");
+        assert_eq!(sp.content, vec![(mc, 1)]);
+        assert!(a.is_zero(sp.rest));
+        let mut used: Vec<usize> = sp.terms.iter().map(|t| t.2).collect();
+        used.sort();
+        assert_eq!(used, vec![0, 1]);
+        assert!(a.split_over(p, &[]).is_none());
     }
 }

@@ -25,7 +25,7 @@ pub(crate) mod rules;
 mod sqrt;
 mod trig;
 
-pub use factor::{Basis, Factored};
+pub use factor::{Basis, Factored, SumSplit};
 pub(crate) use order::cmp as structural_cmp;
 use poly::{Mono, Poly};
 
