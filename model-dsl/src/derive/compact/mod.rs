@@ -5,7 +5,7 @@
 //! monomials with one constant coefficient each), then
 //!
 //! * each constant coefficient is written through the user's constant `let`s where that
-//!   prints shorter ([`consts`]), and named (`w3`) when it is still long;
+//!   prints shorter (`consts`), and named (`w3`) when it is still long;
 //! * a state subexpression that would be printed twice or more and is not short is named
 //!   (common-subexpression elimination on the printed tree);
 //! * a subexpression equal to a `let` over the coordinates prints as that let's name.
