@@ -130,7 +130,7 @@ fn a_second_run_into_the_same_folder_is_refused() {
 fn a_bad_config_fails_before_touching_the_output() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("bad.toml");
-    std::fs::write(&cfg, "grid = \"many\"\n").unwrap();
+    std::fs::write(&cfg, "[stages]\ngrid = \"many\"\n").unwrap();
     let out = dir.path().join("plan");
     let (c, err) = outcome(
         flatwalk()

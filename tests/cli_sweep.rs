@@ -16,7 +16,7 @@ const FAST: [&str; 8] = [
     "--set",
     "grid=16",
     "--set",
-    "verify_factor=10",
+    "verify.factor=10",
 ];
 
 fn flatwalk(args: &[&str]) -> Command {
@@ -86,7 +86,7 @@ fn tiny_sweep_writes_rows_points_and_maps_and_resumes() {
                 .unwrap();
         // eps is a model parameter, not a plan setting.
         assert!(stage["settings"].get("eps").is_none());
-        assert_eq!(stage["settings"]["max_iter"].as_u64(), Some(12));
+        assert_eq!(stage["settings"]["solver"]["max_iter"].as_u64(), Some(12));
     }
     let m: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
@@ -293,6 +293,15 @@ fn bad_inputs_are_one_clear_error_each() {
             "point 2 (eps = 0.5): with eps = 0.5: biped2.model:13:9: `g` = inf",
         ),
         (vec![], "nothing to sweep"),
+        // A leaf name in two tables, and a key of the old flat layout.
+        (
+            vec!["--vary", "tol=1e-6:1e-5:2"],
+            "ambiguous NAME `tol`: it is `solver.tol` and `verify.tol`",
+        ),
+        (
+            vec!["--vary", "eps=0.05:0.1:2", "--set", "verify_tol=1e-6"],
+            "`verify_tol` is now `verify.tol`",
+        ),
     ] {
         let mut a = vec!["sweep"];
         a.extend(args);
@@ -430,7 +439,7 @@ fn a_verified_point_has_the_stability_of_flatwalk_stability() {
         "--set",
         "grid=40",
         "--set",
-        "verify_factor=10",
+        "verify.factor=10",
         "--out",
         out.to_str().unwrap(),
     ])

@@ -36,10 +36,20 @@ impl PlannedGait {
     pub fn from_json(text: &str) -> Result<Self, GaitError> {
         let doc: serde_json::Value =
             serde_json::from_str(text).map_err(|e| GaitError::Format(format!("not JSON: {e}")))?;
-        let settings: PlanSettings =
-            serde_json::from_value(doc.get("settings").cloned().ok_or_else(|| {
-                GaitError::Format("no `settings` object (not a stage file)".into())
-            })?)
+        let raw = doc
+            .get("settings")
+            .ok_or_else(|| GaitError::Format("no `settings` object (not a stage file)".into()))?;
+        // A stage file of a flatwalk before the nested settings tables.
+        if let Some((old, new)) = planner::settings::MOVED
+            .iter()
+            .find(|(old, _)| raw.get(old).is_some_and(|v| !v.is_object()))
+        {
+            return Err(GaitError::Format(format!(
+                "`settings` has the old flat layout (`{old}` is now `{new}`): plan it again \
+                 with this flatwalk"
+            )));
+        }
+        let settings: PlanSettings = serde_json::from_value(raw.clone())
             .map_err(|e| GaitError::Format(format!("`settings`: {e}")))?;
         let vars = doc
             .get("variables")
@@ -84,7 +94,7 @@ impl PlannedGait {
 
     /// Which basis (for reports).
     pub fn basis_kind(&self) -> BasisKind {
-        self.settings.basis
+        self.settings.basis.kind
     }
 
     /// The flat-output trajectory in scalar type `D` (constant coefficients).

@@ -104,3 +104,15 @@ fn higher_gains_shrink_the_closed_loop_multipliers() {
         slow.spectral_radius
     );
 }
+
+#[test]
+fn a_stage_file_with_the_old_flat_settings_says_so() {
+    let old = r#"{"settings": {"basis": "fourier", "max_iter": 5}, "variables": {}}"#;
+    let e = PlannedGait::from_json(old).unwrap_err().to_string();
+    assert!(e.contains("old flat layout"), "{e}");
+    // The fixture's nested settings are the defaults (the guess aside: JSON
+    // parsing without serde_json's float_roundtrip may move its last bit).
+    let mut s = gait().settings;
+    s.guess = planner::Guess::default();
+    assert_eq!(s, planner::PlanSettings::default());
+}

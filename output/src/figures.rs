@@ -22,7 +22,7 @@ pub fn stage_figures(r: &StageResult, settings: &PlanSettings) -> Vec<(String, F
     let k = r.stage.index();
     let s = &r.samples;
     let m = &r.verification.metrics;
-    let lim = 1.0 - settings.ydd_margin;
+    let lim = 1.0 - settings.constraints.ydd_margin;
     let t_lab = "t";
     let tm = (m.t_mid, "t_m".to_string());
     vec![

@@ -26,10 +26,8 @@ fn main() {
     let mut totals = Vec::new();
     let mut last = None;
     for d in [Derivatives::Autodiff, Derivatives::Structured] {
-        let settings = PlanSettings {
-            derivatives: d,
-            ..base.clone()
-        };
+        let mut settings = base.clone();
+        settings.solver.derivatives = d;
         let t0 = Instant::now();
         let res = planner::plan(&model, &settings, &planner::Stage::ALL).expect("plan");
         let wall = t0.elapsed().as_secs_f64();

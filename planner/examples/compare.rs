@@ -56,15 +56,15 @@ fn main() {
     };
     let cs = CollocationSettings {
         step_length: Some(r.verification.metrics.step_length),
-        period_min: Some(fs.period_min),
-        period_max: Some(fs.period_max),
-        stance_rate: fs.q1_minus_fixed.is_some() && upto >= 2,
-        ydd_margin: Some(fs.ydd_margin),
+        period_min: Some(fs.constraints.period_min),
+        period_max: Some(fs.constraints.period_max),
+        stance_rate: fs.constraints.q1_minus_fixed.is_some() && upto >= 2,
+        ydd_margin: Some(fs.constraints.ydd_margin),
         no_scuffing: upto >= 4,
         kkt: if std::env::var("KKT").is_ok_and(|v| v == "dense") {
-            collocation::settings::KktSolver::Dense
+            solver::LinearSolverChoice::Dense
         } else {
-            collocation::settings::KktSolver::Auto
+            solver::LinearSolverChoice::Auto
         },
         ..CollocationSettings::default()
     };
@@ -94,7 +94,11 @@ fn main() {
         {
             use solver::Nlp;
             let sr = collocation::plan::resolve(&model, &s);
-            let bounds = collocation::plan::var_bounds(&l, &sr, (fs.period_min, fs.period_max));
+            let bounds = collocation::plan::var_bounds(
+                &l,
+                &sr,
+                (fs.constraints.period_min, fs.constraints.period_max),
+            );
             let nlp = collocation::CollocationNlp::new(&model, &sr, l, 1, x.clone(), bounds);
             let mut g = vec![0.0; nlp.n_cons()];
             nlp.eval_g(&x, &mut g).expect("g");
@@ -113,8 +117,13 @@ fn main() {
             );
         }
         let t = std::time::Instant::now();
-        let plan = collocation::plan_from(&model, &s, x, (fs.period_min, fs.period_max))
-            .expect("collocation");
+        let plan = collocation::plan_from(
+            &model,
+            &s,
+            x,
+            (fs.constraints.period_min, fs.constraints.period_max),
+        )
+        .expect("collocation");
         // Stage c0 has the rows of flat stages 1-3 (no contact rows); c1 all.
         let c = if upto >= 4 {
             plan.stages.last()

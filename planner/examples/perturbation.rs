@@ -70,10 +70,8 @@ fn collocation_case(eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64) -> Ou
 fn flat_case(eps: f64, q1: f64) -> Outcome {
     let mut m = models::Biped2::default();
     m.set_parameter("eps", eps).expect("eps");
-    let s = PlanSettings {
-        q1_minus_fixed: Some(q1),
-        ..PlanSettings::default()
-    };
+    let mut s = PlanSettings::default();
+    s.constraints.q1_minus_fixed = Some(q1);
     let t0 = Instant::now();
     let label = format!("flat   F14 grid=40 tol=1e-5 eps={eps:<5} q1-={q1:<6}");
     match planner::plan(&m, &s, &Stage::ALL) {

@@ -1,5 +1,5 @@
 //! Clamped uniform quintic B-splines on normalised time `s ∈ [0, 1]`: the
-//! alternative trajectory basis (`basis = "bspline"`).
+//! alternative trajectory basis (`[basis] kind = "bspline"`).
 //!
 //! ```text
 //! y(s) = Σ_i c_i B_i(s),   i = 0 … m + 4,   m = spline_segments

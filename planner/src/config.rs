@@ -1,15 +1,20 @@
-//! A plan's configuration file: the flat transcription's settings at the
-//! top level (as before), `[collocation]` for the collocation
-//! transcription, `[model]` for model parameters (`NAME = VALUE`, the same
-//! as `--set NAME=VALUE`), and `transcription = "flat" | "collocation"`.
+//! A plan's configuration file: the flat transcription's settings as
+//! tables by concern (`[basis]`, `[guess]`, `[constraints]`, `[stages]`,
+//! `[solver]`, `[verify]`: [`PlanSettings`]), `[collocation]` for the
+//! collocation transcription, `[model]` for model parameters (`NAME = VALUE`,
+//! the same as `--set NAME=VALUE`), and `transcription = "flat" | "collocation"`.
 //!
 //! ```
 //! let c = planner::PlanConfig::from_toml(
-//!     "grid = 40\ntranscription = \"collocation\"\n[model]\neps = 0.1\n[collocation]\nintervals = 16\n",
+//!     "transcription = \"collocation\"\n[model]\neps = 0.1\n[collocation]\nintervals = 16\n",
 //! ).unwrap();
 //! assert_eq!(c.model, vec![("eps".to_string(), 0.1)]);
 //! assert_eq!(c.collocation.intervals, 16);
 //! assert_eq!(c.transcription, Some(planner::Transcription::Collocation));
+//! let c = planner::PlanConfig::from_toml("[stages]\ngrid = 44\n[solver]\ntol = 1e-6\n").unwrap();
+//! assert_eq!((c.flat.stages.grid, c.flat.solver.tol), (44, 1e-6));
+//! let e = planner::PlanConfig::from_toml("grid = 44").unwrap_err();
+//! assert!(e.to_string().contains("`grid` is now `stages.grid`"), "{e}");
 //! let e = planner::PlanConfig::from_toml("eps = 0.1").unwrap_err();
 //! assert!(e.to_string().contains("--set eps="), "{e}");
 //! ```
@@ -31,7 +36,7 @@ pub enum Transcription {
 /// Everything a config file sets.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct PlanConfig {
-    /// Flat-transcription settings (top-level keys).
+    /// Flat-transcription settings (the tables `[basis]` … `[verify]`).
     pub flat: PlanSettings,
     /// `[collocation]`.
     pub collocation: CollocationSettings,

@@ -57,9 +57,9 @@ pub enum Basis {
 impl Basis {
     /// The basis the settings ask for (`basis`, `fourier_terms`, `spline_segments`).
     pub fn from_settings(settings: &PlanSettings) -> Self {
-        match settings.basis {
-            BasisKind::Fourier => Basis::Fourier(FourierBasis::new(settings.fourier_terms)),
-            BasisKind::Bspline => Basis::Spline(SplineBasis::new(settings.spline_segments)),
+        match settings.basis.kind {
+            BasisKind::Fourier => Basis::Fourier(FourierBasis::new(settings.basis.fourier_terms)),
+            BasisKind::Bspline => Basis::Spline(SplineBasis::new(settings.basis.spline_segments)),
         }
     }
 

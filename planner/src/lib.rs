@@ -39,7 +39,10 @@ pub use problem::{GaitProblem, Row};
 pub use reference::ReferenceBiped2;
 pub use samples::Sample;
 pub use seed_basis::SeedTrajectory;
-pub use settings::{BasisKind, Derivatives, Guess, Objective, PlanSettings, SettingsError};
+pub use settings::{
+    BasisKind, BasisSettings, ConstraintSettings, Derivatives, Guess, Objective, PlanSettings,
+    SettingsError, SolverSettings, StageSettings, VerifySettings,
+};
 pub use simulate::{SimOptions, SimResult, simulate};
 pub use stage::Stage;
 pub use verify::{Metrics, Verification, verify};

@@ -5,14 +5,14 @@
 use crate::gait;
 use crate::problem::GaitProblem;
 use crate::samples::Sample;
+use crate::settings::Derivatives;
 use crate::settings::PlanSettings;
-use crate::settings::{Barrier, Derivatives, Hessian};
 use crate::simulate::SimResult;
 use crate::stage::Stage;
 use crate::structured::StructuredGait;
 use crate::verify::{self, Verification};
 use model_dsl::runtime::{Model, ModelError};
-use solver::{AutoDiff, HessianApprox, MuStrategy, Options, Status, WarmStart};
+use solver::{AutoDiff, HessianApprox, Options, Status, WarmStart};
 use std::time::{Duration, Instant};
 
 /// Why a plan could not run at all (a failed stage is a result, not an error).
@@ -71,27 +71,22 @@ impl StageResult {
 
 /// Solver options for a stage.
 pub fn solver_options(settings: &PlanSettings, stage: Stage) -> Options {
+    let s = &settings.solver;
     Options {
-        tol: settings.tol,
-        acceptable_tol: settings.acceptable_tol,
+        tol: s.tol,
+        acceptable_tol: s.acceptable_tol,
         acceptable_iter: 5,
-        max_iter: settings.max_iter,
+        max_iter: s.max_iter,
         mu_init: if stage == Stage::Feasibility {
             0.1
         } else {
             1e-2
         },
-        hessian: match settings.hessian {
-            Hessian::Exact => HessianApprox::Exact,
-            Hessian::Lbfgs => HessianApprox::LimitedMemory { memory: 20 },
-        },
-        mu_strategy: match if stage == Stage::Final {
-            settings.barrier_final
+        hessian: s.hessian,
+        mu_strategy: if stage == Stage::Final {
+            s.barrier_final
         } else {
-            settings.barrier
-        } {
-            Barrier::Monotone => MuStrategy::Monotone,
-            Barrier::Adaptive => MuStrategy::Adaptive,
+            s.barrier
         },
         log: false,
         ..Options::default()
@@ -121,7 +116,7 @@ pub fn run_stage<M: Model>(
     }
     let t0 = Instant::now();
     let warm = warm.filter(|w| w.lambda.len() == problem.rows().len() && w.x.len() == x0.len());
-    let sol = match settings.derivatives {
+    let sol = match settings.solver.derivatives {
         Derivatives::Structured => solver::solve(&StructuredGait::new(problem), options, warm),
         Derivatives::Autodiff => solver::solve(&AutoDiff::new(problem), options, warm),
     };
@@ -142,7 +137,7 @@ pub fn run_stage<M: Model>(
         linalg_time: sol.stats.linalg_time,
         // Reported unscaled (the solver saw `objective_scale ×` it).
         objective: if stage.has_objective() {
-            sol.objective / settings.objective_scale
+            sol.objective / settings.stages.objective_scale
         } else {
             sol.objective
         },
@@ -160,13 +155,14 @@ pub fn run_stage<M: Model>(
 /// start for the next, less relaxed solve.
 fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings, relax: f64) -> bool {
     let m = &r.verification.metrics;
-    let tol = s.verify_tol;
+    let tol = s.verify.tol;
     let base = r.samples.iter().all(|p| p.u.is_finite())
-        && m.max_ydd <= 1.0 - s.ydd_margin + tol
+        && m.max_ydd <= 1.0 - s.constraints.ydd_margin + tol
         && m.max_dq1 <= tol
         && m.sim_max_deviation <= verify::SIM_TOL
         && m.node_residual <= tol
-        && s.q1_minus_fixed
+        && s.constraints
+            .q1_minus_fixed
             .is_none_or(|q| (r.x[gait::Q1_MINUS] - q).abs() <= tol);
     // Stage 3: its own (relaxed) swing rows must hold too.
     let swing = if stage == Stage::Third {
@@ -193,7 +189,7 @@ fn polish<M: Model>(
 ) -> Result<(StageResult, StageResult), PlanError> {
     let popts = Options {
         hessian: HessianApprox::Exact,
-        max_iter: settings.polish_iter,
+        max_iter: settings.solver.polish_iter,
         ..opts.clone()
     };
     let p = run_stage(
@@ -250,7 +246,7 @@ impl Work {
 }
 
 /// The report's initial guess as a decision vector of the seed family
-/// (Fourier coefficients zero, whatever `settings.basis`; see [`start_vector`]).
+/// (Fourier coefficients zero, whatever `settings.basis.kind`; see [`start_vector`]).
 pub fn guess_vector(settings: &PlanSettings) -> Vec<f64> {
     let gs = &settings.guess;
     gait::initial_guess(
@@ -258,11 +254,11 @@ pub fn guess_vector(settings: &PlanSettings) -> Vec<f64> {
         gs.t_mid,
         gs.q_minus,
         gs.q_mid,
-        settings.fourier_terms,
+        settings.basis.fourier_terms,
     )
 }
 
-/// The report's initial guess in the layout of `settings.basis`: the
+/// The report's initial guess in the layout of `settings.basis.kind`: the
 /// [`guess_vector`] itself for `fourier`; for `bspline` the same first
 /// entries and the least-squares B-spline fit of its curve (the polynomial
 /// `y₁`), so both bases start stage 0 from the same trajectory.
@@ -272,7 +268,7 @@ pub fn start_vector<M: Model>(model: &M, settings: &PlanSettings) -> Result<Vec<
         gait::Basis::Fourier(_) => Ok(x),
         gait::Basis::Spline(b) => gait::fit_spline(
             model,
-            &crate::seed_basis::FourierBasis::new(settings.fourier_terms),
+            &crate::seed_basis::FourierBasis::new(settings.basis.fourier_terms),
             &b,
             &x,
         ),
@@ -298,7 +294,7 @@ pub fn plan_with<M: Model>(
     settings.validate()?;
     let guess = start_vector(model, settings)?;
     let mut x = guess.clone();
-    if let Some(q) = settings.q1_minus_fixed {
+    if let Some(q) = settings.constraints.q1_minus_fixed {
         // The step length is a fixed variable: start on it.
         x[gait::Q1_MINUS] = q;
     }
@@ -347,9 +343,9 @@ pub fn plan_with<M: Model>(
             }
         });
         let steps = if stage == Stage::Third {
-            settings.swing_homotopy
+            settings.stages.swing_homotopy
         } else {
-            settings.contact_homotopy
+            settings.stages.contact_homotopy
         };
         // Adaptive continuation: a failed solve halves the step (and is
         // not accepted), a successful one lengthens it; the last accepted
@@ -417,7 +413,8 @@ pub fn plan_with<M: Model>(
         // Polish: a stage that stopped at its iteration limit gets a short
         // exact-Hessian solve from its own primal-dual point; kept only if it
         // converges and verifies.
-        if settings.polish_iter > 0 && stage != Stage::Feasibility && !r.status.is_success() {
+        if settings.solver.polish_iter > 0 && stage != Stage::Feasibility && !r.status.is_success()
+        {
             let (keep, drop) = polish(model, settings, stage, r, &guess, &opts, &mut log)?;
             work.add(&drop);
             r = keep;

@@ -7,7 +7,7 @@
 //! `s = s_r σ` (backward part) and `s = s_r + (1 − s_r) σ` (forward part),
 //! so that `t_r` enters smoothly.
 //!
-//! With the B-spline basis (`basis = "bspline"`) the node data are not built
+//! With the B-spline basis (`[basis] kind = "bspline"`) the node data are not built
 //! into the trajectory: the 12 conditions `y⁽ᵏ⁾ = node data`, `k = 0 … 3`
 //! at `s = 0, s_m, 1` are equality rows ([`Row::Node`], every stage, right
 //! after [`Row::MidFraction`]). `s_m = t_m/T` is a variable, so the middle
@@ -168,7 +168,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
                 Row::Height | Row::Normal | Row::ImpactNormal | Row::LiftOff => row.1 = -r,
                 Row::PinQ1 => (row.1, row.2) = (-r, r),
                 Row::PinQ2 => (row.1, row.2) = (PI - r, PI + r),
-                Row::Pass => row.1 = self.settings.pass_margin - r,
+                Row::Pass => row.1 = self.settings.constraints.pass_margin - r,
                 _ => {}
             }
         }
@@ -188,7 +188,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
     }
 
     fn grid(&self) -> usize {
-        self.settings.grid
+        self.settings.stages.grid
     }
 
     /// Which rows this stage imposes.
@@ -197,7 +197,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             forward_stance: self.stage.forward_stance(),
             swing: self.stage.swing(),
             contact: self.stage.contact(),
-            friction: self.settings.friction,
+            friction: self.settings.constraints.friction,
         }
     }
 
@@ -225,9 +225,9 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         let n = self.grid();
         // Stage 0 keeps twice the margin: the dense grid then stays inside.
         let lim = if self.stage == Stage::Feasibility {
-            1.0 - 2.0 * st.ydd_margin
+            1.0 - 2.0 * st.constraints.ydd_margin
         } else {
-            1.0 - st.ydd_margin
+            1.0 - st.constraints.ydd_margin
         };
         out.push(
             Row::MidFraction,
@@ -247,7 +247,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         for y in &grid {
             out.rows(model, &flags, SampleRows::YddBound { lim }, y)?;
         }
-        if let Some(v) = st.speed {
+        if let Some(v) = st.constraints.speed {
             out.push(
                 Row::Speed,
                 step_length(self.model, &gait.pre.0) / x[gait::PERIOD],
@@ -294,13 +294,13 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         out.push(Row::PinQ1, x[gait::Q1_MID], lo, hi);
         let (lo, hi) = b(ct, PI, PI);
         out.push(Row::PinQ2, x[gait::Q2_MID], lo, hi);
-        let (lo, hi) = b(ct, st.pass_margin, INF);
+        let (lo, hi) = b(ct, st.constraints.pass_margin, INF);
         out.push(Row::Pass, x[gait::DQ1_MID] * 2.0 + x[gait::DQ2_MID], lo, hi);
         let imp = &gait.impact;
         let (lo, hi) = b(ct, 0.0, INF);
         out.push(Row::ImpactNormal, imp.impulse[1], lo, hi);
         out.push(Row::LiftOff, imp.trailing_foot_velocity[1], lo, hi);
-        if let Some(mu) = st.friction {
+        if let Some(mu) = st.constraints.friction {
             let (lo, hi) = b(ct, -INF, 0.0);
             out.push(Row::Friction, imp.impulse[0] - imp.impulse[1] * mu, lo, hi);
             out.push(Row::Friction, -imp.impulse[0] - imp.impulse[1] * mu, lo, hi);
@@ -315,7 +315,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         if !self.stage.has_objective() {
             return (Term::Proxy(self.proxy), simpson(n));
         }
-        let w = match self.settings.objective {
+        let w = match self.settings.stages.objective {
             Objective::SampleSum => vec![1.0; n + 1],
             _ => simpson(n),
         };
@@ -334,8 +334,8 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             d * d * 1e-6
         };
         if self.stage.has_objective() {
-            let scale = self.settings.objective_scale;
-            let factor = match self.settings.objective {
+            let scale = self.settings.stages.objective_scale;
+            let factor = match self.settings.stages.objective {
                 Objective::SampleSum => D::from(scale),
                 Objective::Energy => x[gait::PERIOD] * scale,
                 Objective::CostOfTransport => {
@@ -383,13 +383,13 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
         let st = self.settings;
         let n = self.n_vars();
         let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n]);
-        lo[gait::PERIOD] = st.period_min;
-        hi[gait::PERIOD] = st.period_max;
+        lo[gait::PERIOD] = st.constraints.period_min;
+        hi[gait::PERIOD] = st.constraints.period_max;
         lo[gait::T_MID] = 0.05;
-        hi[gait::T_MID] = st.period_max;
-        lo[gait::Q1_MINUS] = st.q1_minus_min;
-        hi[gait::Q1_MINUS] = st.q1_minus_max;
-        if let Some(q) = st.q1_minus_fixed {
+        hi[gait::T_MID] = st.constraints.period_max;
+        lo[gait::Q1_MINUS] = st.constraints.q1_minus_min;
+        hi[gait::Q1_MINUS] = st.constraints.q1_minus_max;
+        if let Some(q) = st.constraints.q1_minus_fixed {
             // Fixed step length: a fixed variable (x_L = x_U), not an
             // equality row the solver could drift off in restoration.
             (lo[gait::Q1_MINUS], hi[gait::Q1_MINUS]) = (q, q);
@@ -398,12 +398,12 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
         hi[gait::Q1_MID] = PI / 2.0;
         lo[gait::S_REV] = 0.02;
         hi[gait::S_REV] = 0.98;
-        if st.pin_mid_always {
+        if st.stages.pin_mid_always {
             // q_m = (0, π) in every stage: the mid state is the feet passing.
             (lo[gait::Q1_MID], hi[gait::Q1_MID]) = (0.0, 0.0);
             (lo[gait::Q2_MID], hi[gait::Q2_MID]) = (PI, PI);
         }
-        if self.stage.swing() && !st.swing_reversal_free {
+        if self.stage.swing() && !st.stages.swing_reversal_free {
             // t_r fixed where the previous gait's swing turned forward.
             lo[gait::S_REV] = self.x0[gait::S_REV];
             hi[gait::S_REV] = self.x0[gait::S_REV];
@@ -414,12 +414,12 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
             gait::DQ1_MID,
             gait::DQ2_MID,
         ] {
-            lo[i] = -st.rate_max;
-            hi[i] = st.rate_max;
+            lo[i] = -st.constraints.rate_max;
+            hi[i] = st.constraints.rate_max;
         }
         for i in gait::FOURIER..n {
-            lo[i] = -st.coefficient_max;
-            hi[i] = st.coefficient_max;
+            lo[i] = -st.constraints.coefficient_max;
+            hi[i] = st.constraints.coefficient_max;
         }
         (lo, hi)
     }

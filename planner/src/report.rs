@@ -134,7 +134,7 @@ impl<'a> StageReport<'a> {
             linalg_time_s: r.linalg_time.as_secs_f64(),
             objective: r.objective,
             homotopy: &r.homotopy,
-            objective_kind: settings.objective,
+            objective_kind: settings.stages.objective,
             variables: names_for(settings)
                 .into_iter()
                 .zip(r.x.iter().copied())

@@ -1,7 +1,27 @@
-//! Typed planner settings (TOML via serde, unknown keys rejected).
+//! Typed planner settings: nested TOML tables by concern (serde, unknown
+//! keys rejected at every level).
+//!
+//! ```toml
+//! [basis]        # which trajectory family
+//! [guess]        # the report's initial guess (eqs 28, 29)
+//! [constraints]  # bounds and rows of the gait NLP
+//! [stages]       # objective, grid and the continuation between stages
+//! [solver]       # the interior-point solver
+//! [verify]       # the independent verification
+//! ```
+//!
+//! Every key is optional (defaults: [`PlanSettings::default`]); a key of
+//! the old flat layout (`max_iter` at the top level) is an error naming
+//! its new place (`solver.max_iter`). The full example config is in the
+//! planner's README (and parsed by a test).
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+
+mod validate;
+
+pub use solver::{HessianApprox, MuStrategy};
+pub use validate::{MAX_GRID, MAX_ITER_LIMIT, MAX_SOLVER_TOL, MAX_VERIFY_TOL, MIN_SPLINE_SEGMENTS};
 
 /// What the optimiser minimises.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -27,16 +47,6 @@ pub enum BasisKind {
     Bspline,
 }
 
-/// Which Hessian the solver uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Hessian {
-    /// Exact, from num-dual (`n(n+1)/2` hyper-dual sweeps per iteration).
-    Exact,
-    /// Limited-memory BFGS (first derivatives only; cheap iterations).
-    Lbfgs,
-}
-
 /// How the solver's first derivatives of the flat transcription are computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -49,17 +59,32 @@ pub enum Derivatives {
     Autodiff,
 }
 
-/// Barrier-parameter rule of the solver.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Barrier {
-    /// Fiacco–McCormick (monotone decrease).
-    Monotone,
-    /// Adaptive (centrality rule, monotone fallback).
-    Adaptive,
+/// `[basis]`: the trajectory family.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BasisSettings {
+    /// Trajectory basis (`"fourier"`, the default, or `"bspline"`).
+    pub kind: BasisKind,
+    /// Number of Fourier terms (report: 10, then 14); `kind = "fourier"`.
+    pub fourier_terms: usize,
+    /// Number of B-spline segments `m` (`m + 5` coefficients); `kind =
+    /// "bspline"`. At least [`MIN_SPLINE_SEGMENTS`]: the four conditions at
+    /// `s_m` need two whole segments between `s_m` and either end for every
+    /// `s_m` the `t_m/T ∈ [0.15, 0.85]` row allows.
+    pub spline_segments: usize,
 }
 
-/// The report's initial guess (its eqs 28, 29; states as `(q1, q̇1, q2, q̇2)`).
+impl Default for BasisSettings {
+    fn default() -> Self {
+        Self {
+            kind: BasisKind::Fourier,
+            fourier_terms: 14,
+            spline_segments: 16,
+        }
+    }
+}
+
+/// `[guess]`: the report's initial guess (its eqs 28, 29; states as `(q1, q̇1, q2, q̇2)`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Guess {
@@ -84,25 +109,14 @@ impl Default for Guess {
     }
 }
 
-/// All settings of a plan.
+/// `[constraints]`: bounds and rows of the gait NLP.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct PlanSettings {
-    /// Trajectory basis (`"fourier"`, the default, or `"bspline"`).
-    pub basis: BasisKind,
-    /// Number of Fourier terms (report: 10, then 14); `basis = "fourier"`.
-    pub fourier_terms: usize,
-    /// Number of B-spline segments `m` (`m + 5` coefficients); `basis =
-    /// "bspline"`. At least [`MIN_SPLINE_SEGMENTS`]: the four conditions at
-    /// `s_m` need two whole segments between `s_m` and either end for every
-    /// `s_m` the `t_m/T ∈ [0.15, 0.85]` row allows.
-    pub spline_segments: usize,
-    /// Initial guess.
-    pub guess: Guess,
-    /// (34): `T ≤ period_max`.
-    pub period_max: f64,
+pub struct ConstraintSettings {
     /// Lower bound on `T` (keeps the step away from zero).
     pub period_min: f64,
+    /// (34): `T ≤ period_max`.
+    pub period_max: f64,
     /// (35): `q1_minus_min ≤ q1⁻ ≤ q1_minus_max`.
     pub q1_minus_min: f64,
     /// See `q1_minus_min`.
@@ -116,18 +130,54 @@ pub struct PlanSettings {
     pub ydd_margin: f64,
     /// (39): `|q_m1| ≤ q1_mid_max`.
     pub q1_mid_max: f64,
-    /// Objective of stages 1 and later.
-    pub objective: Objective,
-    /// Grid intervals of the optimiser (even; points = intervals + 1).
-    pub grid: usize,
-    /// Verification grid = `verify_factor × grid` intervals (≥ 10).
-    pub verify_factor: usize,
     /// Friction coefficient imposed in the final stage (ground and impact); `None`: only reported.
     pub friction: Option<f64>,
+    /// Margin of `2 q̇1 + q̇2 ≥ margin` at `t_m` (h'' > 0 as the feet pass).
+    pub pass_margin: f64,
+    /// Box on the (scaled) Fourier coefficients, `|c_k| ≤ coefficient_max`
+    /// (keeps the solver out of wild excursions; a unit coefficient moves
+    /// `y⁽⁴⁾` by O(1/T⁴)). With `basis.kind = "bspline"` the same box on the
+    /// (unscaled) B-spline coefficients, in the units of `y` (inactive in
+    /// practice: the control polygon stays near the curve, `|y| < 1`).
+    pub coefficient_max: f64,
+    /// Box on the velocity variables `|q̇⁻|, |q̇_m| ≤ rate_max`.
+    pub rate_max: f64,
+}
+
+impl Default for ConstraintSettings {
+    fn default() -> Self {
+        Self {
+            period_min: 0.5,
+            period_max: 3.0,
+            q1_minus_min: -PI / 4.0,
+            q1_minus_max: 0.0,
+            q1_minus_fixed: Some(-0.1),
+            speed: None,
+            ydd_margin: 0.02,
+            q1_mid_max: 0.08,
+            friction: None,
+            pass_margin: 0.02,
+            coefficient_max: 10.0,
+            rate_max: 10.0,
+        }
+    }
+}
+
+/// `[stages]`: the objective, the optimiser's grid and how one stage leads
+/// to the next.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StageSettings {
+    /// Objective of stages 1 and later.
+    pub objective: Objective,
+    /// Constant factor on the objective of stages 1 and later (the solver's
+    /// view only; reported objectives are unscaled).
+    pub objective_scale: f64,
+    /// Grid intervals of the optimiser (even; points = intervals + 1).
+    pub grid: usize,
     /// Warm-started solves with the swing constraint relaxed (from the
     /// previous stage's violation down to zero) before stage 3 proper
-    /// (`0`, the default: none; measured slower on the default gait, see
-    /// the README's Planning section).
+    /// (`0`, the default: none; measured slower on the default gait).
     pub swing_homotopy: usize,
     /// Warm-started solves with the final stage's contact rows relaxed
     /// (from the previous stage's violation down to zero) before it proper
@@ -140,95 +190,97 @@ pub struct PlanSettings {
     /// Whether the swing-reversal time `t_r` is a decision variable (else it
     /// stays where the previous stage's swing first turned forward).
     pub swing_reversal_free: bool,
-    /// Hessian of the Lagrangian used by the solver.
-    pub hessian: Hessian,
+}
+
+impl Default for StageSettings {
+    fn default() -> Self {
+        Self {
+            objective: Objective::Energy,
+            objective_scale: 1.0,
+            grid: 40,
+            swing_homotopy: 0,
+            contact_homotopy: 0,
+            pin_mid_always: false,
+            swing_reversal_free: true,
+        }
+    }
+}
+
+/// `[solver]`: the interior-point solver of every stage.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSettings {
+    /// Hessian of the Lagrangian: `"exact"` or `"lbfgs"` (the solver's
+    /// [`HessianApprox`]; `{ lbfgs = { memory = N } }` sets the memory).
+    pub hessian: HessianApprox,
     /// How the first derivatives are computed (same values up to rounding).
     pub derivatives: Derivatives,
-    /// Solver iteration limit per stage.
+    /// Iteration limit per stage.
     pub max_iter: usize,
-    /// Solver tolerance (scaled KKT error for `Solved`).
+    /// Tolerance (scaled KKT error for `Solved`).
     pub tol: f64,
-    /// Solver tolerance for `SolvedToAcceptableLevel` (≥ `tol`).
+    /// Tolerance for `SolvedToAcceptableLevel` (≥ `tol`).
     pub acceptable_tol: f64,
-    /// Verification tolerance on inequality constraints (absolute).
-    pub verify_tol: f64,
-    /// Box on the (scaled) Fourier coefficients, `|c_k| ≤ coefficient_max`
-    /// (keeps the solver out of wild excursions; a unit coefficient moves
-    /// `y⁽⁴⁾` by O(1/T⁴)). With `basis = "bspline"` the same box on the
-    /// (unscaled) B-spline coefficients, in the units of `y` (inactive in
-    /// practice: the control polygon stays near the curve, `|y| < 1`).
-    pub coefficient_max: f64,
-    /// Box on the velocity variables `|q̇⁻|, |q̇_m| ≤ rate_max`.
-    pub rate_max: f64,
-    /// Margin of `2 q̇1 + q̇2 ≥ margin` at `t_m` (h'' > 0 as the feet pass).
-    pub pass_margin: f64,
-    /// Constant factor on the objective of stages 1 and later (the solver's
-    /// view only; reported objectives are unscaled).
-    pub objective_scale: f64,
-    /// Barrier-parameter rule of the solver in stages 0–3.
-    pub barrier: Barrier,
-    /// Barrier-parameter rule of the solver in the final stage.
-    pub barrier_final: Barrier,
+    /// Barrier-parameter rule in stages 0–3 (`"monotone"` or `"adaptive"`).
+    pub barrier: MuStrategy,
+    /// Barrier-parameter rule in the final stage.
+    pub barrier_final: MuStrategy,
     /// Iteration limit of the exact-Hessian polish of a stage that stopped
     /// at its iteration limit (`0`: no polish).
     pub polish_iter: usize,
 }
 
-impl Default for PlanSettings {
+impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            basis: BasisKind::Fourier,
-            fourier_terms: 14,
-            spline_segments: 16,
-            guess: Guess::default(),
-            period_max: 3.0,
-            period_min: 0.5,
-            q1_minus_min: -PI / 4.0,
-            q1_minus_max: 0.0,
-            q1_minus_fixed: Some(-0.1),
-            speed: None,
-            ydd_margin: 0.02,
-            q1_mid_max: 0.08,
-            objective: Objective::Energy,
-            grid: 40,
-            verify_factor: 20,
-            friction: None,
-            max_iter: 500,
-            hessian: Hessian::Lbfgs,
+            hessian: HessianApprox::LBFGS,
             derivatives: Derivatives::Structured,
-            swing_homotopy: 0,
-            swing_reversal_free: true,
-            contact_homotopy: 0,
-            pin_mid_always: false,
+            max_iter: 500,
             tol: 1e-5,
             acceptable_tol: 1e-4,
-            verify_tol: 1e-6,
-            pass_margin: 0.02,
-            coefficient_max: 10.0,
-            rate_max: 10.0,
-            objective_scale: 1.0,
-            barrier: Barrier::Adaptive,
-            barrier_final: Barrier::Monotone,
+            barrier: MuStrategy::Adaptive,
+            barrier_final: MuStrategy::Monotone,
             polish_iter: 150,
         }
     }
 }
 
-/// Fewest B-spline segments `m`: with `0.15 ≤ s_m ≤ 0.85`, `0.15 m ≥ 2`.
-/// (Fewer leave the four `s_m` conditions only three free coefficients
-/// when `s_m` lies within two segments of an end, where the end conditions
-/// fix four: no spline then meets the node data.)
-pub const MIN_SPLINE_SEGMENTS: usize = 14;
+/// `[verify]`: the verification of every stage.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VerifySettings {
+    /// Tolerance on inequality constraints (absolute; at most [`MAX_VERIFY_TOL`]).
+    pub tol: f64,
+    /// Verification grid = `factor × stages.grid` intervals (10 … 100).
+    pub factor: usize,
+}
 
-/// Loosest verification tolerance accepted: "verified" must never depend on
-/// a user making the checks lax (absolute, in the constraints' units).
-pub const MAX_VERIFY_TOL: f64 = 1e-4;
-/// Loosest solver tolerance accepted (`tol`, `acceptable_tol`).
-pub const MAX_SOLVER_TOL: f64 = 1e-2;
-/// Largest optimiser grid (intervals); a plan's cost grows with it.
-pub const MAX_GRID: usize = 400;
-/// Largest per-stage iteration limit.
-pub const MAX_ITER_LIMIT: usize = 20_000;
+impl Default for VerifySettings {
+    fn default() -> Self {
+        Self {
+            tol: 1e-6,
+            factor: 20,
+        }
+    }
+}
+
+/// All settings of a plan, one table per concern.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlanSettings {
+    /// `[basis]`.
+    pub basis: BasisSettings,
+    /// `[guess]`.
+    pub guess: Guess,
+    /// `[constraints]`.
+    pub constraints: ConstraintSettings,
+    /// `[stages]`.
+    pub stages: StageSettings,
+    /// `[solver]`.
+    pub solver: SolverSettings,
+    /// `[verify]`.
+    pub verify: VerifySettings,
+}
 
 /// A setting that cannot work, with the reason.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -239,64 +291,74 @@ pub enum SettingsError {
     /// A value out of its meaningful range.
     #[error("bad setting `{name}`: {reason}")]
     Invalid {
-        /// Setting name.
+        /// The setting's full dotted path (`solver.tol`).
         name: &'static str,
         /// Why.
         reason: String,
     },
+    /// A key of the old flat layout.
+    #[error(
+        "bad config: `{old}` is now `{new}` (settings are nested tables by concern: \
+         [basis], [guess], [constraints], [stages], [solver], [verify])"
+    )]
+    Moved {
+        /// The key as written (top level).
+        old: String,
+        /// Its full dotted path now.
+        new: &'static str,
+    },
 }
 
-fn invalid(name: &'static str, reason: impl Into<String>) -> SettingsError {
-    SettingsError::Invalid {
-        name,
-        reason: reason.into(),
+/// Where each key of the old flat layout went: (old top-level key, full dotted path).
+pub const MOVED: [(&str, &str); 32] = [
+    ("basis", "basis.kind"),
+    ("fourier_terms", "basis.fourier_terms"),
+    ("spline_segments", "basis.spline_segments"),
+    ("period_min", "constraints.period_min"),
+    ("period_max", "constraints.period_max"),
+    ("q1_minus_min", "constraints.q1_minus_min"),
+    ("q1_minus_max", "constraints.q1_minus_max"),
+    ("q1_minus_fixed", "constraints.q1_minus_fixed"),
+    ("speed", "constraints.speed"),
+    ("ydd_margin", "constraints.ydd_margin"),
+    ("q1_mid_max", "constraints.q1_mid_max"),
+    ("friction", "constraints.friction"),
+    ("pass_margin", "constraints.pass_margin"),
+    ("coefficient_max", "constraints.coefficient_max"),
+    ("rate_max", "constraints.rate_max"),
+    ("objective", "stages.objective"),
+    ("objective_scale", "stages.objective_scale"),
+    ("grid", "stages.grid"),
+    ("swing_homotopy", "stages.swing_homotopy"),
+    ("contact_homotopy", "stages.contact_homotopy"),
+    ("pin_mid_always", "stages.pin_mid_always"),
+    ("swing_reversal_free", "stages.swing_reversal_free"),
+    ("hessian", "solver.hessian"),
+    ("derivatives", "solver.derivatives"),
+    ("max_iter", "solver.max_iter"),
+    ("tol", "solver.tol"),
+    ("acceptable_tol", "solver.acceptable_tol"),
+    ("barrier", "solver.barrier"),
+    ("barrier_final", "solver.barrier_final"),
+    ("polish_iter", "solver.polish_iter"),
+    ("verify_tol", "verify.tol"),
+    ("verify_factor", "verify.factor"),
+];
+
+/// The error for a top-level `key = value` of the old flat layout, if it is one.
+fn moved(key: &str, value: &toml::Value) -> Option<SettingsError> {
+    // `basis` is a table now and was a string before.
+    if key == "basis" && value.is_table() {
+        return None;
     }
+    let (_, new) = MOVED.iter().find(|(old, _)| *old == key)?;
+    Some(SettingsError::Moved {
+        old: key.to_string(),
+        new,
+    })
 }
 
 impl PlanSettings {
-    /// Every floating-point setting must be a finite number.
-    fn check_finite(&self) -> Result<(), SettingsError> {
-        let g = &self.guess;
-        let mut named: Vec<(&'static str, f64)> = vec![
-            ("guess.period", g.period),
-            ("guess.t_mid", g.t_mid),
-            ("period_max", self.period_max),
-            ("period_min", self.period_min),
-            ("q1_minus_min", self.q1_minus_min),
-            ("q1_minus_max", self.q1_minus_max),
-            ("ydd_margin", self.ydd_margin),
-            ("q1_mid_max", self.q1_mid_max),
-            ("tol", self.tol),
-            ("acceptable_tol", self.acceptable_tol),
-            ("verify_tol", self.verify_tol),
-            ("coefficient_max", self.coefficient_max),
-            ("rate_max", self.rate_max),
-            ("pass_margin", self.pass_margin),
-            ("objective_scale", self.objective_scale),
-        ];
-        named.extend(self.q1_minus_fixed.map(|v| ("q1_minus_fixed", v)));
-        named.extend(self.speed.map(|v| ("speed", v)));
-        named.extend(self.friction.map(|v| ("friction", v)));
-        const Q_MINUS: [&str; 4] = [
-            "guess.q_minus[0]",
-            "guess.q_minus[1]",
-            "guess.q_minus[2]",
-            "guess.q_minus[3]",
-        ];
-        const Q_MID: [&str; 4] = [
-            "guess.q_mid[0]",
-            "guess.q_mid[1]",
-            "guess.q_mid[2]",
-            "guess.q_mid[3]",
-        ];
-        named.extend(Q_MINUS.iter().zip(g.q_minus).map(|(n, v)| (*n, v)));
-        named.extend(Q_MID.iter().zip(g.q_mid).map(|(n, v)| (*n, v)));
-        match named.into_iter().find(|(_, v)| !v.is_finite()) {
-            Some((name, v)) => Err(invalid(name, format!("must be a finite number, got {v}"))),
-            None => Ok(()),
-        }
-    }
-
     /// Parse TOML (every key optional, unknown keys rejected) and validate.
     pub fn from_toml(text: &str) -> Result<Self, SettingsError> {
         let table: toml::Table =
@@ -305,14 +367,19 @@ impl PlanSettings {
     }
 
     /// [`PlanSettings::from_toml`] from a parsed table. `eps` (a model
-    /// parameter, no longer a plan setting) is a clear error.
+    /// parameter, no longer a plan setting) and the keys of the old flat
+    /// layout are clear errors.
     pub fn from_table(table: toml::Table) -> Result<Self, SettingsError> {
         if table.contains_key("eps") {
-            return Err(invalid(
-                "eps",
-                "eps is a model parameter, not a plan setting: use `--set eps=VALUE` \
-                 or a `[model]` table (`eps = VALUE` under `[model]`)",
-            ));
+            return Err(SettingsError::Invalid {
+                name: "eps",
+                reason: "eps is a model parameter, not a plan setting: use `--set eps=VALUE` \
+                         or a `[model]` table (`eps = VALUE` under `[model]`)"
+                    .into(),
+            });
+        }
+        if let Some(e) = table.iter().find_map(|(k, v)| moved(k, v)) {
+            return Err(e);
         }
         let s: Self = toml::Value::Table(table)
             .try_into()
@@ -320,235 +387,7 @@ impl PlanSettings {
         s.validate()?;
         Ok(s)
     }
-
-    /// Check every value; the first problem found is returned.
-    // `!(a > b)` on purpose: it also rejects NaN.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
-    pub fn validate(&self) -> Result<(), SettingsError> {
-        let g = &self.guess;
-        self.check_finite()?;
-        if self.fourier_terms > 60 {
-            return Err(invalid("fourier_terms", "at most 60"));
-        }
-        if self.spline_segments < MIN_SPLINE_SEGMENTS || self.spline_segments > 200 {
-            return Err(invalid(
-                "spline_segments",
-                format!(
-                    "need {MIN_SPLINE_SEGMENTS} ≤ spline_segments ≤ 200, got {} (the four \
-                     conditions at s_m need two whole segments to either end for every \
-                     t_m/T in [0.15, 0.85])",
-                    self.spline_segments
-                ),
-            ));
-        }
-        if !(self.period_min > 0.0) {
-            return Err(invalid(
-                "period_min",
-                format!("must be > 0, got {}", self.period_min),
-            ));
-        }
-        if !(self.period_max >= self.period_min) {
-            return Err(invalid(
-                "period_max",
-                format!(
-                    "need period_min ≤ period_max, got {} and {}",
-                    self.period_min, self.period_max
-                ),
-            ));
-        }
-        if !(g.period >= self.period_min && g.period <= self.period_max) {
-            return Err(invalid(
-                "guess.period",
-                format!(
-                    "need period_min ≤ T ≤ period_max ({} … {}), got {}",
-                    self.period_min, self.period_max, g.period
-                ),
-            ));
-        }
-        if !(g.t_mid > 0.0 && g.t_mid < g.period) {
-            return Err(invalid("guess.t_mid", "need 0 < t_mid < period"));
-        }
-        if !(self.q1_minus_min < self.q1_minus_max)
-            || self.q1_minus_min < -PI / 2.0
-            || self.q1_minus_max > PI / 2.0
-        {
-            return Err(invalid(
-                "q1_minus_min",
-                "need -π/2 ≤ q1_minus_min < q1_minus_max ≤ π/2",
-            ));
-        }
-        if let Some(q) = self.q1_minus_fixed
-            && (!(q >= self.q1_minus_min && q <= self.q1_minus_max) || q == 0.0)
-        {
-            return Err(invalid(
-                "q1_minus_fixed",
-                format!("{q} is outside [q1_minus_min, q1_minus_max] or zero (no step)"),
-            ));
-        }
-        if let Some(v) = self.speed
-            && !(v > 0.0)
-        {
-            return Err(invalid("speed", "must be > 0"));
-        }
-        if !(self.ydd_margin > 0.0 && self.ydd_margin < 1.0) {
-            return Err(invalid("ydd_margin", "must lie in (0, 1)"));
-        }
-        if !(self.q1_mid_max > 0.0) {
-            return Err(invalid("q1_mid_max", "must be > 0"));
-        }
-        if self.grid < 8 || !self.grid.is_multiple_of(2) || self.grid > MAX_GRID {
-            return Err(invalid(
-                "grid",
-                format!("must be even, 8 ≤ grid ≤ {MAX_GRID} (cost grows with the grid)"),
-            ));
-        }
-        if self.verify_factor < 10 || self.verify_factor > 100 {
-            return Err(invalid(
-                "verify_factor",
-                "need 10 ≤ verify_factor ≤ 100 (≥ 10: the verification grid; ≤ 100: memory)",
-            ));
-        }
-        if let Some(mu) = self.friction
-            && !(mu > 0.0)
-        {
-            return Err(invalid("friction", "must be > 0"));
-        }
-        if self.max_iter == 0 || self.max_iter > MAX_ITER_LIMIT {
-            return Err(invalid(
-                "max_iter",
-                format!(
-                    "need 1 ≤ max_iter ≤ {MAX_ITER_LIMIT}, got {}",
-                    self.max_iter
-                ),
-            ));
-        }
-        if !(self.tol > 0.0 && self.tol <= MAX_SOLVER_TOL) {
-            return Err(invalid(
-                "tol",
-                format!("need 0 < tol ≤ {MAX_SOLVER_TOL:e}, got {}", self.tol),
-            ));
-        }
-        if !(self.verify_tol > 0.0 && self.verify_tol <= MAX_VERIFY_TOL) {
-            return Err(invalid(
-                "verify_tol",
-                format!(
-                    "need 0 < verify_tol ≤ {MAX_VERIFY_TOL:e}, got {} (a looser check could call an infeasible gait verified)",
-                    self.verify_tol
-                ),
-            ));
-        }
-        if !(self.pass_margin >= 0.0 && self.pass_margin.is_finite()) {
-            return Err(invalid("pass_margin", "must be finite and ≥ 0"));
-        }
-        if !(self.acceptable_tol >= self.tol && self.acceptable_tol <= MAX_SOLVER_TOL) {
-            return Err(invalid(
-                "acceptable_tol",
-                format!("need tol ≤ acceptable_tol ≤ {MAX_SOLVER_TOL:e}"),
-            ));
-        }
-        if !(self.objective_scale > 0.0 && self.objective_scale.is_finite()) {
-            return Err(invalid("objective_scale", "must be finite and > 0"));
-        }
-        if !(self.coefficient_max > 0.0 && self.coefficient_max.is_finite()) {
-            return Err(invalid("coefficient_max", "must be finite and > 0"));
-        }
-        if !(self.rate_max > 0.0 && self.rate_max.is_finite()) {
-            return Err(invalid("rate_max", "must be finite and > 0"));
-        }
-        Ok(())
-    }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn default_is_valid_and_round_trips() {
-        let s = PlanSettings::default();
-        s.validate().unwrap();
-        let text = toml::to_string(&s).unwrap();
-        assert_eq!(PlanSettings::from_toml(&text).unwrap(), s);
-    }
-
-    #[test]
-    fn bad_configs_are_clear_errors() {
-        let e = PlanSettings::from_toml("nonsense_key = 3").unwrap_err();
-        assert!(e.to_string().contains("nonsense_key"), "{e}");
-        let e = PlanSettings::from_toml("[guess]\nperiod = -1.0").unwrap_err();
-        assert!(e.to_string().contains("guess.period"), "{e}");
-        let e = PlanSettings::from_toml("period_min = 2.0\nperiod_max = 1.0").unwrap_err();
-        assert!(e.to_string().contains("period_max"), "{e}");
-        let e = PlanSettings::from_toml("period_min = -1.0").unwrap_err();
-        assert!(e.to_string().contains("`period_min`"), "{e}");
-        let e = PlanSettings::from_toml("tol = 0.0").unwrap_err();
-        assert!(e.to_string().contains("`tol`"), "{e}");
-        let e = PlanSettings::from_toml("rate_max = -1.0").unwrap_err();
-        assert!(e.to_string().contains("`rate_max`"), "{e}");
-        let e = PlanSettings::from_toml("q1_minus_min = 0.3\nq1_minus_max = 0.1").unwrap_err();
-        assert!(e.to_string().contains("q1_minus_min"), "{e}");
-        let e = PlanSettings::from_toml("objective_scale = 0.0").unwrap_err();
-        assert!(e.to_string().contains("objective_scale"), "{e}");
-        let e = PlanSettings::from_toml("barrier = \"fast\"").unwrap_err();
-        assert!(e.to_string().contains("fast"), "{e}");
-        let e = PlanSettings::from_toml("basis = \"chebyshev\"").unwrap_err();
-        assert!(e.to_string().contains("chebyshev"), "{e}");
-    }
-
-    #[test]
-    fn checks_cannot_be_made_lax_and_numbers_must_be_finite() {
-        // The adversarial config that once printed "feasible (verified)" on
-        // a stage violating its own rows.
-        let e = PlanSettings::from_toml("verify_tol = inf\ntol = 1e3\nacceptable_tol = 1e3")
-            .unwrap_err();
-        assert!(
-            e.to_string().contains("`tol`") || e.to_string().contains("`verify_tol`"),
-            "{e}"
-        );
-        let e = PlanSettings::from_toml("verify_tol = 1e-2").unwrap_err();
-        assert!(e.to_string().contains("`verify_tol`"), "{e}");
-        for (text, name) in [
-            ("[guess]\nperiod = nan", "guess.period"),
-            (
-                "[guess]\nq_minus = [0.1, inf, 3.0, 0.0]",
-                "guess.q_minus[1]",
-            ),
-            ("tol = nan", "tol"),
-            ("speed = inf", "speed"),
-            ("verify_tol = nan", "verify_tol"),
-        ] {
-            let e = PlanSettings::from_toml(text).unwrap_err();
-            assert!(e.to_string().contains(&format!("`{name}`")), "{text}: {e}");
-            assert!(e.to_string().contains("finite"), "{text}: {e}");
-        }
-        let e = PlanSettings::from_toml("[guess]\nperiod = 1e-300\nt_mid = 1e-301").unwrap_err();
-        assert!(e.to_string().contains("guess"), "{e}");
-        let e = PlanSettings::from_toml("grid = 2000").unwrap_err();
-        assert!(e.to_string().contains("`grid`"), "{e}");
-        let e = PlanSettings::from_toml("verify_factor = 100000").unwrap_err();
-        assert!(e.to_string().contains("`verify_factor`"), "{e}");
-        let e = PlanSettings::from_toml("max_iter = 18446744073709551615").unwrap_err();
-        assert!(e.to_string().contains("max_iter"), "{e}");
-    }
-
-    #[test]
-    fn too_few_spline_segments_are_a_clear_error() {
-        for m in [0, 2, MIN_SPLINE_SEGMENTS - 1] {
-            let text = format!("basis = \"bspline\"\nspline_segments = {m}");
-            let e = PlanSettings::from_toml(&text).unwrap_err();
-            assert!(
-                matches!(
-                    e,
-                    SettingsError::Invalid {
-                        name: "spline_segments",
-                        ..
-                    }
-                ),
-                "{e}"
-            );
-            assert!(e.to_string().contains("spline_segments"), "{e}");
-        }
-        let s = PlanSettings::from_toml("basis = \"bspline\"\nspline_segments = 14").unwrap();
-        assert_eq!((s.basis, s.spline_segments), (BasisKind::Bspline, 14));
-    }
-}
+mod tests;

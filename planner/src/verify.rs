@@ -93,7 +93,7 @@ pub fn verify<M: Model>(
     stage: Stage,
     x: &[f64],
 ) -> Result<(Vec<Sample>, SimResult, Verification), ModelError> {
-    let n = settings.grid * settings.verify_factor;
+    let n = settings.stages.grid * settings.verify.factor;
     let basis = gait::Basis::from_settings(settings);
     let (g, dense) = samples::dense(model, &basis, x, n)?;
     let sim = simulate::simulate(model, &g, &SimOptions::default())?;
@@ -104,7 +104,7 @@ pub fn verify<M: Model>(
     } else {
         0.0
     };
-    let tol = settings.verify_tol;
+    let tol = settings.verify.tol;
     let fold = |it: &mut dyn Iterator<Item = f64>, max: bool| {
         it.fold(
             if max {
@@ -186,11 +186,11 @@ pub fn verify<M: Model>(
         .all(|s| s.q.iter().chain(&s.dq).chain([&s.u]).all(|v| v.is_finite()));
     check(finite, "states are not real (|ÿ| ≥ 1 somewhere)".into());
     check(
-        m.max_ydd <= 1.0 - settings.ydd_margin + tol,
+        m.max_ydd <= 1.0 - settings.constraints.ydd_margin + tol,
         format!(
             "(40) max|ÿ| = {:.6} > {:.6}",
             m.max_ydd,
-            1.0 - settings.ydd_margin
+            1.0 - settings.constraints.ydd_margin
         ),
     );
     check(
@@ -200,14 +200,14 @@ pub fn verify<M: Model>(
             m.node_residual
         ),
     );
-    if let Some(q) = settings.q1_minus_fixed {
+    if let Some(q) = settings.constraints.q1_minus_fixed {
         let got = x[gait::Q1_MINUS];
         check(
             (got - q).abs() <= tol,
             format!("step length: q1⁻ = {got:.6} ≠ {q}"),
         );
     }
-    if let Some(v) = settings.speed {
+    if let Some(v) = settings.constraints.speed {
         check(
             (m.speed - v).abs() <= tol,
             format!("speed: L/T = {:.6} ≠ {v}", m.speed),
@@ -260,7 +260,7 @@ pub fn verify<M: Model>(
             format!("(37) min h = {:.3e} < 0 (tolerance {tol:.0e})", m.min_h),
         );
         check(
-            m.q_at_mid[0].abs() <= settings.q1_mid_max,
+            m.q_at_mid[0].abs() <= settings.constraints.q1_mid_max,
             format!("(39) |q_m1| = {:.3e}", m.q_at_mid[0]),
         );
         check(
@@ -274,7 +274,7 @@ pub fn verify<M: Model>(
                 m.lift_off_velocity
             ),
         );
-        if let Some(mu) = settings.friction {
+        if let Some(mu) = settings.constraints.friction {
             check(
                 m.required_friction <= mu + tol && m.impact_friction <= mu + tol,
                 format!(

@@ -1,4 +1,4 @@
-//! The B-spline trajectory basis (`basis = "bspline"`) on the reference
+//! The B-spline trajectory basis (`[basis] kind = "bspline"`) on the reference
 //! model: its start reproduces the report's guess, and the staged plan
 //! with it, verified like every other plan (release mode: ~10 s).
 
@@ -6,10 +6,9 @@ use planner::plan::{guess_vector, start_vector};
 use planner::{Basis, BasisKind, PlanSettings, ReferenceBiped2, Stage};
 
 fn spline_settings() -> PlanSettings {
-    PlanSettings {
-        basis: BasisKind::Bspline,
-        ..PlanSettings::default()
-    }
+    let mut s = PlanSettings::default();
+    s.basis.kind = BasisKind::Bspline;
+    s
 }
 
 /// `max_s |a⁽ᵏ⁾ − b⁽ᵏ⁾| / max_s |b⁽ᵏ⁾|` for `k = 0 … 4` on 801 points.
@@ -36,7 +35,7 @@ fn the_least_squares_start_reproduces_the_guess() {
     let s = spline_settings();
     let fourier = guess_vector(&s);
     let spline = start_vector(&m, &s).unwrap();
-    assert_eq!(spline.len(), 10 + s.spline_segments + 5);
+    assert_eq!(spline.len(), 10 + s.basis.spline_segments + 5);
     assert_eq!(&spline[..10], &fourier[..10]);
     let f = planner::gait::decode(
         &m,
@@ -62,10 +61,8 @@ fn the_least_squares_start_reproduces_the_guess() {
         .fold(0.0, f64::max);
     assert!(r < 1e-8, "node residual at the start {r:.2e}");
     // And it converges with the number of segments (a wrong fit would not).
-    let fine = PlanSettings {
-        spline_segments: 64,
-        ..s.clone()
-    };
+    let mut fine = s.clone();
+    fine.basis.spline_segments = 64;
     let x = start_vector(&m, &fine).unwrap();
     let g64 = planner::gait::decode(&m, &Basis::from_settings(&fine), &x).unwrap();
     let rel64 = relative_errors(&g64.trajectory, &f.trajectory);
@@ -98,7 +95,7 @@ fn bspline_stages_through_three_and_their_verification() {
             r.status,
             r.verification.failures
         );
-        assert!(r.verification.metrics.node_residual <= s.verify_tol);
+        assert!(r.verification.metrics.node_residual <= s.verify.tol);
     }
     for r in &res[1..3] {
         assert!(r.feasible(), "stage {}: {:?}", r.stage.index(), r.status);
@@ -109,7 +106,7 @@ fn bspline_stages_through_three_and_their_verification() {
     for r in &res {
         let v = &r.verification;
         let node_fail = v.failures.iter().any(|f| f.starts_with("node conditions"));
-        assert_eq!(node_fail, v.metrics.node_residual > s.verify_tol, "{v:?}");
+        assert_eq!(node_fail, v.metrics.node_residual > s.verify.tol, "{v:?}");
         assert_eq!(v.passed, v.failures.is_empty());
     }
     // A verified stage-2 gait with one coefficient moved by 1e-4 breaks the

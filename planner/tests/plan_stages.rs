@@ -57,7 +57,7 @@ fn stages_one_and_two_end_verified() {
             v.sim_max_deviation < 1e-6 && v.sim_periodicity_error < 1e-6,
             "{v:?}"
         );
-        assert!(v.dense_intervals >= 10 * s.grid);
+        assert!(v.dense_intervals >= 10 * s.stages.grid);
     }
     // (38) is satisfied on the dense grid in stage 2.
     assert!(res[2].verification.metrics.max_dq1 <= 0.0);
@@ -67,10 +67,8 @@ fn stages_one_and_two_end_verified() {
 fn each_constraint_row_is_satisfied_or_active_at_stage_two() {
     // Stage 2's own rows hold at its solution (satisfied, some active); the
     // rows stage 2 does not impose are free (infinite bounds).
-    let s = PlanSettings {
-        q1_minus_fixed: Some(-0.2),
-        ..PlanSettings::default()
-    };
+    let mut s = PlanSettings::default();
+    s.constraints.q1_minus_fixed = Some(-0.2);
     let m = ReferenceBiped2::default();
     let res = planner::plan(&m, &s, &[Stage::Feasibility, Stage::First, Stage::Second]).unwrap();
     let x = &res[2].x;
@@ -94,7 +92,7 @@ fn each_constraint_row_is_satisfied_or_active_at_stage_two() {
         assert!(!imposed.contains(&r), "{r:?} should be free in stage 2");
     }
     // The step length is a fixed variable.
-    assert!((x[planner::gait::Q1_MINUS] - s.q1_minus_fixed.unwrap()).abs() < 1e-6);
+    assert!((x[planner::gait::Q1_MINUS] - s.constraints.q1_minus_fixed.unwrap()).abs() < 1e-6);
     // The model is the reference one.
     assert_eq!(m.name(), "biped2");
 }
@@ -102,15 +100,14 @@ fn each_constraint_row_is_satisfied_or_active_at_stage_two() {
 #[test]
 fn bad_settings_are_errors_not_panics() {
     let m = ReferenceBiped2::default();
-    let s = PlanSettings {
-        period_max: -1.0,
-        ..PlanSettings::default()
-    };
+    let mut s = PlanSettings::default();
+    s.constraints.period_max = -1.0;
     assert!(planner::plan(&m, &s, &Stage::ALL).is_err());
     let e = PlanSettings::from_toml("[guess]\nperiod = 0.0\n").unwrap_err();
     assert!(e.to_string().contains("guess.period"), "{e}");
-    let e = PlanSettings::from_toml("q1_minus_min = 0.2\nq1_minus_max = 0.1\n").unwrap_err();
-    assert!(e.to_string().contains("q1_minus_min"), "{e}");
+    let e = PlanSettings::from_toml("[constraints]\nq1_minus_min = 0.2\nq1_minus_max = 0.1\n")
+        .unwrap_err();
+    assert!(e.to_string().contains("`constraints.q1_minus_max`"), "{e}");
     let e = PlanSettings::from_toml("unknown = 1\n").unwrap_err();
     assert!(e.to_string().contains("unknown"), "{e}");
 }
@@ -134,7 +131,7 @@ fn stage_three_and_the_final_stage_end_verified_on_the_derived_model() {
         );
         let v = &r.verification.metrics;
         assert!(
-            v.min_swing_rate >= -s.verify_tol && v.max_back_rate <= s.verify_tol,
+            v.min_swing_rate >= -s.verify.tol && v.max_back_rate <= s.verify.tol,
             "{v:?}"
         );
         assert!(
@@ -142,21 +139,23 @@ fn stage_three_and_the_final_stage_end_verified_on_the_derived_model() {
             "the swing leg starts backwards (momentum)"
         );
         assert!(v.back_swing >= 0.0);
-        assert!(v.dense_intervals >= 10 * s.grid);
+        assert!(v.dense_intervals >= 10 * s.stages.grid);
         assert!(
             v.sim_max_deviation < 1e-6 && v.sim_periodicity_error < 1e-5,
             "{v:?}"
         );
-        assert!((r.x[planner::gait::Q1_MINUS] - s.q1_minus_fixed.unwrap()).abs() < 1e-6);
+        assert!(
+            (r.x[planner::gait::Q1_MINUS] - s.constraints.q1_minus_fixed.unwrap()).abs() < 1e-6
+        );
     }
     // Both converged (status Solved / SolvedToAcceptableLevel) and verified.
     assert!(res[3].feasible(), "{:?}", res[3].status);
     assert!(res[4].feasible(), "{:?}", res[4].status);
     // The final stage: all of (34)-(41) on the dense grid.
     let v = &res[4].verification.metrics;
-    assert!(v.min_h >= -s.verify_tol, "{v:?}");
+    assert!(v.min_h >= -s.verify.tol, "{v:?}");
     assert!(v.min_normal >= 0.0, "{v:?}");
-    assert!(v.max_dq1 <= s.verify_tol, "{v:?}");
+    assert!(v.max_dq1 <= s.verify.tol, "{v:?}");
     assert!(v.impulse[1] > 0.0 && v.lift_off_velocity >= 0.0, "{v:?}");
 }
 
@@ -164,10 +163,8 @@ fn stage_three_and_the_final_stage_end_verified_on_the_derived_model() {
 fn swing_continuation_when_asked_ends_at_zero_relaxation_verified() {
     // The continuation is off by default (slower on the default gait); when
     // asked for it must relax the swing rows and end at the rows themselves.
-    let s = PlanSettings {
-        swing_homotopy: 3,
-        ..PlanSettings::default()
-    };
+    let mut s = PlanSettings::default();
+    s.stages.swing_homotopy = 3;
     let m = ReferenceBiped2::default();
     let res = planner::plan(&m, &s, &Stage::ALL[..4]).unwrap();
     let third = &res[3];

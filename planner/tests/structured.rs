@@ -94,10 +94,8 @@ fn compare(m: &models::Biped2, s: &PlanSettings, x: &[f64], label: &str) {
 #[test]
 fn structured_derivatives_equal_the_full_sweep() {
     let m = models::Biped2::default();
-    let mut s = PlanSettings {
-        friction: Some(0.6),
-        ..PlanSettings::default()
-    };
+    let mut s = PlanSettings::default();
+    s.constraints.friction = Some(0.6);
     let x0 = feasible_point(&m, &s);
     // Off the optimum in every variable (s_r inside its bounds).
     let x: Vec<f64> = x0
@@ -110,18 +108,16 @@ fn structured_derivatives_equal_the_full_sweep() {
         Objective::CostOfTransport,
         Objective::SampleSum,
     ] {
-        s.objective = objective;
+        s.stages.objective = objective;
         compare(&m, &s, &x, &format!("fourier {objective:?}"));
     }
-    s.objective = Objective::Energy;
-    s.speed = Some(0.07);
+    s.stages.objective = Objective::Energy;
+    s.constraints.speed = Some(0.07);
     compare(&m, &s, &x, "fourier speed");
     // The B-spline family: the same curve, node conditions as rows.
-    let sp = PlanSettings {
-        basis: BasisKind::Bspline,
-        ..s.clone()
-    };
-    let fourier = planner::seed_basis::FourierBasis::new(s.fourier_terms);
+    let mut sp = s.clone();
+    sp.basis.kind = BasisKind::Bspline;
+    let fourier = planner::seed_basis::FourierBasis::new(s.basis.fourier_terms);
     let planner::Basis::Spline(b) = planner::Basis::from_settings(&sp) else {
         panic!("bspline settings give a spline basis")
     };

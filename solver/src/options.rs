@@ -20,12 +20,10 @@ pub enum MuStrategy {
 }
 
 /// Which Hessian of the Lagrangian the KKT system uses.
+///
+/// With the `serde` feature: `"exact"`, `"lbfgs"` ([`HessianApprox::LBFGS`])
+/// or `{ limited_memory = { memory = N } }` (also spelled `lbfgs = …`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(
-    feature = "serde",
-    serde(rename_all = "snake_case", deny_unknown_fields)
-)]
 pub enum HessianApprox {
     /// `Nlp::eval_hess_lag` (exact from num-dual with [`crate::AutoDiff`]).
     Exact,
@@ -35,6 +33,83 @@ pub enum HessianApprox {
         /// Number of stored `(s, y)` pairs.
         memory: usize,
     },
+}
+
+impl HessianApprox {
+    /// L-BFGS with 20 pairs (what `"lbfgs"` means in a serde config).
+    pub const LBFGS: Self = Self::LimitedMemory { memory: 20 };
+}
+
+/// `HessianApprox` as a name (`"exact"`, `"lbfgs"`) or a table with the memory.
+#[cfg(feature = "serde")]
+mod hessian_serde {
+    use super::HessianApprox;
+    use serde::de::{self, MapAccess, Visitor};
+    use serde::ser::SerializeStructVariant;
+    use std::fmt;
+
+    const VARIANTS: &[&str] = &["exact", "lbfgs", "limited_memory"];
+
+    impl serde::Serialize for HessianApprox {
+        fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            match *self {
+                Self::Exact => s.serialize_unit_variant("HessianApprox", 0, "exact"),
+                h if h == Self::LBFGS => s.serialize_unit_variant("HessianApprox", 1, "lbfgs"),
+                Self::LimitedMemory { memory } => {
+                    let mut v =
+                        s.serialize_struct_variant("HessianApprox", 1, "limited_memory", 1)?;
+                    v.serialize_field("memory", &memory)?;
+                    v.end()
+                }
+            }
+        }
+    }
+
+    #[derive(serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Memory {
+        memory: usize,
+    }
+
+    struct HessianVisitor;
+
+    impl<'de> Visitor<'de> for HessianVisitor {
+        type Value = HessianApprox;
+
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("\"exact\", \"lbfgs\" or { limited_memory = { memory = N } }")
+        }
+
+        fn visit_str<E: de::Error>(self, v: &str) -> Result<HessianApprox, E> {
+            match v {
+                "exact" => Ok(HessianApprox::Exact),
+                "lbfgs" => Ok(HessianApprox::LBFGS),
+                _ => Err(E::unknown_variant(v, VARIANTS)),
+            }
+        }
+
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<HessianApprox, A::Error> {
+            let Some(key) = map.next_key::<String>()? else {
+                return Err(de::Error::invalid_length(0, &self));
+            };
+            let h = match key.as_str() {
+                "limited_memory" | "lbfgs" => HessianApprox::LimitedMemory {
+                    memory: map.next_value::<Memory>()?.memory,
+                },
+                k => return Err(de::Error::unknown_variant(k, VARIANTS)),
+            };
+            if map.next_key::<de::IgnoredAny>()?.is_some() {
+                return Err(de::Error::invalid_length(2, &self));
+            }
+            Ok(h)
+        }
+    }
+
+    impl<'de> serde::Deserialize<'de> for HessianApprox {
+        fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_any(HessianVisitor)
+        }
+    }
 }
 
 /// Which linear-algebra back-end factorises the KKT system.
@@ -228,5 +303,42 @@ impl Options {
             });
         }
         Ok(())
+    }
+}
+
+#[cfg(all(test, feature = "serde"))]
+mod serde_tests {
+    use super::HessianApprox;
+
+    #[test]
+    fn hessian_is_a_name_or_a_table_with_the_memory() {
+        let h = |s: &str| serde_json::from_str::<HessianApprox>(s);
+        assert_eq!(h(r#""exact""#).unwrap(), HessianApprox::Exact);
+        assert_eq!(h(r#""lbfgs""#).unwrap(), HessianApprox::LBFGS);
+        assert_eq!(
+            h(r#"{"lbfgs": {"memory": 3}}"#).unwrap(),
+            HessianApprox::LimitedMemory { memory: 3 }
+        );
+        assert_eq!(
+            h(r#"{"limited_memory": {"memory": 6}}"#).unwrap(),
+            HessianApprox::LimitedMemory { memory: 6 }
+        );
+        let e = h(r#""bfgs""#).unwrap_err().to_string();
+        assert!(e.contains("bfgs") && e.contains("lbfgs"), "{e}");
+        assert!(h(r#"{"lbfgs": {"memory": 3, "pairs": 1}}"#).is_err());
+        assert!(h(r#"{"lbfgs": {"memory": 3}, "exact": {}}"#).is_err());
+        assert!(h("{}").is_err());
+        for x in [
+            HessianApprox::Exact,
+            HessianApprox::LBFGS,
+            HessianApprox::LimitedMemory { memory: 6 },
+        ] {
+            let text = serde_json::to_string(&x).unwrap();
+            assert_eq!(h(&text).unwrap(), x, "{text}");
+        }
+        assert_eq!(
+            serde_json::to_string(&HessianApprox::LBFGS).unwrap(),
+            r#""lbfgs""#
+        );
     }
 }

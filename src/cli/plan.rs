@@ -266,16 +266,17 @@ fn run_flat<M: Model>(
     let out = staged.path().to_path_buf();
     outln!(
         "flat transcription: {}, grid {} (verification {}x), objective {:?}",
-        match settings.basis {
-            planner::BasisKind::Fourier => format!("{} Fourier terms", settings.fourier_terms),
+        match settings.basis.kind {
+            planner::BasisKind::Fourier =>
+                format!("{} Fourier terms", settings.basis.fourier_terms),
             planner::BasisKind::Bspline => format!(
                 "B-spline basis ({} quintic segments, node data as 12 equality rows)",
-                settings.spline_segments
+                settings.basis.spline_segments
             ),
         },
-        settings.grid,
-        settings.verify_factor,
-        settings.objective
+        settings.stages.grid,
+        settings.verify.factor,
+        settings.stages.objective
     );
     outln!("{}", describe_defaults(settings));
     let t0 = std::time::Instant::now();
@@ -340,7 +341,8 @@ fn run_flat<M: Model>(
     })
 }
 
-fn describe_defaults(s: &PlanSettings) -> String {
+fn describe_defaults(settings: &PlanSettings) -> String {
+    let s = &settings.constraints;
     let step = match (s.q1_minus_fixed, s.speed) {
         (Some(q), _) => format!(
             "step length fixed by q1- = {q} (L = {:.4})",
@@ -355,12 +357,12 @@ fn describe_defaults(s: &PlanSettings) -> String {
         "  {step}; T <= {}; |ydd| <= {}; swing: back until t_r, then forward (t_r {}); scuffing: q_m pinned to (0, pi) in the final stage, 2 dq1 + dq2 >= {} at t_m, h >= 0 elsewhere (dense tolerance {:.0e})",
         s.period_max,
         1.0 - s.ydd_margin,
-        if s.swing_reversal_free {
+        if settings.stages.swing_reversal_free {
             "a variable"
         } else {
             "fixed from the previous stage"
         },
         s.pass_margin,
-        s.verify_tol
+        settings.verify.tol
     )
 }

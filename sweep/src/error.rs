@@ -38,6 +38,14 @@ pub enum SweepError {
         /// The plan settings' leaf names, comma-separated.
         settings: String,
     },
+    /// A name of the old flat settings layout.
+    #[error("unknown NAME `{name}`: the plan setting `{name}` is now `{path}`")]
+    Moved {
+        /// The name asked for.
+        name: String,
+        /// Its dotted path now.
+        path: &'static str,
+    },
     /// A leaf name found in several tables of the settings.
     #[error("ambiguous NAME `{name}`: it is {paths}; write the dotted path")]
     Ambiguous {

@@ -113,7 +113,7 @@ fn final_from_seed<M: Model>(
         z_l: seed.z_l.clone(),
         z_u: seed.z_u.clone(),
     };
-    if let Some(q) = settings.q1_minus_fixed {
+    if let Some(q) = settings.constraints.q1_minus_fixed {
         warm.x[gait::Q1_MINUS] = q;
     }
     // L-BFGS first (cheap iterations), then, unless that ended converged and
@@ -135,12 +135,12 @@ fn final_from_seed<M: Model>(
         0.0,
     )?;
     let mut iterations = r.iterations;
-    if r.feasible() || settings.polish_iter == 0 {
+    if r.feasible() || settings.solver.polish_iter == 0 {
         return Ok(Some((r, iterations)));
     }
     let popts = solver::Options {
         hessian: HessianApprox::Exact,
-        max_iter: settings.polish_iter,
+        max_iter: settings.solver.polish_iter,
         ..opts
     };
     let p = plan::run_stage(
@@ -162,10 +162,10 @@ fn final_from_seed<M: Model>(
 /// Iteration limit of each warm solve: the planner's polish limit
 /// (`polish_iter`), or `max_iter` if that is 0.
 pub fn warm_iterations(settings: &PlanSettings) -> usize {
-    if settings.polish_iter > 0 {
-        settings.polish_iter.min(settings.max_iter)
+    if settings.solver.polish_iter > 0 {
+        settings.solver.polish_iter.min(settings.solver.max_iter)
     } else {
-        settings.max_iter
+        settings.solver.max_iter
     }
 }
 

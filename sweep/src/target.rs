@@ -107,11 +107,34 @@ pub fn setting_path(settings: &PlanSettings, name: &str) -> Result<Option<String
         }
     }
     // Not in the serialised table: an optional setting that is unset
-    // (`None` is left out) is still a field; serde tells.
-    match with_leaf(settings, name, Value::Float(0.0)) {
-        Ok(_) => Ok(Some(name.to_string())),
-        Err(e) if e.contains("unknown field") || e.contains("not a table") => Ok(None),
-        Err(_) => Ok(Some(name.to_string())),
+    // (`None` is left out) is still a field; serde tells, for the path as
+    // given or (a bare leaf name) under each table.
+    let is_field = |path: &str| match with_leaf(settings, path, Value::Float(0.0)) {
+        Ok(_) => true,
+        Err(e) => !(e.contains("unknown field") || e.contains("not a table")),
+    };
+    let candidates: Vec<String> = if name.contains('.') {
+        vec![name.to_string()]
+    } else {
+        v.as_table()
+            .into_iter()
+            .flatten()
+            .filter(|(_, x)| x.is_table())
+            .map(|(k, _)| format!("{k}.{name}"))
+            .collect()
+    };
+    let hits: Vec<String> = candidates.into_iter().filter(|p| is_field(p)).collect();
+    match hits.len() {
+        0 => Ok(None),
+        1 => Ok(hits.into_iter().next()),
+        _ => Err(SweepError::Ambiguous {
+            name: name.to_string(),
+            paths: hits
+                .iter()
+                .map(|p| format!("`{p}`"))
+                .collect::<Vec<_>>()
+                .join(" and "),
+        }),
     }
 }
 
@@ -133,6 +156,15 @@ impl Target {
         let is_model = params.iter().any(|(p, _)| p == name);
         let setting = setting_path(settings, name)?;
         if !is_model && setting.is_none() {
+            if let Some((_, path)) = planner::settings::MOVED
+                .iter()
+                .find(|(old, _)| *old == name)
+            {
+                return Err(SweepError::Moved {
+                    name: name.to_string(),
+                    path,
+                });
+            }
             return Err(SweepError::UnknownName {
                 name: name.to_string(),
                 model: model.name().to_string(),
@@ -234,7 +266,7 @@ mod tests {
         let s = PlanSettings::default();
         assert_eq!(
             setting_path(&s, "period_max").unwrap().as_deref(),
-            Some("period_max")
+            Some("constraints.period_max")
         );
         assert_eq!(
             setting_path(&s, "t_mid").unwrap().as_deref(),
@@ -247,7 +279,18 @@ mod tests {
         // `friction` is `None` by default, so absent from the table.
         assert_eq!(
             setting_path(&s, "friction").unwrap().as_deref(),
-            Some("friction")
+            Some("constraints.friction")
+        );
+        assert_eq!(
+            setting_path(&s, "constraints.speed").unwrap().as_deref(),
+            Some("constraints.speed")
+        );
+        // A leaf name in two tables.
+        let e = setting_path(&s, "tol").unwrap_err().to_string();
+        assert!(e.contains("`solver.tol` and `verify.tol`"), "{e}");
+        assert_eq!(
+            setting_path(&s, "verify.tol").unwrap().as_deref(),
+            Some("verify.tol")
         );
         assert_eq!(setting_path(&s, "no_such_thing").unwrap(), None);
         assert_eq!(setting_path(&s, "guess.no_such").unwrap(), None);
@@ -262,15 +305,18 @@ mod tests {
         assert_eq!(s.guess.period, 2.5);
         let t = Target::resolve("friction", &m, &s).unwrap();
         t.apply(0.8, &mut m, &mut s).unwrap();
-        assert_eq!(s.friction, Some(0.8));
+        assert_eq!(s.constraints.friction, Some(0.8));
         let t = Target::resolve("grid", &m, &s).unwrap();
         t.apply(44.0, &mut m, &mut s).unwrap();
-        assert_eq!(s.grid, 44);
+        assert_eq!(s.stages.grid, 44);
         let e = t.apply(44.5, &mut m, &mut s).unwrap_err();
         assert!(e.contains("whole numbers"), "{e}");
-        let t = Target::resolve("basis", &m, &s).unwrap();
+        let t = Target::resolve("basis.kind", &m, &s).unwrap();
         t.apply_text("bspline", &mut m, &mut s).unwrap();
-        assert_eq!(s.basis, planner::BasisKind::Bspline);
+        assert_eq!(s.basis.kind, planner::BasisKind::Bspline);
+        let t = Target::resolve("hessian", &m, &s).unwrap();
+        t.apply_text("exact", &mut m, &mut s).unwrap();
+        assert_eq!(s.solver.hessian, solver::HessianApprox::Exact);
         let e = t.apply_text("cubic", &mut m, &mut s).unwrap_err();
         assert!(e.contains("cubic"), "{e}");
     }
@@ -292,5 +338,10 @@ mod tests {
             "{e}"
         );
         assert!(e.contains("q1_minus_fixed"), "{e}");
+        // A name of the old flat layout says where it went.
+        let e = Target::resolve("verify_factor", &m, &s)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`verify_factor` is now `verify.factor`"), "{e}");
     }
 }

@@ -9,10 +9,10 @@ use super::nlp::CollocationNlp;
 use super::settings::CollocationSettings;
 use super::table::STAGES;
 use super::verify::{self, CollocationVerification, DenseSample};
-use crate::settings::{Hessian, SettingsError};
+use crate::settings::SettingsError;
 use model_dsl::runtime::Model;
 use serde::Serialize;
-use solver::{HessianApprox, LinearSolverChoice, MuStrategy, Nlp, Options, Status, WarmStart};
+use solver::{MuStrategy, Nlp, Options, Status, WarmStart};
 use std::time::{Duration, Instant};
 
 /// Why a collocation plan could not run (a failed stage is a result).
@@ -189,17 +189,10 @@ pub fn options(settings: &CollocationSettings, warm: bool) -> Options {
         max_iter: settings.max_iter,
         mu_init: if warm { 1e-4 } else { 0.1 },
         mu_strategy: MuStrategy::Adaptive,
-        hessian: match settings.hessian {
-            Hessian::Exact => HessianApprox::Exact,
-            Hessian::Lbfgs => HessianApprox::LimitedMemory { memory: 20 },
-        },
+        hessian: settings.hessian,
         log: false,
         print: settings.print,
-        linear_solver: match settings.kkt {
-            super::settings::KktSolver::Auto => LinearSolverChoice::Auto,
-            super::settings::KktSolver::Dense => LinearSolverChoice::Dense,
-            super::settings::KktSolver::Sparse => LinearSolverChoice::Sparse,
-        },
+        linear_solver: settings.kkt,
         ..Options::default()
     }
 }

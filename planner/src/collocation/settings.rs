@@ -1,8 +1,9 @@
 //! Settings of the collocation transcription (`[collocation]` in a plan config).
 
 use super::layout::Scheme;
-use crate::settings::{Hessian, SettingsError};
+use crate::settings::SettingsError;
 use serde::{Deserialize, Serialize};
+use solver::{HessianApprox, LinearSolverChoice};
 
 /// What the collocation NLP minimises.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -12,18 +13,6 @@ pub enum CollocationObjective {
     Energy,
     /// `∫₀ᵀ |u|² dt / L`, `L` the step length (per distance walked).
     CostOfTransport,
-}
-
-/// The KKT back-end of the solver.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum KktSolver {
-    /// The solver's choice (sparse for large, sparse problems).
-    Auto,
-    /// Dense condensed LBLᵀ.
-    Dense,
-    /// Sparse augmented LBLᵀ.
-    Sparse,
 }
 
 /// All settings of a collocation plan. Times are in the model's time unit;
@@ -48,7 +37,7 @@ pub struct CollocationSettings {
     pub period: Option<f64>,
     /// (34) lower bound on `T` (`None`: `0.2 τ`).
     pub period_min: Option<f64>,
-    /// (34) upper bound on `T` (`None`: `10 τ`).
+    /// (34) upper bound on `T` (`None`: `4 τ`).
     pub period_max: Option<f64>,
     /// Objective.
     pub objective: CollocationObjective,
@@ -85,12 +74,13 @@ pub struct CollocationSettings {
     pub acceptable_tol: f64,
     /// Solver iteration limit per stage.
     pub max_iter: usize,
-    /// Hessian of the Lagrangian (exact is cheap here: block-local sweeps).
-    pub hessian: Hessian,
+    /// Hessian of the Lagrangian, `"exact"` or `"lbfgs"` (exact is cheap
+    /// here: block-local sweeps).
+    pub hessian: HessianApprox,
     /// Print the solver's iteration log on stdout.
     pub print: bool,
-    /// KKT back-end.
-    pub kkt: KktSolver,
+    /// KKT back-end: `"auto"`, `"dense"` or `"sparse"` (the solver's [`LinearSolverChoice`]).
+    pub kkt: LinearSolverChoice,
 }
 
 impl Default for CollocationSettings {
@@ -119,9 +109,9 @@ impl Default for CollocationSettings {
             tol: 1e-6,
             acceptable_tol: 1e-4,
             max_iter: 300,
-            hessian: Hessian::Exact,
+            hessian: HessianApprox::Exact,
             print: false,
-            kkt: KktSolver::Auto,
+            kkt: LinearSolverChoice::Auto,
         }
     }
 }
@@ -144,12 +134,18 @@ impl CollocationSettings {
             ));
         }
         if let Some(l) = self.step_length
-            && !(l > 0.0)
+            && !(l > 0.0 && l.is_finite())
         {
-            return Err(invalid("collocation.step_length", "must be > 0"));
+            return Err(invalid(
+                "collocation.step_length",
+                format!("must be finite and > 0, got {l}"),
+            ));
         }
-        if !(self.min_step > 0.0) {
-            return Err(invalid("collocation.min_step", "must be > 0"));
+        if !(self.min_step > 0.0 && self.min_step.is_finite()) {
+            return Err(invalid(
+                "collocation.min_step",
+                format!("must be finite and > 0, got {}", self.min_step),
+            ));
         }
         for (name, v) in [
             ("collocation.period", self.period),
@@ -171,43 +167,67 @@ impl CollocationSettings {
             ));
         }
         if let Some(mu) = self.friction
-            && !(mu > 0.0)
+            && !(mu > 0.0 && mu.is_finite())
         {
-            return Err(invalid("collocation.friction", "must be > 0"));
+            return Err(invalid(
+                "collocation.friction",
+                format!("must be finite and > 0, got {mu}"),
+            ));
         }
         if let Some(m) = self.ydd_margin
             && !(m > 0.0 && m < 1.0)
         {
             return Err(invalid("collocation.ydd_margin", "must lie in (0, 1)"));
         }
-        if !(self.pass_margin >= 0.0) || !(self.rate_max > 0.0) {
+        if !(self.pass_margin >= 0.0 && self.pass_margin.is_finite()) {
             return Err(invalid(
                 "collocation.pass_margin",
-                "pass_margin must be ≥ 0 and rate_max > 0",
+                format!("must be finite and ≥ 0, got {}", self.pass_margin),
+            ));
+        }
+        if !(self.rate_max > 0.0 && self.rate_max.is_finite()) {
+            return Err(invalid(
+                "collocation.rate_max",
+                format!("must be finite and > 0, got {}", self.rate_max),
             ));
         }
         if let Some(u) = self.input_max
-            && !(u > 0.0)
+            && !(u > 0.0 && u.is_finite())
         {
-            return Err(invalid("collocation.input_max", "must be > 0"));
+            return Err(invalid(
+                "collocation.input_max",
+                format!("must be finite and > 0, got {u}"),
+            ));
         }
-        if self.dense_factor < 10 {
+        if !(10..=100).contains(&self.dense_factor) {
             return Err(invalid(
                 "collocation.dense_factor",
-                "must be ≥ 10 (the issue's verification grid)",
+                format!(
+                    "need 10 ≤ dense_factor ≤ 100 (≥ 10: the verification grid; ≤ 100: memory), got {}",
+                    self.dense_factor
+                ),
             ));
         }
-        if !(self.verify_tol > 0.0) || !(self.sim_tol > 0.0) || !(self.tol > 0.0) {
-            return Err(invalid(
-                "collocation.verify_tol",
-                "verify_tol, sim_tol and tol must be > 0",
-            ));
+        for (name, v) in [
+            ("collocation.verify_tol", self.verify_tol),
+            ("collocation.sim_tol", self.sim_tol),
+            ("collocation.tol", self.tol),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(invalid(name, format!("must be finite and > 0, got {v}")));
+            }
         }
-        if !(self.acceptable_tol >= self.tol) || self.max_iter == 0 {
+        if !(self.acceptable_tol >= self.tol && self.acceptable_tol.is_finite()) {
             return Err(invalid(
                 "collocation.acceptable_tol",
-                "need acceptable_tol ≥ tol and max_iter > 0",
+                format!(
+                    "need tol ≤ acceptable_tol (finite), got {} (tol {})",
+                    self.acceptable_tol, self.tol
+                ),
             ));
+        }
+        if self.max_iter == 0 {
+            return Err(invalid("collocation.max_iter", "must be ≥ 1"));
         }
         Ok(())
     }
