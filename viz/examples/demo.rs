@@ -3,9 +3,9 @@
 
 use std::f64::consts::PI;
 
-use viz::{AnimationOptions, Figure, Plot, Series, StickFrame, VizError, write_gif};
+use viz::{AnimationOptions, Figure, Plot, Series, StickFrame};
 
-fn main() -> Result<(), VizError> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::env::args_os()
         .nth(1)
         .map(std::path::PathBuf::from)
@@ -23,7 +23,10 @@ fn main() -> Result<(), VizError> {
         .with_hline(0.0, "h >= 0")
         .with_vline(0.35, "mid-step");
     let fig = Figure::new("demo stage", vec![angles, heel], 2);
-    fig.write(&dir, "demo")?;
+    std::fs::create_dir_all(&dir)?;
+    std::fs::write(dir.join("demo.svg"), fig.to_svg())?;
+    let (w, h) = fig.default_size();
+    std::fs::write(dir.join("demo.png"), fig.to_png(w, h)?)?;
 
     // A compass gait: legs of length 1 swinging through, three steps of 0.7 s.
     let (leg, half) = (1.0, 0.3f64);
@@ -50,7 +53,7 @@ fn main() -> Result<(), VizError> {
         title: "compass gait".into(),
         ..AnimationOptions::default()
     };
-    write_gif(&dir.join("demo.gif"), &frames, &opts)?;
+    std::fs::write(dir.join("demo.gif"), viz::animate_gif(&frames, &opts)?)?;
     println!(
         "wrote {0}/demo.svg, {0}/demo.png, {0}/demo.gif",
         dir.display()

@@ -1,10 +1,8 @@
 //! Stick-figure walking animation as an animated GIF with a fixed small palette.
 
 use std::collections::HashMap;
-use std::path::Path;
 
 use crate::error::{VizError, invalid};
-use crate::io::atomic_write;
 use crate::palette::{palette, quantise};
 use crate::raster::rasterise;
 use crate::scene::{Anchor, Color, Scene, Shape};
@@ -346,17 +344,6 @@ pub fn animate_gif(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec
         }
     }
     Ok(out)
-}
-
-/// [`animate_gif`] written atomically to `path`.
-pub fn write_gif(
-    path: &Path,
-    frames: &[StickFrame],
-    opts: &AnimationOptions,
-) -> Result<(), VizError> {
-    let bytes = animate_gif(frames, opts)?;
-    atomic_write(path, &bytes)?;
-    Ok(())
 }
 
 #[cfg(test)]

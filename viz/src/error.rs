@@ -1,11 +1,8 @@
 //! The crate's error type.
 
-/// Everything that can go wrong while rendering or writing a figure or an animation.
+/// Everything that can go wrong while rendering a figure or an animation.
 #[derive(Debug, thiserror::Error)]
 pub enum VizError {
-    /// Reading or writing a file failed.
-    #[error("i/o error: {0}")]
-    Io(#[from] std::io::Error),
     /// The input (sizes, data, options) is not usable; the message says why.
     #[error("invalid input: {0}")]
     Invalid(String),

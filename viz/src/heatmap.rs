@@ -3,11 +3,8 @@
 //! legend (categories), and labelled marks. Written through the same scene,
 //! SVG, raster and atomic-write plumbing as [`crate::Figure`].
 
-use std::path::Path;
-
 use crate::error::{VizError, invalid};
 use crate::font::text_width;
-use crate::io::atomic_write;
 use crate::scene::{Anchor, Color, Scene, Shape};
 use crate::ticks::{nice_ticks, tick_labels};
 
@@ -387,20 +384,6 @@ impl Heatmap {
         self.validate()?;
         crate::plot::check_size(width, height)?;
         crate::raster::encode_png(&crate::raster::rasterise(&self.scene(width, height))?)
-    }
-
-    /// Writes `dir/stem.svg` and `dir/stem.png`, each atomically.
-    pub fn write(&self, dir: &Path, stem: &str) -> Result<(), VizError> {
-        if stem.is_empty() || stem.contains(['/', '\\']) {
-            return Err(invalid(format!("bad file stem '{stem}'")));
-        }
-        self.validate()?;
-        let (w, h) = self.default_size();
-        let png = self.to_png(w, h)?;
-        std::fs::create_dir_all(dir)?;
-        atomic_write(&dir.join(format!("{stem}.svg")), self.to_svg().as_bytes())?;
-        atomic_write(&dir.join(format!("{stem}.png")), &png)?;
-        Ok(())
     }
 }
 

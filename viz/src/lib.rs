@@ -3,10 +3,12 @@
 //! * [`Figure`] — a grid of [`Plot`] panels of [`Series`], with 1-2-5 ticks, legends, and
 //!   dashed reference lines; written as SVG ([`Figure::to_svg`]) and PNG
 //!   ([`Figure::to_png`], rasterised with tiny-skia and a built-in stroke font, so no
-//!   system fonts are needed). [`Figure::write`] writes both atomically.
-//! * [`animate_gif`] / [`write_gif`] — a stick-figure biped walking over a ticked ground line.
+//!   system fonts are needed).
+//! * [`animate_gif`] — a stick-figure biped walking over a ticked ground line (GIF bytes).
 //! * [`Heatmap`] — one coloured cell per point of a 2-D grid, colour bar or legend, marks.
-//! * [`atomic_write`] — temp file in the same directory, then rename.
+//!
+//! Everything returns bytes or text; nothing here writes files (the
+//! `output` crate does, atomically).
 //!
 //! ```
 //! use viz::{Figure, Plot, Series};
@@ -23,7 +25,6 @@ mod animation;
 mod error;
 mod font;
 mod heatmap;
-mod io;
 mod layout;
 mod palette;
 mod plot;
@@ -33,8 +34,7 @@ mod scene;
 mod svg;
 pub mod ticks;
 
-pub use animation::{AnimationOptions, Camera, StickFrame, animate_gif, write_gif};
+pub use animation::{AnimationOptions, Camera, StickFrame, animate_gif};
 pub use error::VizError;
 pub use heatmap::{ColorScale, Heatmap};
-pub use io::atomic_write;
 pub use plot::{Figure, Plot, Series};

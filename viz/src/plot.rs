@@ -128,7 +128,7 @@ impl Figure {
         (cols, rows)
     }
 
-    /// Natural size in pixels (used for the SVG and by [`Figure::write`]).
+    /// Natural size in pixels (of the SVG, and the PNG size callers use by default).
     pub fn default_size(&self) -> (u32, u32) {
         let (cols, rows) = self.grid();
         let title = if self.title.is_empty() { 0 } else { 36 };

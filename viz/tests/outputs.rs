@@ -1,16 +1,6 @@
 //! End-to-end checks of the three outputs: SVG structure, PNG decoding, GIF frame counts.
 
-use std::path::PathBuf;
-
-use viz::{
-    AnimationOptions, Camera, Figure, Plot, Series, StickFrame, VizError, animate_gif, write_gif,
-};
-
-fn scratch(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("viz-test-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+use viz::{AnimationOptions, Camera, Figure, Plot, Series, StickFrame, VizError, animate_gif};
 
 fn figure() -> Figure {
     let t: Vec<f64> = (0..=100).map(|i| i as f64 * 0.007).collect();
@@ -179,28 +169,12 @@ fn bad_figures_are_errors() {
 }
 
 #[test]
-fn write_creates_both_files_atomically() {
-    let dir = scratch("write");
-    figure().write(&dir, "stage3_q").unwrap();
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["stage3_q.png", "stage3_q.svg"]);
-    assert!(figure().write(&dir, "a/b").is_err());
-    figure().write_sized(&dir, "big", 1600, 700).unwrap();
-    let pm = tiny_skia::Pixmap::decode_png(&std::fs::read(dir.join("big.png")).unwrap()).unwrap();
+fn png_size_is_as_asked_and_svg_is_a_document() {
+    let pm = tiny_skia::Pixmap::decode_png(&figure().to_png(1600, 700).unwrap()).unwrap();
     assert_eq!((pm.width(), pm.height()), (1600, 700));
-    assert!(
-        std::fs::read_to_string(dir.join("big.svg"))
-            .unwrap()
-            .starts_with("<svg")
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(figure().to_svg().starts_with("<svg"));
 }
 
-/// A rigid compass-gait-like motion over `steps` steps of `period` seconds.
 fn walk(steps: usize, per_step: usize, period: f64) -> Vec<StickFrame> {
     let mut v = Vec::new();
     for k in 0..steps {
@@ -268,16 +242,6 @@ fn gif_frame_counts() {
     assert_eq!(decode(&animate_gif(&frames, &each).unwrap()).2.len(), 40);
     let one = animate_gif(&frames[..1], &opts).unwrap();
     assert_eq!(decode(&one).2.len(), 1);
-    let dir = scratch("gif");
-    std::fs::create_dir_all(&dir).unwrap();
-    write_gif(&dir.join("walk.gif"), &frames, &opts).unwrap();
-    assert_eq!(
-        decode(&std::fs::read(dir.join("walk.gif")).unwrap())
-            .2
-            .len(),
-        20
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
