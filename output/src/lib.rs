@@ -3,12 +3,15 @@
 //! `stageK.csv` (dense samples, through the csv crate), `stageK.json`
 //! ([`planner::report::StageReport`] through serde, plus what the caller
 //! adds, e.g. Floquet multipliers), the report-style figures (`stageK_q`,
-//! `_dq`, `_y`, `_hN`, `_u`; SVG + PNG) and `walk.gif`; every file written
+//! `_dq`, `_y`, `_hN`, `_u`; SVG + PNG) and `walk.gif`; per collocation
+//! stage `collocationK.{csv,json}` and its figures ([`collocation`]); the
+//! stage tables of both ([`table`]); every file written
 //! atomically through tempfile ([`atomic`]). Used by the CLI (`flatwalk
 //! plan`) and by the sweep's point folders, so both write the same bytes.
 #![warn(missing_docs)]
 
 pub mod atomic;
+pub mod collocation;
 pub mod figures;
 pub mod stage;
 pub mod table;
@@ -16,7 +19,7 @@ pub mod walk;
 
 pub use atomic::{Drawing, write, write_figure};
 pub use stage::{Extra, write_stage};
-pub use table::table;
+pub use table::{collocation_table, table};
 pub use walk::{walk_frames, write_animation};
 
 use std::path::PathBuf;

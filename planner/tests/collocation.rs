@@ -78,8 +78,18 @@ fn compass_gait_is_planned_and_verified_by_collocation() {
     let n = v.rows.iter().find(|r| r.name == "normal_reaction").unwrap();
     assert!(n.passed && !n.active && n.check == Check::Dense);
     assert_eq!(plan.coordinates, ["q1", "q2"]);
-    let csv = collocation::report::csv(&plan, &plan.stages[1]);
-    assert!(csv.starts_with("t,q1,q2,dq1,dq2,ddq1,ddq2,u,contact_x,contact_z,F_T,N\n"));
+    let columns = collocation::report::csv_columns(&plan.coordinates, &plan.inputs);
+    assert_eq!(
+        columns.join(","),
+        "t,q1,q2,dq1,dq2,ddq1,ddq2,u,contact_x,contact_z,F_T,N"
+    );
+    let d = &plan.stages[1].dense[3];
+    let row = collocation::report::csv_row(d);
+    assert_eq!(row.len(), columns.len());
+    assert_eq!(
+        (row[0], row[1], row[4], row[7], row[10]),
+        (d.t, d.q[0], d.dq[1], d.u[0], d.reaction[0])
+    );
 }
 
 #[test]

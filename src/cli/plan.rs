@@ -207,7 +207,7 @@ fn run_collocation<M: Model>(
     config: &PlanConfig,
     out_dir: &Path,
 ) -> Result<Outcome, CliError> {
-    use planner::collocation::{self, report};
+    use planner::collocation;
     let s = collocation::plan::resolve(model, &config.collocation);
     let staged = Staged::begin(out_dir)?;
     let out = staged.path().to_path_buf();
@@ -226,21 +226,13 @@ fn run_collocation<M: Model>(
     );
     let t0 = std::time::Instant::now();
     let plan = collocation::plan(model, &s).map_err(|e| CliError::Failed(e.to_string()))?;
-    out!("{}", report::table(&plan));
+    out!("{}", output::collocation_table(&plan));
     outln!("total plan time {:.2}s", t0.elapsed().as_secs_f64());
-    let write = |name: &str, text: &str| -> Result<(), CliError> {
-        output::write(&out.join(name), text.as_bytes()).map_err(|e| CliError::Failed(e.to_string()))
-    };
     for r in &plan.stages {
-        let k = r.stage;
-        write(&format!("collocation{k}.csv"), &report::csv(&plan, r))?;
-        let doc = serde_json::to_string_pretty(&report::json(&plan, r)).unwrap_or_default();
-        write(&format!("collocation{k}.json"), &doc)?;
-        for (stem, fig) in report::figures(&plan, r) {
-            output::write_figure(&out, &stem, &fig).map_err(|e| CliError::Failed(e.to_string()))?;
-        }
+        output::collocation::write_stage(&out, &plan, r)
+            .map_err(|e| CliError::Failed(e.to_string()))?;
         for f in &r.verification.failures {
-            outln!("  stage c{k}: {f}");
+            outln!("  stage c{}: {f}", r.stage);
         }
     }
     outln!(

@@ -1,113 +1,115 @@
-//! What a collocation plan shows: the stage table, CSV text with the model's
-//! coordinate and input names as columns, a JSON document per stage, and
-//! figures labelled with those names. Nothing here touches the disk.
+//! What a collocation plan shows, as typed values: the CSV columns (the
+//! model's coordinate and input names) and one row of numbers per dense
+//! sample, [`CollocationReport`] (the content of `collocationK.json`) and
+//! figures labelled with the model's names. Nothing here writes files: the
+//! CLI's `output` crate writes them (CSV through the csv crate, JSON
+//! through serde) and prints the stage table.
 
+use super::layout::Scheme;
 use super::plan::{CollocationPlan, CollocationStageResult};
-use serde_json::json;
+use super::sim::SimReport;
+use super::verify::{CollocationMetrics, DenseSample, RowCheck};
+use serde::Serialize;
 use viz::{Figure, Plot, Series};
 
-/// CSV header: `t`, each coordinate, `d<coord>`, `dd<coord>`, each input,
+/// CSV columns: `t`, each coordinate, `d<coord>`, `dd<coord>`, each input,
 /// `contact_x, contact_z, F_T, N`.
-pub fn csv_header(coordinates: &[String], inputs: &[String]) -> String {
+pub fn csv_columns(coordinates: &[String], inputs: &[String]) -> Vec<String> {
     let mut h = vec!["t".to_string()];
     h.extend(coordinates.iter().cloned());
     h.extend(coordinates.iter().map(|c| format!("d{c}")));
     h.extend(coordinates.iter().map(|c| format!("dd{c}")));
     h.extend(inputs.iter().cloned());
     h.extend(["contact_x", "contact_z", "F_T", "N"].map(String::from));
-    h.join(",")
+    h
 }
 
-/// The dense samples of one stage as CSV text.
-pub fn csv(plan: &CollocationPlan, r: &CollocationStageResult) -> String {
-    let mut t = csv_header(&plan.coordinates, &plan.inputs);
-    t.push('\n');
-    for d in &r.dense {
-        let v: Vec<f64> = std::iter::once(d.t)
-            .chain(d.q.iter().copied())
-            .chain(d.dq.iter().copied())
-            .chain(d.ddq.iter().copied())
-            .chain(d.u.iter().copied())
-            .chain(d.contact)
-            .chain(d.reaction)
-            .collect();
-        let line: Vec<String> = v.iter().map(|x| format!("{x:.10e}")).collect();
-        t.push_str(&line.join(","));
-        t.push('\n');
-    }
-    t
+/// One dense sample as a CSV row, in the order of [`csv_columns`].
+pub fn csv_row(d: &DenseSample) -> Vec<f64> {
+    std::iter::once(d.t)
+        .chain(d.q.iter().copied())
+        .chain(d.dq.iter().copied())
+        .chain(d.ddq.iter().copied())
+        .chain(d.u.iter().copied())
+        .chain(d.contact)
+        .chain(d.reaction)
+        .collect()
 }
 
-/// The JSON document of one stage (everything but the dense samples).
-pub fn json(plan: &CollocationPlan, r: &CollocationStageResult) -> serde_json::Value {
-    json!({
-        "transcription": "collocation",
-        "model": plan.model,
-        "coordinates": plan.coordinates,
-        "inputs": plan.inputs,
-        "scheme": plan.layout.scheme,
-        "intervals": plan.layout.intervals,
-        "stage": r.stage,
-        "name": r.name,
-        "status": format!("{:?}", r.status),
-        "converged": r.status.is_success(),
-        "verified": r.verification.passed,
-        "feasible": r.feasible(),
-        "iterations": r.iterations,
-        "solve_time_s": r.solve_time.as_secs_f64(),
-        "objective": r.objective,
-        "metrics": r.verification.metrics,
-        "rows": r.verification.rows,
-        "simulation": r.verification.sim,
-        "failures": r.verification.failures,
-        "x": r.x,
-    })
+/// One collocation stage as `collocationK.json` holds it (everything but the
+/// dense samples, which are in `collocationK.csv`).
+#[derive(Clone, Debug, Serialize)]
+pub struct CollocationReport<'a> {
+    /// Always `"collocation"`.
+    pub transcription: &'static str,
+    /// Model name.
+    pub model: &'a str,
+    /// Coordinate names.
+    pub coordinates: &'a [String],
+    /// Input names.
+    pub inputs: &'a [String],
+    /// Collocation scheme.
+    pub scheme: Scheme,
+    /// Intervals.
+    pub intervals: usize,
+    /// Stage index.
+    pub stage: usize,
+    /// Stage name.
+    pub name: &'static str,
+    /// Solver status by its Rust name (`Solved`, `MaxIterations`, …).
+    pub status: String,
+    /// The solver converged.
+    pub converged: bool,
+    /// The gait passed verification.
+    pub verified: bool,
+    /// Converged and verified.
+    pub feasible: bool,
+    /// Solver iterations.
+    pub iterations: usize,
+    /// Solve time (s).
+    pub solve_time_s: f64,
+    /// The objective's value.
+    pub objective: f64,
+    /// Measured numbers.
+    pub metrics: &'a CollocationMetrics,
+    /// Every table row's verification.
+    pub rows: &'a [RowCheck],
+    /// The re-simulation.
+    pub simulation: &'a SimReport,
+    /// The checks that failed.
+    pub failures: &'a [String],
+    /// The decision vector.
+    pub x: &'a [f64],
 }
 
-/// The stage table.
-pub fn table(plan: &CollocationPlan) -> String {
-    let mut t = format!(
-        "{:<24} {:<24} {:>5} {:>8} {:>12} {:>7} {:>7} {:>9} {:>9}  {}\n",
-        "stage",
-        "status",
-        "iter",
-        "time[s]",
-        "objective",
-        "T",
-        "L",
-        "sim dev",
-        "periodic",
-        "verification"
-    );
-    for r in &plan.stages {
+impl<'a> CollocationReport<'a> {
+    /// The report of stage `r` of `plan`.
+    pub fn new(plan: &'a CollocationPlan, r: &'a CollocationStageResult) -> Self {
         let v = &r.verification;
-        let ver = if r.feasible() {
-            "feasible (verified)".to_string()
-        } else if v.passed {
-            "verified, not converged".to_string()
-        } else {
-            format!(
-                "FAILED: {}",
-                v.failures.first().cloned().unwrap_or_default()
-            )
-        };
-        t.push_str(&format!(
-            "{:<24} {:<24} {:>5} {:>8.3} {:>12.5e} {:>7.4} {:>7.4} {:>9.2e} {:>9.2e}  {}\n",
-            r.name,
-            format!("{:?}", r.status),
-            r.iterations,
-            r.solve_time.as_secs_f64(),
-            r.objective,
-            v.metrics.period,
-            v.metrics.step_length,
-            v.sim.max_deviation,
-            v.sim.periodicity_error,
-            ver
-        ));
+        Self {
+            transcription: "collocation",
+            model: &plan.model,
+            coordinates: &plan.coordinates,
+            inputs: &plan.inputs,
+            scheme: plan.layout.scheme,
+            intervals: plan.layout.intervals,
+            stage: r.stage,
+            name: r.name,
+            status: format!("{:?}", r.status),
+            converged: r.status.is_success(),
+            verified: v.passed,
+            feasible: r.feasible(),
+            iterations: r.iterations,
+            solve_time_s: r.solve_time.as_secs_f64(),
+            objective: r.objective,
+            metrics: &v.metrics,
+            rows: &v.rows,
+            simulation: &v.sim,
+            failures: &v.failures,
+            x: &r.x,
+        }
     }
-    t
 }
-
 /// Figures of one stage, `(stem, figure)`: coordinates, rates, inputs,
 /// contact point and reaction, each series named after the model's names.
 pub fn figures(plan: &CollocationPlan, r: &CollocationStageResult) -> Vec<(String, Figure)> {
