@@ -86,7 +86,9 @@ pub struct Verification {
     pub metrics: Metrics,
 }
 
-/// Dense samples, simulation and verification of `x` as a `stage` gait.
+/// Dense samples, simulation and verification of `x` as a `stage` gait:
+/// the dense grid ([`samples::dense`]), the re-simulation, the
+/// [`Metrics`] measured on both and the stage's checks of them.
 pub fn verify<M: Model>(
     model: &M,
     settings: &PlanSettings,
@@ -97,6 +99,72 @@ pub fn verify<M: Model>(
     let basis = gait::Basis::from_settings(settings);
     let (g, dense) = samples::dense(model, &basis, x, n)?;
     let sim = simulate::simulate(model, &g, &SimOptions::default())?;
+    let m = metrics(model, stage, x, n, &g, &dense, &sim);
+    let mut failures = Vec::new();
+    let mut check = |ok: bool, what: String| {
+        if !ok {
+            failures.push(what);
+        }
+    };
+    check_every_stage(settings, stage, x, &m, &dense, &sim, &mut check);
+    if stage.swing() {
+        check_swing(settings, &m, &mut check);
+    }
+    if stage.contact() {
+        check_contact(settings, &m, &sim, &mut check);
+    }
+    Ok((
+        dense,
+        sim,
+        Verification {
+            passed: failures.is_empty(),
+            failures,
+            metrics: m,
+        },
+    ))
+}
+
+/// The largest (`max`) or smallest value of `it`; NaN if any value is NaN
+/// (so a NaN never passes a check; before the split a NaN followed by a
+/// number was dropped), `∓∞` if `it` is empty.
+fn extreme(it: impl Iterator<Item = f64>, max: bool) -> f64 {
+    it.fold(
+        if max {
+            f64::NEG_INFINITY
+        } else {
+            f64::INFINITY
+        },
+        |a, v| {
+            if a.is_nan() || v.is_nan() {
+                f64::NAN
+            } else if max {
+                a.max(v)
+            } else {
+                a.min(v)
+            }
+        },
+    )
+}
+
+fn max_of(it: impl Iterator<Item = f64>) -> f64 {
+    extreme(it, true)
+}
+
+fn min_of(it: impl Iterator<Item = f64>) -> f64 {
+    extreme(it, false)
+}
+
+/// What verification measures on the dense samples (`n` intervals), the
+/// gait's impact and the re-simulation.
+fn metrics<M: Model>(
+    model: &M,
+    stage: Stage,
+    x: &[f64],
+    n: usize,
+    g: &gait::Gait<f64>,
+    dense: &[Sample],
+    sim: &SimResult,
+) -> Metrics {
     let period = x[gait::PERIOD];
     let t_mid = x[gait::T_MID];
     let t_r = if stage.swing() {
@@ -104,94 +172,71 @@ pub fn verify<M: Model>(
     } else {
         0.0
     };
-    let tol = settings.verify.tol;
-    let fold = |it: &mut dyn Iterator<Item = f64>, max: bool| {
-        it.fold(
-            if max {
-                f64::NEG_INFINITY
-            } else {
-                f64::INFINITY
-            },
-            |a, v| {
-                if v.is_nan() {
-                    f64::NAN
-                } else if max {
-                    a.max(v)
-                } else {
-                    a.min(v)
-                }
-            },
-        )
-    };
     let interior = |s: &&Sample| s.t > 1e-12 && s.t < period - 1e-12;
     let l = step_length(model, &g.pre.0);
+    // Trapezoid rule on the dense grid.
     let energy: f64 = dense
         .windows(2)
         .map(|p| 0.5 * (p[1].t - p[0].t) * (p[0].u * p[0].u + p[1].u * p[1].u))
         .sum();
     let mid = dense
         .iter()
-        .min_by(|a, b| (a.t - t_mid).abs().total_cmp(&(b.t - t_mid).abs()))
-        .cloned();
+        .min_by(|a, b| (a.t - t_mid).abs().total_cmp(&(b.t - t_mid).abs()));
     let phi0 = dense.first().map(Sample::swing_angle).unwrap_or(f64::NAN);
     let imp = &g.impact;
-    let m = Metrics {
+    Metrics {
         dense_intervals: n,
         period,
         t_mid,
         step_length: l,
         speed: l / period,
         q_minus: g.pre.0,
-        max_ydd: fold(&mut dense.iter().map(|s| s.y[2].abs()), true),
-        min_h: fold(&mut dense.iter().filter(interior).map(|s| s.h), false),
-        min_normal: fold(&mut dense.iter().map(|s| s.normal), false),
-        max_dq1: fold(&mut dense.iter().map(|s| s.dq[0]), true),
+        max_ydd: max_of(dense.iter().map(|s| s.y[2].abs())),
+        min_h: min_of(dense.iter().filter(interior).map(|s| s.h)),
+        min_normal: min_of(dense.iter().map(|s| s.normal)),
+        max_dq1: max_of(dense.iter().map(|s| s.dq[0])),
         t_reversal: t_r,
-        min_swing_rate: fold(
-            &mut dense.iter().filter(|s| s.t >= t_r).map(Sample::swing_rate),
-            false,
-        ),
-        max_back_rate: fold(
-            &mut dense.iter().filter(|s| s.t <= t_r).map(Sample::swing_rate),
-            true,
-        ),
-        back_swing: phi0 - fold(&mut dense.iter().map(Sample::swing_angle), false),
+        min_swing_rate: min_of(dense.iter().filter(|s| s.t >= t_r).map(Sample::swing_rate)),
+        max_back_rate: max_of(dense.iter().filter(|s| s.t <= t_r).map(Sample::swing_rate)),
+        back_swing: phi0 - min_of(dense.iter().map(Sample::swing_angle)),
         q_at_mid: mid
             .map(|s| [s.q[0], s.swing_angle()])
             .unwrap_or([f64::NAN; 2]),
-        required_friction: fold(
-            &mut dense.iter().map(|s| s.tangential.abs() / s.normal),
-            true,
-        ),
+        required_friction: max_of(dense.iter().map(|s| s.tangential.abs() / s.normal)),
         impulse: imp.impulse,
         impact_friction: imp.impulse[0].abs() / imp.impulse[1],
         lift_off_velocity: imp.trailing_foot_velocity[1],
         swing_rate_after_impact: imp.dq_plus[0] + imp.dq_plus[1],
         energy,
         cost_of_transport: energy / l,
-        max_u: fold(&mut dense.iter().map(|s| s.u.abs()), true),
-        node_residual: fold(&mut g.node_residuals().iter().map(|r| r.abs()), true),
+        max_u: max_of(dense.iter().map(|s| s.u.abs())),
+        node_residual: max_of(g.node_residuals().iter().map(|r| r.abs())),
         sim_max_deviation: sim.max_deviation,
         sim_period_error: sim.period_error,
         sim_periodicity_error: sim.periodicity_error,
-    };
-    let mut fails = Vec::new();
-    let mut check = |ok: bool, what: String| {
-        if !ok {
-            fails.push(what);
-        }
-    };
+    }
+}
+
+/// Checks of every stage: real states, (40), the node conditions, a fixed
+/// step length or speed, the re-simulation (stages with an objective), (38)
+/// where the stage imposes it.
+fn check_every_stage(
+    settings: &PlanSettings,
+    stage: Stage,
+    x: &[f64],
+    m: &Metrics,
+    dense: &[Sample],
+    sim: &SimResult,
+    check: &mut impl FnMut(bool, String),
+) {
+    let (c, tol) = (&settings.constraints, settings.verify.tol);
     let finite = dense
         .iter()
         .all(|s| s.q.iter().chain(&s.dq).chain([&s.u]).all(|v| v.is_finite()));
     check(finite, "states are not real (|ÿ| ≥ 1 somewhere)".into());
     check(
-        m.max_ydd <= 1.0 - settings.constraints.ydd_margin + tol,
-        format!(
-            "(40) max|ÿ| = {:.6} > {:.6}",
-            m.max_ydd,
-            1.0 - settings.constraints.ydd_margin
-        ),
+        m.max_ydd <= 1.0 - c.ydd_margin + tol,
+        format!("(40) max|ÿ| = {:.6} > {:.6}", m.max_ydd, 1.0 - c.ydd_margin),
     );
     check(
         m.node_residual <= tol,
@@ -200,14 +245,14 @@ pub fn verify<M: Model>(
             m.node_residual
         ),
     );
-    if let Some(q) = settings.constraints.q1_minus_fixed {
+    if let Some(q) = c.q1_minus_fixed {
         let got = x[gait::Q1_MINUS];
         check(
             (got - q).abs() <= tol,
             format!("step length: q1⁻ = {got:.6} ≠ {q}"),
         );
     }
-    if let Some(v) = settings.constraints.speed {
+    if let Some(v) = c.speed {
         check(
             (m.speed - v).abs() <= tol,
             format!("speed: L/T = {:.6} ≠ {v}", m.speed),
@@ -233,64 +278,82 @@ pub fn verify<M: Model>(
     if let Some((t, why)) = &sim.stopped {
         check(false, format!("re-simulation stopped at t = {t:.4}: {why}"));
     }
-    if stage.swing() {
+}
+
+/// (41) as meant: the swing leg moves back until `t_r`, then forward.
+fn check_swing(settings: &PlanSettings, m: &Metrics, check: &mut impl FnMut(bool, String)) {
+    let tol = settings.verify.tol;
+    check(
+        m.min_swing_rate >= -tol,
+        format!("(41) min φ̇ on [t_r, T] = {:.3e} < 0", m.min_swing_rate),
+    );
+    check(
+        m.max_back_rate <= tol,
+        format!("(41) max φ̇ on [0, t_r] = {:.3e} > 0", m.max_back_rate),
+    );
+}
+
+/// The final stage's contact checks: no early touch-down, (36), (37), (39),
+/// impact validity and friction.
+fn check_contact(
+    settings: &PlanSettings,
+    m: &Metrics,
+    sim: &SimResult,
+    check: &mut impl FnMut(bool, String),
+) {
+    let (c, tol) = (&settings.constraints, settings.verify.tol);
+    check(
+        sim.early_contacts.is_empty(),
+        format!(
+            "simulated swing foot touches down early at t = {:?}",
+            sim.early_contacts
+        ),
+    );
+    check(
+        m.min_normal >= -tol,
+        format!("(36) min N = {:.3e} < 0", m.min_normal),
+    );
+    check(
+        m.min_h >= -tol,
+        format!("(37) min h = {:.3e} < 0 (tolerance {tol:.0e})", m.min_h),
+    );
+    check(
+        m.q_at_mid[0].abs() <= c.q1_mid_max,
+        format!("(39) |q_m1| = {:.3e}", m.q_at_mid[0]),
+    );
+    check(
+        m.impulse[1] > 0.0,
+        format!("impact normal impulse {:.3e} ≤ 0", m.impulse[1]),
+    );
+    check(
+        m.lift_off_velocity >= -tol,
+        format!(
+            "trailing foot does not lift off (ż = {:.3e})",
+            m.lift_off_velocity
+        ),
+    );
+    if let Some(mu) = c.friction {
         check(
-            m.min_swing_rate >= -tol,
-            format!("(41) min φ̇ on [t_r, T] = {:.3e} < 0", m.min_swing_rate),
-        );
-        check(
-            m.max_back_rate <= tol,
-            format!("(41) max φ̇ on [0, t_r] = {:.3e} > 0", m.max_back_rate),
-        );
-    }
-    if stage.contact() {
-        check(
-            sim.early_contacts.is_empty(),
+            m.required_friction <= mu + tol && m.impact_friction <= mu + tol,
             format!(
-                "simulated swing foot touches down early at t = {:?}",
-                sim.early_contacts
+                "friction needs {:.3}/{:.3} > μ = {mu}",
+                m.required_friction, m.impact_friction
             ),
         );
-        check(
-            m.min_normal >= -tol,
-            format!("(36) min N = {:.3e} < 0", m.min_normal),
-        );
-        check(
-            m.min_h >= -tol,
-            format!("(37) min h = {:.3e} < 0 (tolerance {tol:.0e})", m.min_h),
-        );
-        check(
-            m.q_at_mid[0].abs() <= settings.constraints.q1_mid_max,
-            format!("(39) |q_m1| = {:.3e}", m.q_at_mid[0]),
-        );
-        check(
-            m.impulse[1] > 0.0,
-            format!("impact normal impulse {:.3e} ≤ 0", m.impulse[1]),
-        );
-        check(
-            m.lift_off_velocity >= -tol,
-            format!(
-                "trailing foot does not lift off (ż = {:.3e})",
-                m.lift_off_velocity
-            ),
-        );
-        if let Some(mu) = settings.constraints.friction {
-            check(
-                m.required_friction <= mu + tol && m.impact_friction <= mu + tol,
-                format!(
-                    "friction needs {:.3}/{:.3} > μ = {mu}",
-                    m.required_friction, m.impact_friction
-                ),
-            );
-        }
     }
-    Ok((
-        dense,
-        sim,
-        Verification {
-            passed: fails.is_empty(),
-            failures: fails,
-            metrics: m,
-        },
-    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn extremes_propagate_nan_so_it_never_passes_a_check() {
+        assert_eq!(max_of([1.0, -2.0, 3.0].into_iter()), 3.0);
+        assert_eq!(min_of([1.0, -2.0, 3.0].into_iter()), -2.0);
+        assert!(max_of([1.0, f64::NAN, 3.0].into_iter()).is_nan());
+        assert!(min_of([f64::NAN, 1.0].into_iter()).is_nan());
+        assert_eq!(max_of(std::iter::empty()), f64::NEG_INFINITY);
+        assert_eq!(min_of(std::iter::empty()), f64::INFINITY);
+    }
 }
