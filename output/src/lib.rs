@@ -5,7 +5,7 @@
 //! adds, e.g. Floquet multipliers), the report-style figures (`stageK_q`,
 //! `_dq`, `_y`, `_hN`, `_u`; SVG + PNG) and `walk.gif`; per collocation
 //! stage `collocationK.{csv,json}` and its figures ([`collocation`]); the
-//! stage tables of both ([`table`]); every file written
+//! stage tables of both ([`table()`], [`collocation_table`]); every file written
 //! atomically through tempfile ([`atomic`]). Used by the CLI (`flatwalk
 //! plan`) and by the sweep's point folders, so both write the same bytes.
 #![warn(missing_docs)]
