@@ -207,7 +207,7 @@ fn run_collocation<M: Model>(
     config: &PlanConfig,
     out_dir: &Path,
 ) -> Result<Outcome, CliError> {
-    use planner::collocation::{self, report};
+    use planner::collocation;
     let s = collocation::plan::resolve(model, &config.collocation);
     let staged = Staged::begin(out_dir)?;
     let out = staged.path().to_path_buf();
@@ -226,21 +226,13 @@ fn run_collocation<M: Model>(
     );
     let t0 = std::time::Instant::now();
     let plan = collocation::plan(model, &s).map_err(|e| CliError::Failed(e.to_string()))?;
-    out!("{}", report::table(&plan));
+    out!("{}", output::collocation_table(&plan));
     outln!("total plan time {:.2}s", t0.elapsed().as_secs_f64());
-    let write = |name: &str, text: &str| -> Result<(), CliError> {
-        output::write(&out.join(name), text.as_bytes()).map_err(|e| CliError::Failed(e.to_string()))
-    };
     for r in &plan.stages {
-        let k = r.stage;
-        write(&format!("collocation{k}.csv"), &report::csv(&plan, r))?;
-        let doc = serde_json::to_string_pretty(&report::json(&plan, r)).unwrap_or_default();
-        write(&format!("collocation{k}.json"), &doc)?;
-        for (stem, fig) in report::figures(&plan, r) {
-            output::write_figure(&out, &stem, &fig).map_err(|e| CliError::Failed(e.to_string()))?;
-        }
+        output::collocation::write_stage(&out, &plan, r)
+            .map_err(|e| CliError::Failed(e.to_string()))?;
         for f in &r.verification.failures {
-            outln!("  stage c{k}: {f}");
+            outln!("  stage c{}: {f}", r.stage);
         }
     }
     outln!(
@@ -266,16 +258,17 @@ fn run_flat<M: Model>(
     let out = staged.path().to_path_buf();
     outln!(
         "flat transcription: {}, grid {} (verification {}x), objective {:?}",
-        match settings.basis {
-            planner::BasisKind::Fourier => format!("{} Fourier terms", settings.fourier_terms),
+        match settings.basis.kind {
+            planner::BasisKind::Fourier =>
+                format!("{} Fourier terms", settings.basis.fourier_terms),
             planner::BasisKind::Bspline => format!(
                 "B-spline basis ({} quintic segments, node data as 12 equality rows)",
-                settings.spline_segments
+                settings.basis.spline_segments
             ),
         },
-        settings.grid,
-        settings.verify_factor,
-        settings.objective
+        settings.stages.grid,
+        settings.verify.factor,
+        settings.stages.objective
     );
     outln!("{}", describe_defaults(settings));
     let t0 = std::time::Instant::now();
@@ -340,7 +333,8 @@ fn run_flat<M: Model>(
     })
 }
 
-fn describe_defaults(s: &PlanSettings) -> String {
+fn describe_defaults(settings: &PlanSettings) -> String {
+    let s = &settings.constraints;
     let step = match (s.q1_minus_fixed, s.speed) {
         (Some(q), _) => format!(
             "step length fixed by q1- = {q} (L = {:.4})",
@@ -355,12 +349,12 @@ fn describe_defaults(s: &PlanSettings) -> String {
         "  {step}; T <= {}; |ydd| <= {}; swing: back until t_r, then forward (t_r {}); scuffing: q_m pinned to (0, pi) in the final stage, 2 dq1 + dq2 >= {} at t_m, h >= 0 elsewhere (dense tolerance {:.0e})",
         s.period_max,
         1.0 - s.ydd_margin,
-        if s.swing_reversal_free {
+        if settings.stages.swing_reversal_free {
             "a variable"
         } else {
             "fixed from the previous stage"
         },
         s.pass_margin,
-        s.verify_tol
+        settings.verify.tol
     )
 }
