@@ -4,7 +4,7 @@
 //!
 //! For each q1⁻ and several starts (guessed periods, both bases) it runs the
 //! staged flat plan up to stage 3 with the planner's adaptive swing homotopy
-//! (`swing_homotopy`): stage 3's rows (34)–(41 as meant) with the swing rows
+//! (`stages.swing_homotopy`): stage 3's rows (34)–(41 as meant) with the swing rows
 //! relaxed by `r` (φ̇ ≤ r before the reversal, φ̇ ≥ −r after it), `r`
 //! brought from the stage-2 gait's own violation towards 0, halving a step
 //! that fails. The smallest `r` at which the solver converged is printed
@@ -42,12 +42,10 @@ fn main() {
         let mut best = f64::INFINITY;
         for basis in [BasisKind::Fourier, BasisKind::Bspline] {
             for period in [1.5, 2.0, 2.5] {
-                let mut s = PlanSettings {
-                    q1_minus_fixed: Some(q1),
-                    swing_homotopy: 8,
-                    basis,
-                    ..PlanSettings::default()
-                };
+                let mut s = PlanSettings::default();
+                s.constraints.q1_minus_fixed = Some(q1);
+                s.stages.swing_homotopy = 8;
+                s.basis.kind = basis;
                 s.guess.period = period;
                 s.guess.t_mid = period / 2.0;
                 let (least, solves, iters, status) = match planner::plan(&model, &s, stages) {

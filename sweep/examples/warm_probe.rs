@@ -18,14 +18,12 @@ fn main() {
     };
     let mut model = models::Biped2::default();
     model.set_parameter("eps", *eps).expect("eps in (0, 0.5)");
-    let mut settings = PlanSettings {
-        max_iter: 250,
-        ..PlanSettings::default()
-    };
+    let mut settings = PlanSettings::default();
+    settings.solver.max_iter = 250;
     let mut seed = None;
     for (k, &v) in values.iter().enumerate() {
         if name == "q1" {
-            settings.q1_minus_fixed = Some(v);
+            settings.constraints.q1_minus_fixed = Some(v);
         } else {
             model.set_parameter("eps", v).expect("eps in (0, 0.5)");
         }
