@@ -127,7 +127,7 @@ pub fn verify<M: Model>(
 /// The largest (`max`) or smallest value of `it`; NaN if any value is NaN
 /// (so a NaN never passes a check; before the split a NaN followed by a
 /// number was dropped), `∓∞` if `it` is empty.
-fn extreme(it: impl Iterator<Item = f64>, max: bool) -> f64 {
+pub(crate) fn extreme(it: impl Iterator<Item = f64>, max: bool) -> f64 {
     it.fold(
         if max {
             f64::NEG_INFINITY

@@ -13,6 +13,7 @@ use super::nlp::CollocationNlp;
 use super::settings::CollocationSettings;
 use super::sim::{self, SimReport};
 use super::table::{self, Check, PointState, Where};
+use crate::verify::extreme;
 use model_dsl::runtime::Model;
 use serde::Serialize;
 use solver::Nlp;
@@ -228,24 +229,6 @@ pub fn verify<M: Model>(
             sim.early_contacts
         ));
     }
-    let fold = |it: &mut dyn Iterator<Item = f64>, max: bool| {
-        it.fold(
-            if max {
-                f64::NEG_INFINITY
-            } else {
-                f64::INFINITY
-            },
-            |a, v| {
-                if v.is_nan() || a.is_nan() {
-                    f64::NAN
-                } else if max {
-                    a.max(v)
-                } else {
-                    a.min(v)
-                }
-            },
-        )
-    };
     let energy: f64 = dense
         .windows(2)
         .map(|w| {
@@ -266,17 +249,11 @@ pub fn verify<M: Model>(
         speed: l_step / period,
         energy,
         cost_of_transport: energy / l_step,
-        max_u: fold(
-            &mut dense.iter().flat_map(|s| s.u.iter().map(|v| v.abs())),
-            true,
-        ),
-        min_height: fold(
-            &mut dense.iter().filter(interior).map(|s| s.contact[1]),
-            false,
-        ),
-        min_normal: fold(&mut dense.iter().map(|s| s.reaction[1]), false),
-        required_friction: fold(
-            &mut dense.iter().map(|s| s.reaction[0].abs() / s.reaction[1]),
+        max_u: extreme(dense.iter().flat_map(|s| s.u.iter().map(|v| v.abs())), true),
+        min_height: extreme(dense.iter().filter(interior).map(|s| s.contact[1]), false),
+        min_normal: extreme(dense.iter().map(|s| s.reaction[1]), false),
+        required_friction: extreme(
+            dense.iter().map(|s| s.reaction[0].abs() / s.reaction[1]),
             true,
         ),
         impulse: imp.impulse,
