@@ -69,12 +69,10 @@ impl Schedule {
     /// The schedule of `grid` with chains along axis `chain`; `base` is that
     /// axis's base value, if any.
     pub fn new(grid: &Grid, chain: usize, base: Option<f64>) -> Self {
-        let axis = &grid.axes[chain.min(grid.axes.len() - 1)];
+        let chain = chain.min(grid.axes.len() - 1);
+        let axis = &grid.axes[chain];
         let n = axis.count;
-        let stride: usize = grid.axes[chain.min(grid.axes.len() - 1) + 1..]
-            .iter()
-            .map(|a| a.count)
-            .product();
+        let stride: usize = grid.axes[chain + 1..].iter().map(|a| a.count).product();
         let (lo, hi) = (axis.start.min(axis.stop), axis.start.max(axis.stop));
         let root = match base {
             Some(b) if b >= lo && b <= hi => (0..n)

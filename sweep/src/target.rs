@@ -76,6 +76,18 @@ fn with_leaf(settings: &PlanSettings, path: &str, x: Value) -> Result<PlanSettin
         .map_err(|e| e.to_string().trim().to_string())
 }
 
+/// `name` matches every one of the dotted `paths`.
+fn ambiguous(name: &str, paths: &[impl std::fmt::Display]) -> SweepError {
+    SweepError::Ambiguous {
+        name: name.to_string(),
+        paths: paths
+            .iter()
+            .map(|p| format!("`{p}`"))
+            .collect::<Vec<_>>()
+            .join(" and "),
+    }
+}
+
 /// The dotted path of plan setting `name` (a path, or a unique leaf name),
 /// `Ok(None)` if it is none; an error if a leaf name is ambiguous.
 pub fn setting_path(settings: &PlanSettings, name: &str) -> Result<Option<String>, SweepError> {
@@ -94,16 +106,7 @@ pub fn setting_path(settings: &PlanSettings, name: &str) -> Result<Option<String
         match hits.len() {
             1 => return Ok(Some(hits[0].clone())),
             0 => {}
-            _ => {
-                return Err(SweepError::Ambiguous {
-                    name: name.to_string(),
-                    paths: hits
-                        .iter()
-                        .map(|p| format!("`{p}`"))
-                        .collect::<Vec<_>>()
-                        .join(" and "),
-                });
-            }
+            _ => return Err(ambiguous(name, &hits)),
         }
     }
     // Not in the serialised table: an optional setting that is unset
@@ -127,14 +130,7 @@ pub fn setting_path(settings: &PlanSettings, name: &str) -> Result<Option<String
     match hits.len() {
         0 => Ok(None),
         1 => Ok(hits.into_iter().next()),
-        _ => Err(SweepError::Ambiguous {
-            name: name.to_string(),
-            paths: hits
-                .iter()
-                .map(|p| format!("`{p}`"))
-                .collect::<Vec<_>>()
-                .join(" and "),
-        }),
+        _ => Err(ambiguous(name, &hits)),
     }
 }
 
