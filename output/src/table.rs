@@ -118,9 +118,10 @@ pub fn table(results: &[StageResult]) -> String {
 
 /// The collocation transcription's stage table.
 pub fn collocation_table(plan: &CollocationPlan) -> String {
-    const COLUMNS: [Column; 9] = [
+    const COLUMNS: [Column; 10] = [
         ("stage", 24, Fmt::Left),
         ("status", 24, Fmt::Left),
+        ("N", 4, Fmt::Right),
         ("iter", 5, Fmt::Right),
         ("time[s]", 8, Fmt::Fixed(3)),
         ("objective", 12, Fmt::Exp(5)),
@@ -138,6 +139,7 @@ pub fn collocation_table(plan: &CollocationPlan) -> String {
                 vec![
                     Cell::Text(r.name.to_string()),
                     Cell::Text(format!("{:?}", r.status)),
+                    Cell::Text(r.layout.intervals.to_string()),
                     Cell::Text(r.iterations.to_string()),
                     Cell::Num(r.solve_time.as_secs_f64()),
                     Cell::Num(r.objective),

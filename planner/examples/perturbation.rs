@@ -18,6 +18,8 @@ struct Outcome {
     iterations: usize,
     seconds: f64,
     objective: f64,
+    /// Why the final stage did not verify (empty when it did).
+    failures: Vec<String>,
 }
 
 fn collocation_case(eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64) -> Outcome {
@@ -47,6 +49,12 @@ fn collocation_case(eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64) -> Ou
     match collocation::plan(&m, &s) {
         Ok(p) => {
             let last = p.stages.last().expect("stage");
+            let refined: usize = p.stages.iter().map(|r| r.refinements).sum();
+            let label = if refined > 0 {
+                format!("{label} ->N={}", last.layout.intervals)
+            } else {
+                label
+            };
             Outcome {
                 label,
                 status: format!("{:?}", last.status),
@@ -54,6 +62,7 @@ fn collocation_case(eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64) -> Ou
                 iterations: p.stages.iter().map(|r| r.iterations).sum(),
                 seconds: t0.elapsed().as_secs_f64(),
                 objective: last.objective,
+                failures: last.verification.failures.clone(),
             }
         }
         Err(e) => Outcome {
@@ -63,6 +72,7 @@ fn collocation_case(eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64) -> Ou
             iterations: 0,
             seconds: t0.elapsed().as_secs_f64(),
             objective: f64::NAN,
+            failures: vec![],
         },
     }
 }
@@ -84,6 +94,7 @@ fn flat_case(eps: f64, q1: f64) -> Outcome {
                 iterations: r.iter().map(|x| x.iterations).sum(),
                 seconds: t0.elapsed().as_secs_f64(),
                 objective: last.objective,
+                failures: last.verification.failures.clone(),
             }
         }
         Err(e) => Outcome {
@@ -93,6 +104,7 @@ fn flat_case(eps: f64, q1: f64) -> Outcome {
             iterations: 0,
             seconds: t0.elapsed().as_secs_f64(),
             objective: f64::NAN,
+            failures: vec![],
         },
     }
 }
@@ -135,6 +147,9 @@ fn main() {
             "{:<52} {:<26} {:>8} {:>6} {:>8.3} {:>12.5e}",
             o.label, o.status, o.verified, o.iterations, o.seconds, o.objective
         );
+        for f in &o.failures {
+            println!("    {f}");
+        }
         out.push(o);
     }
     let ok = out.iter().filter(|o| o.verified).count();

@@ -155,3 +155,50 @@ fn eps_in_a_plan_config_says_where_it_went() {
     let c = planner::PlanConfig::from_toml("[model]\neps = 0.1\n").unwrap();
     assert_eq!(c.model, vec![("eps".to_string(), 0.1)]);
 }
+
+#[test]
+fn a_grid_too_coarse_for_the_verification_is_refined_until_it_passes() {
+    // The trapezoid rule's O(h²) error: on 8 intervals biped2's step
+    // converges but its re-simulation misses the tolerance; doubling the
+    // grid (the interpolant carried over) removes it.
+    let mut m = models::Biped2::default();
+    m.set_parameter("eps", 0.07).expect("eps");
+    let coarse = CollocationSettings {
+        scheme: collocation::Scheme::Trapezoid,
+        intervals: 8,
+        max_intervals: 8,
+        step_length: Some(0.2),
+        period_min: Some(0.5),
+        period_max: Some(3.0),
+        stance_rate: true,
+        ydd_margin: Some(0.02),
+        ..CollocationSettings::default()
+    };
+    let plan = collocation::plan(&m, &coarse).expect("plan runs");
+    let last = plan.stages.last().expect("stages");
+    assert!(last.status.is_success(), "{:?}", last.status);
+    assert!(!last.verification.passed, "8 trapezoid intervals verified");
+    assert!(
+        last.verification
+            .rows
+            .iter()
+            .any(|r| r.check == Check::Simulation && !r.passed)
+    );
+    assert_eq!((last.refinements, last.layout.intervals), (0, 8));
+    let refined = CollocationSettings {
+        max_intervals: 64,
+        ..coarse
+    };
+    let plan = collocation::plan(&m, &refined).expect("plan runs");
+    let last = plan.stages.last().expect("stages");
+    assert!(
+        last.feasible(),
+        "{:?} {:?}",
+        last.status,
+        last.verification.failures
+    );
+    let doublings: usize = plan.stages.iter().map(|r| r.refinements).sum();
+    assert!(doublings >= 1);
+    assert_eq!(last.layout.intervals, 8 << doublings);
+    assert_eq!(plan.layout.intervals, last.layout.intervals);
+}

@@ -212,9 +212,10 @@ fn run_collocation<M: Model>(
     let staged = Staged::begin(out_dir)?;
     let out = staged.path().to_path_buf();
     outln!(
-        "collocation: {:?}, {} intervals (verification: {} dense points per interval, re-simulation), step length {:.4}{}, objective {:?}",
+        "collocation: {:?}, {} intervals (refined up to {} where verification fails only between the points; verification: {} dense points per interval, re-simulation), step length {:.4}{}, objective {:?}",
         s.scheme,
         s.intervals,
+        s.max_intervals,
         s.dense_factor,
         s.step_length.unwrap_or(f64::NAN),
         if s.free_step {

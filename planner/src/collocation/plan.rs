@@ -7,7 +7,7 @@ use super::interp::Interpolant;
 use super::layout::{Layout, PERIOD, T_MID};
 use super::nlp::CollocationNlp;
 use super::settings::CollocationSettings;
-use super::table::STAGES;
+use super::table::{Check, STAGES};
 use super::verify::{self, CollocationVerification, DenseSample};
 use crate::settings::SettingsError;
 use model_dsl::runtime::Model;
@@ -66,6 +66,12 @@ pub struct CollocationStageResult {
     /// The solver's final primal-dual point.
     #[serde(skip)]
     pub warm: WarmStart,
+    /// The grid this stage was solved on (finer than the settings' after
+    /// a mesh refinement).
+    #[serde(skip)]
+    pub layout: Layout,
+    /// How many times the grid was doubled for this stage.
+    pub refinements: usize,
 }
 
 fn status_text<S: serde::Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error> {
@@ -88,7 +94,7 @@ pub struct CollocationPlan {
     pub coordinates: Vec<String>,
     /// Input names.
     pub inputs: Vec<String>,
-    /// The grid.
+    /// The grid of the last stage (after any mesh refinement).
     #[serde(skip)]
     pub layout: Layout,
     /// Stages in order.
@@ -228,42 +234,33 @@ pub fn plan_from<M: Model>(
     check_model(model)?;
     let resolved = resolve(model, settings);
     let settings = &resolved;
-    let layout = layout(model, settings);
-    let bounds = var_bounds(&layout, settings, period);
+    let mut layout = layout(model, settings);
     let mut x = x0;
     let mut warm: Option<WarmStart> = None;
     let mut stages = Vec::new();
-    for (k, spec) in STAGES.iter().enumerate() {
-        let nlp = CollocationNlp::new(model, settings, layout, k, x.clone(), bounds.clone());
-        let warm_ok = warm
-            .as_ref()
-            .filter(|w| w.x.len() == nlp.n_vars() && w.lambda.len() == nlp.n_cons());
-        let t0 = Instant::now();
-        let sol = solver::solve(&nlp, &options(settings, warm_ok.is_some()), warm_ok);
-        let solve_time = t0.elapsed();
-        let xs = if sol.x.iter().all(|v| v.is_finite()) {
-            sol.x.clone()
-        } else {
-            x.clone()
-        };
-        let (verification, dense) =
-            verify::verify(model, settings, layout, k, &xs).map_err(CollocationError::Verify)?;
-        let r = CollocationStageResult {
-            stage: k,
-            name: spec.name,
-            status: sol.status.clone(),
-            iterations: sol.stats.iterations,
-            solve_time,
-            eval_time: sol.stats.eval_time,
-            linalg_time: sol.stats.linalg_time,
-            objective: sol.objective,
-            x: xs.clone(),
-            verification,
-            dense,
-            warm: sol.warm_start(),
-        };
+    for k in 0..STAGES.len() {
+        let mut r = solve_stage(model, settings, layout, period, k, &x, warm.as_ref())?;
+        // Mesh refinement: a converged stage whose every row holds at the
+        // NLP's points but fails between them (dense rows, re-simulation)
+        // has a discretisation error, not an infeasibility: double the
+        // grid, carry the solution onto it and solve again.
+        while needs_refinement(&r) && 2 * layout.intervals <= settings.max_intervals {
+            let finer = Layout {
+                intervals: 2 * layout.intervals,
+                ..layout
+            };
+            let Some(xr) = refine(model, layout, &r.x, finer) else {
+                break;
+            };
+            let (iterations, time, refinements) = (r.iterations, r.solve_time, r.refinements);
+            layout = finer;
+            r = solve_stage(model, settings, layout, period, k, &xr, None)?;
+            r.refinements = refinements + 1;
+            r.iterations += iterations;
+            r.solve_time += time;
+        }
         if r.status.is_success() || r.status.is_limit() {
-            x = xs;
+            x = r.x.clone();
             warm = Some(r.warm.clone());
         }
         stages.push(r);
@@ -274,6 +271,61 @@ pub fn plan_from<M: Model>(
         inputs: model.inputs(),
         layout,
         stages,
+    })
+}
+
+/// Converged, and every row evaluated at the NLP's own points holds, but a
+/// check between the points (a dense row or the re-simulation) fails: the
+/// grid is too coarse for the verification, not the constraints too tight.
+fn needs_refinement(r: &CollocationStageResult) -> bool {
+    let v = &r.verification;
+    r.status.is_success()
+        && !v.passed
+        && v.rows
+            .iter()
+            .all(|row| row.passed || row.check != Check::Solution)
+        && v.rows.iter().any(|row| !row.passed)
+}
+
+/// Solve stage `k` on `layout` from `x` (with the multipliers of `warm`
+/// when they fit) and verify the result.
+fn solve_stage<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+    layout: Layout,
+    period: (f64, f64),
+    k: usize,
+    x: &[f64],
+    warm: Option<&WarmStart>,
+) -> Result<CollocationStageResult, CollocationError> {
+    let bounds = var_bounds(&layout, settings, period);
+    let nlp = CollocationNlp::new(model, settings, layout, k, x.to_vec(), bounds);
+    let warm_ok = warm.filter(|w| w.x.len() == nlp.n_vars() && w.lambda.len() == nlp.n_cons());
+    let t0 = Instant::now();
+    let sol = solver::solve(&nlp, &options(settings, warm_ok.is_some()), warm_ok);
+    let solve_time = t0.elapsed();
+    let xs = if sol.x.iter().all(|v| v.is_finite()) {
+        sol.x.clone()
+    } else {
+        x.to_vec()
+    };
+    let (verification, dense) =
+        verify::verify(model, settings, layout, k, &xs).map_err(CollocationError::Verify)?;
+    Ok(CollocationStageResult {
+        stage: k,
+        name: STAGES[k].name,
+        status: sol.status.clone(),
+        iterations: sol.stats.iterations,
+        solve_time,
+        eval_time: sol.stats.eval_time,
+        linalg_time: sol.stats.linalg_time,
+        objective: sol.objective,
+        x: xs,
+        verification,
+        dense,
+        warm: sol.warm_start(),
+        layout,
+        refinements: 0,
     })
 }
 

@@ -50,8 +50,10 @@ pub struct CollocationReport<'a> {
     pub inputs: &'a [String],
     /// Collocation scheme.
     pub scheme: Scheme,
-    /// Intervals.
+    /// Intervals of the grid the stage was solved on.
     pub intervals: usize,
+    /// How many times the grid was doubled (mesh refinement) for this stage.
+    pub refinements: usize,
     /// Stage index.
     pub stage: usize,
     /// Stage name.
@@ -91,8 +93,9 @@ impl<'a> CollocationReport<'a> {
             model: &plan.model,
             coordinates: &plan.coordinates,
             inputs: &plan.inputs,
-            scheme: plan.layout.scheme,
-            intervals: plan.layout.intervals,
+            scheme: r.layout.scheme,
+            intervals: r.layout.intervals,
+            refinements: r.refinements,
             stage: r.stage,
             name: r.name,
             status: format!("{:?}", r.status),

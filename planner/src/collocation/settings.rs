@@ -60,6 +60,11 @@ pub struct CollocationSettings {
     pub rate_max: f64,
     /// Box on every input (`None`: unbounded).
     pub input_max: Option<f64>,
+    /// Mesh refinement: a converged stage whose rows hold at the points but
+    /// not between them (dense rows, re-simulation) is solved again on a
+    /// grid twice as fine, while the intervals stay ≤ `max_intervals`
+    /// (below `2 × intervals`: no refinement).
+    pub max_intervals: usize,
     /// Dense verification points per interval (between the nodes; ≥ 10).
     pub dense_factor: usize,
     /// Verification tolerance of the path and point rows (an active path
@@ -103,6 +108,7 @@ impl Default for CollocationSettings {
             ydd_margin: None,
             rate_max: 20.0,
             input_max: None,
+            max_intervals: 160,
             dense_factor: 20,
             verify_tol: 1e-5,
             sim_tol: 1e-3,
@@ -131,6 +137,15 @@ impl CollocationSettings {
             return Err(invalid(
                 "collocation.intervals",
                 format!("must be even, 4 ≤ N ≤ 400, got {}", self.intervals),
+            ));
+        }
+        if self.max_intervals > 400 {
+            return Err(invalid(
+                "collocation.max_intervals",
+                format!(
+                    "must be ≤ 400 (the largest grid), got {}",
+                    self.max_intervals
+                ),
             ));
         }
         if let Some(l) = self.step_length
