@@ -1,14 +1,18 @@
 //! The perturbation suite (issue 7): `cargo run --release -p planner
-//! --example perturbation [flat]`. Plans biped2 (compiled) at ε from 0.03 to
-//! 0.20 and q1⁻ from −0.05 to −0.30 under the report's rows (34)–(40) by
-//! collocation on several grids, schemes and tolerances, and (with the
-//! argument `flat`) the flat transcription's five stages on a subset;
-//! prints status, verified, iterations and wall time per configuration,
-//! then the share verified and the slowest.
+//! --example perturbation [collocation]`. Plans biped2 (compiled) at ε from
+//! 0.03 to 0.20 and q1⁻ from −0.05 to −0.30: by collocation under the
+//! report's rows (34)–(40) on several grids, schemes and tolerances, each
+//! twice (sparse and dense KKT back-ends: another order of floating-point
+//! operations, whose outcomes must agree), and (unless the argument
+//! `collocation` is given) by the flat transcription's five stages, all of
+//! (34)–(41), at q1⁻ from −0.05 to −0.20. Prints status, verified,
+//! iterations, wall time and why a case failed, per configuration; then the
+//! share verified per transcription, the slowest and the flips.
 
 use model_dsl::runtime::Model;
 use planner::collocation::{self, CollocationSettings, Scheme};
 use planner::{PlanSettings, Stage};
+use solver::LinearSolverChoice;
 use std::time::Instant;
 
 struct Outcome {
@@ -22,7 +26,14 @@ struct Outcome {
     failures: Vec<String>,
 }
 
-fn collocation_case(eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64) -> Outcome {
+fn collocation_case(
+    eps: f64,
+    q1: f64,
+    n: usize,
+    scheme: Scheme,
+    tol: f64,
+    kkt: LinearSolverChoice,
+) -> Outcome {
     let mut m = models::Biped2::default();
     m.set_parameter("eps", eps).expect("eps");
     let s = CollocationSettings {
@@ -35,6 +46,7 @@ fn collocation_case(eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64) -> Ou
         period_max: Some(3.0),
         stance_rate: true,
         ydd_margin: Some(0.02),
+        kkt,
         ..CollocationSettings::default()
     };
     let t0 = Instant::now();
@@ -87,6 +99,11 @@ fn flat_case(eps: f64, q1: f64) -> Outcome {
     match planner::plan(&m, &s, &Stage::ALL) {
         Ok(r) => {
             let last = r.last().expect("stage");
+            let label = if last.grid != s.stages.grid {
+                format!("{label} ->grid={}", last.grid)
+            } else {
+                label
+            };
             Outcome {
                 label,
                 status: format!("{:?}", last.status),
@@ -109,55 +126,92 @@ fn flat_case(eps: f64, q1: f64) -> Outcome {
     }
 }
 
+/// One configuration: collocation runs take the KKT back-end (each is run
+/// with the sparse and the dense one: a different order of floating-point
+/// operations), flat runs have one.
+enum Case {
+    Collocation(Box<dyn Fn(LinearSolverChoice) -> Outcome>),
+    Flat(Box<dyn Fn() -> Outcome>),
+}
+
 fn main() {
-    let with_flat = std::env::args().any(|a| a == "flat");
+    let with_flat = !std::env::args().any(|a| a == "collocation");
     let hs = Scheme::HermiteSimpson;
-    let mut cases: Vec<Box<dyn Fn() -> Outcome>> = Vec::new();
+    let tr = Scheme::Trapezoid;
+    let mut cases = Vec::new();
+    let mut colloc = |eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64| {
+        cases.push(Case::Collocation(Box::new(move |kkt| {
+            collocation_case(eps, q1, n, scheme, tol, kkt)
+        })))
+    };
     for eps in [0.03, 0.07, 0.12, 0.20] {
         for q1 in [-0.05, -0.10, -0.20, -0.30] {
-            cases.push(Box::new(move || collocation_case(eps, q1, 20, hs, 1e-6)));
+            colloc(eps, q1, 20, hs, 1e-6);
         }
     }
     for (eps, q1) in [(0.07, -0.10), (0.07, -0.30), (0.20, -0.20)] {
-        cases.push(Box::new(move || collocation_case(eps, q1, 10, hs, 1e-6)));
-        cases.push(Box::new(move || collocation_case(eps, q1, 40, hs, 1e-6)));
-        cases.push(Box::new(move || {
-            collocation_case(eps, q1, 40, Scheme::Trapezoid, 1e-6)
-        }));
+        colloc(eps, q1, 10, hs, 1e-6);
+        colloc(eps, q1, 40, hs, 1e-6);
+        colloc(eps, q1, 40, tr, 1e-6);
     }
     for (eps, q1) in [(0.05, -0.15), (0.15, -0.25)] {
-        cases.push(Box::new(move || collocation_case(eps, q1, 20, hs, 1e-8)));
-        cases.push(Box::new(move || collocation_case(eps, q1, 20, hs, 1e-4)));
+        colloc(eps, q1, 20, hs, 1e-8);
+        colloc(eps, q1, 20, hs, 1e-4);
     }
     if with_flat {
         for eps in [0.03, 0.07, 0.12, 0.20] {
-            for q1 in [-0.10, -0.20] {
-                cases.push(Box::new(move || flat_case(eps, q1)));
+            for q1 in [-0.05, -0.10, -0.15, -0.20] {
+                cases.push(Case::Flat(Box::new(move || flat_case(eps, q1))));
             }
         }
     }
     println!(
-        "{:<52} {:<26} {:>8} {:>6} {:>8} {:>12}",
-        "configuration", "status", "verified", "iter", "time[s]", "objective"
+        "{:<60} {:<24} {:>8} {:>6} {:>8} {:>12}  {}",
+        "configuration", "status", "verified", "iter", "time[s]", "objective", "dense KKT"
     );
-    let mut out = Vec::new();
+    let mut out: Vec<(bool, Outcome)> = Vec::new();
+    let mut flips = 0;
     for c in &cases {
-        let o = c();
+        let (o, other) = match c {
+            Case::Collocation(f) => (
+                f(LinearSolverChoice::Sparse),
+                Some(f(LinearSolverChoice::Dense)),
+            ),
+            Case::Flat(f) => (f(), None),
+        };
+        let again = match &other {
+            Some(d) if d.verified != o.verified => {
+                flips += 1;
+                format!("FLIPS: verified {}", d.verified)
+            }
+            Some(d) => format!("same ({:+.1e} in objective)", d.objective - o.objective),
+            None => "-".into(),
+        };
         println!(
-            "{:<52} {:<26} {:>8} {:>6} {:>8.3} {:>12.5e}",
+            "{:<60} {:<24} {:>8} {:>6} {:>8.3} {:>12.5e}  {again}",
             o.label, o.status, o.verified, o.iterations, o.seconds, o.objective
         );
         for f in &o.failures {
             println!("    {f}");
         }
-        out.push(o);
+        out.push((other.is_some(), o));
     }
-    let ok = out.iter().filter(|o| o.verified).count();
-    let slow = out.iter().map(|o| o.seconds).fold(0.0, f64::max);
-    let over = out.iter().filter(|o| o.seconds > 10.0).count();
+    let slow = out.iter().map(|(_, o)| o.seconds).fold(0.0, f64::max);
+    let over = out.iter().filter(|(_, o)| o.seconds > 10.0).count();
+    let tally = |colloc: bool| {
+        let n = out.iter().filter(|(c, _)| *c == colloc).count();
+        let ok = out
+            .iter()
+            .filter(|(c, o)| *c == colloc && o.verified)
+            .count();
+        (ok, n)
+    };
+    let ((ca, cn), (fa, fn_)) = (tally(true), tally(false));
     println!(
-        "{} configurations: {ok} verified ({:.0} %), slowest {slow:.2}s, {over} over 10 s",
+        "{} configurations: {} converged and verified ({:.0} %): collocation {ca}/{cn}, flat {fa}/{fn_}; \
+         slowest {slow:.2}s, {over} over 10 s; {flips} of {cn} collocation outcomes flip between the sparse and dense KKT paths",
         out.len(),
-        100.0 * ok as f64 / out.len() as f64
+        ca + fa,
+        100.0 * (ca + fa) as f64 / out.len().max(1) as f64
     );
 }

@@ -60,6 +60,9 @@ pub struct StageResult {
     pub warm: WarmStart,
     /// Homotopy solves before the stage proper: `(relaxation, status, iterations)`.
     pub homotopy: Vec<(f64, String, usize)>,
+    /// The optimiser's grid this stage was solved on (`stages.grid`, or
+    /// finer after a grid refinement).
+    pub grid: usize,
 }
 
 impl StageResult {
@@ -147,6 +150,7 @@ pub fn run_stage<M: Model>(
         verification,
         warm: sol.warm_start(),
         homotopy: Vec::new(),
+        grid: settings.stages.grid,
     })
 }
 
@@ -214,6 +218,63 @@ fn polish<M: Model>(
             (r, p)
         },
     )
+}
+
+/// Grid refinement: a stage that converged holds every row at the
+/// optimiser's grid points, so a failed verification (the dense grid
+/// between them, the re-simulation) is a discretisation error. Such a stage
+/// is solved again from its own point on a grid twice as fine, while the
+/// grid stays within `stages.max_grid`; a refined solve is kept only if it
+/// converges and verifies.
+#[allow(clippy::too_many_arguments)] // the inputs of `run_stage` plus the stage's log and work
+fn refine_grid<M: Model>(
+    model: &M,
+    settings: &PlanSettings,
+    stage: Stage,
+    mut r: StageResult,
+    guess: &[f64],
+    opts: &Options,
+    log: &mut Vec<(f64, String, usize)>,
+    work: &mut Work,
+) -> Result<StageResult, PlanError> {
+    let mut s = settings.clone();
+    // The latest converged, unverified solve: the next refinement's start.
+    let mut from: Option<StageResult> = None;
+    while r.status.is_success()
+        && !r.verification.passed
+        && 2 * s.stages.grid <= settings.stages.max_grid
+    {
+        s.stages.grid *= 2;
+        // From a converged point: Newton steps (as the polish takes).
+        let o = Options {
+            mu_init: opts.mu_init.min(1e-4),
+            hessian: HessianApprox::Exact,
+            ..opts.clone()
+        };
+        let x0 = from.as_ref().map_or(&r.x, |f| &f.x).clone();
+        let f = run_stage(model, &s, stage, &x0, guess, &o, None, 0.0)?;
+        log.push((
+            0.0,
+            format!("grid {}: {:?}", s.stages.grid, f.status),
+            f.iterations,
+        ));
+        if let Some(old) = from.take() {
+            work.add(&old);
+        }
+        if f.feasible() {
+            work.add(&r);
+            r = f;
+        } else if f.status.is_success() {
+            from = Some(f);
+        } else {
+            work.add(&f);
+            break;
+        }
+    }
+    if let Some(old) = from {
+        work.add(&old);
+    }
+    Ok(r)
 }
 
 /// Work done by solves whose results were not kept, added to a stage's totals.
@@ -292,6 +353,7 @@ pub fn plan_with<M: Model>(
     mut progress: impl FnMut(&StageResult),
 ) -> Result<Vec<StageResult>, PlanError> {
     settings.validate()?;
+    let mut fine = settings.clone();
     let guess = start_vector(model, settings)?;
     let mut x = guess.clone();
     if let Some(q) = settings.constraints.q1_minus_fixed {
@@ -301,6 +363,8 @@ pub fn plan_with<M: Model>(
     let mut out = Vec::new();
     let mut warm: Option<WarmStart> = None;
     for &stage in stages {
+        // A stage solved on a refined grid passes it on to the next.
+        let settings = &fine;
         let mut opts = solver_options(settings, stage);
         if warm.is_some() {
             opts.mu_init = 1e-4;
@@ -419,6 +483,11 @@ pub fn plan_with<M: Model>(
             work.add(&drop);
             r = keep;
         }
+        let r = refine_grid(
+            model, settings, stage, r, &guess, &opts, &mut log, &mut work,
+        )?;
+        fine.stages.grid = r.grid;
+        let mut r = r;
         r.homotopy = log;
         work.charge(&mut r);
         x = r.x.clone();

@@ -90,8 +90,11 @@ pub struct StageReport<'a> {
     pub linalg_time_s: f64,
     /// The objective's value.
     pub objective: f64,
-    /// The homotopy steps `(weight, name, iterations)`.
+    /// The homotopy steps `(weight, name, iterations)` (and any grid
+    /// refinement, weight 0, named `grid N: status`).
     pub homotopy: &'a [(f64, String, usize)],
+    /// The optimiser's grid the stage was solved on.
+    pub grid: usize,
     /// Which objective.
     pub objective_kind: Objective,
     /// The decision variables by name.
@@ -134,6 +137,7 @@ impl<'a> StageReport<'a> {
             linalg_time_s: r.linalg_time.as_secs_f64(),
             objective: r.objective,
             homotopy: &r.homotopy,
+            grid: r.grid,
             objective_kind: settings.stages.objective,
             variables: names_for(settings)
                 .into_iter()

@@ -175,6 +175,11 @@ pub struct StageSettings {
     pub objective_scale: f64,
     /// Grid intervals of the optimiser (even; points = intervals + 1).
     pub grid: usize,
+    /// Grid refinement: a stage that converges but fails verification
+    /// (between the grid points or in re-simulation: every row holds at
+    /// them) is solved again on a grid twice as fine while it stays ≤
+    /// `max_grid` (below `2 × grid`: no refinement).
+    pub max_grid: usize,
     /// Warm-started solves with the swing constraint relaxed (from the
     /// previous stage's violation down to zero) before stage 3 proper
     /// (`0`, the default: none; measured slower on the default gait).
@@ -198,6 +203,7 @@ impl Default for StageSettings {
             objective: Objective::Energy,
             objective_scale: 1.0,
             grid: 40,
+            max_grid: 160,
             swing_homotopy: 0,
             contact_homotopy: 0,
             pin_mid_always: false,

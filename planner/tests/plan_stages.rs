@@ -201,3 +201,39 @@ fn a_plan_the_dynamics_cannot_follow_stops_the_simulation_with_a_reason() {
     let r = simulate(&m, &gait, &few).unwrap();
     assert!(r.stopped.expect("budget").1.contains("attempts"));
 }
+
+#[test]
+fn a_converged_stage_that_fails_between_the_points_is_solved_again_on_a_finer_grid() {
+    // On 8 grid intervals the final stage converges, but (41) fails on the
+    // dense grid between the points; doubling the grid (from the converged
+    // point) removes it.
+    let m = models::Biped2::default();
+    let mut s = PlanSettings::default();
+    s.stages.grid = 8;
+    s.stages.max_grid = 8;
+    let coarse = planner::plan(&m, &s, &Stage::ALL).expect("plan runs");
+    let last = coarse.last().expect("stages");
+    assert!(last.status.is_success(), "{:?}", last.status);
+    assert!(
+        !last.verification.passed,
+        "the 8-interval final stage verified"
+    );
+    assert_eq!(last.grid, 8);
+    s.stages.max_grid = 64;
+    let fine = planner::plan(&m, &s, &Stage::ALL).expect("plan runs");
+    let last = fine.last().expect("stages");
+    assert!(
+        last.feasible(),
+        "{:?} {:?}",
+        last.status,
+        last.verification.failures
+    );
+    assert!(last.grid >= 16 && last.grid <= 64, "grid {}", last.grid);
+    assert!(
+        last.homotopy
+            .iter()
+            .any(|(_, what, _)| what.starts_with("grid ")),
+        "{:?}",
+        last.homotopy
+    );
+}

@@ -258,7 +258,7 @@ fn run_flat<M: Model>(
     let staged = Staged::begin(out_dir)?;
     let out = staged.path().to_path_buf();
     outln!(
-        "flat transcription: {}, grid {} (verification {}x), objective {:?}",
+        "flat transcription: {}, grid {} (refined up to {} when a converged stage fails verification; verification {}x), objective {:?}",
         match settings.basis.kind {
             planner::BasisKind::Fourier =>
                 format!("{} Fourier terms", settings.basis.fourier_terms),
@@ -268,6 +268,7 @@ fn run_flat<M: Model>(
             ),
         },
         settings.stages.grid,
+        settings.stages.max_grid,
         settings.verify.factor,
         settings.stages.objective
     );

@@ -210,6 +210,12 @@ impl PlanSettings {
                 )
             },
         )?;
+        need(s.max_grid <= MAX_GRID, "stages.max_grid", || {
+            format!(
+                "must be ≤ {MAX_GRID} (the largest grid), got {}",
+                s.max_grid
+            )
+        })?;
         need(s.objective_scale > 0.0, "stages.objective_scale", || {
             format!("must be > 0, got {}", s.objective_scale)
         })
