@@ -166,8 +166,8 @@ fn main() {
         }
     }
     println!(
-        "{:<60} {:<24} {:>8} {:>6} {:>8} {:>12}  {}",
-        "configuration", "status", "verified", "iter", "time[s]", "objective", "dense KKT"
+        "{:<60} {:<24} {:>8} {:>6} {:>8} {:>12}  dense KKT",
+        "configuration", "status", "verified", "iter", "time[s]", "objective"
     );
     let mut out: Vec<(bool, Outcome)> = Vec::new();
     let mut flips = 0;
