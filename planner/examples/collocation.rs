@@ -1,7 +1,8 @@
 //! Collocation on a compiled model:
 //! `cargo run --release -p planner --example collocation -- MODEL [N] [KEY=VALUE]...`
 //! with MODEL `compass`, `biped2` or a `.model` path, and settings such as
-//! `step_length=0.3`, `scheme=trapezoid`. Prints each stage and its row checks.
+//! `constraints.step_length=0.3`, `scheme=trapezoid` (dotted paths under
+//! `[collocation]`). Prints each stage and its row checks.
 
 use model_dsl::runtime::Model;
 use planner::collocation::{self, CollocationSettings};
@@ -58,6 +59,25 @@ fn run<M: Model>(m: &M, s: &CollocationSettings) {
     println!("total {:.3}s", t0.elapsed().as_secs_f64());
 }
 
+/// `over`'s leaves written into `base` (tables merged key by key).
+fn merge(base: &mut toml::Value, over: toml::Value) {
+    match (base, over) {
+        (toml::Value::Table(b), toml::Value::Table(o)) => {
+            for (k, v) in o {
+                match b.get_mut(&k) {
+                    Some(x) if x.is_table() && v.is_table() => merge(x, v),
+                    _ => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, o) => *b = o,
+    }
+}
+
+/// `[biped2|compass|FILE.model] [N] [KEY=VALUE]...`, keys as dotted paths
+/// under `[collocation]` (`constraints.step_length=0.4`, `solver.tol=1e-8`).
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut s = CollocationSettings::default();
@@ -72,11 +92,7 @@ fn main() {
     if !text.is_empty() {
         let over: toml::Value = toml::from_str(&text).expect("settings");
         let mut base = toml::Value::try_from(&s).expect("ser");
-        if let (Some(b), Some(o)) = (base.as_table_mut(), over.as_table()) {
-            for (k, v) in o {
-                b.insert(k.clone(), v.clone());
-            }
-        }
+        merge(&mut base, over);
         s = base.try_into().expect("settings");
     }
     match args.first().map(String::as_str) {

@@ -8,7 +8,8 @@
 
 use model_dsl::runtime::Model;
 use planner::collocation::{
-    self, CollocationSettings, Layout, Scheme, layout::PERIOD, layout::T_MID,
+    self, CollocationConstraints, CollocationSettings, CollocationSolver, Layout, Scheme,
+    layout::PERIOD, layout::T_MID,
 };
 use planner::{PlanSettings, Stage};
 
@@ -54,19 +55,26 @@ fn main() {
             lerp(a.u, b.u),
         ]
     };
+    let d = CollocationSettings::default();
     let cs = CollocationSettings {
-        step_length: Some(r.verification.metrics.step_length),
-        period_min: Some(fs.constraints.period_min),
-        period_max: Some(fs.constraints.period_max),
-        stance_rate: fs.constraints.q1_minus_fixed.is_some() && upto >= 2,
-        ydd_margin: Some(fs.constraints.ydd_margin),
-        no_scuffing: upto >= 4,
-        kkt: if std::env::var("KKT").is_ok_and(|v| v == "dense") {
-            solver::LinearSolverChoice::Dense
-        } else {
-            solver::LinearSolverChoice::Auto
+        constraints: CollocationConstraints {
+            step_length: Some(r.verification.metrics.step_length),
+            period_min: Some(fs.constraints.period_min),
+            period_max: Some(fs.constraints.period_max),
+            stance_rate: fs.constraints.q1_minus_fixed.is_some() && upto >= 2,
+            ydd_margin: Some(fs.constraints.ydd_margin),
+            no_scuffing: upto >= 4,
+            ..d.constraints
         },
-        ..CollocationSettings::default()
+        solver: CollocationSolver {
+            kkt: if std::env::var("KKT").is_ok_and(|v| v == "dense") {
+                solver::LinearSolverChoice::Dense
+            } else {
+                solver::LinearSolverChoice::Auto
+            },
+            ..d.solver
+        },
+        ..d
     };
     println!(
         "{:>4} {:>14} {:>14} {:>10} {:>6} {:>8} {:>9}",

@@ -7,7 +7,9 @@
 //! then the share verified and the slowest.
 
 use model_dsl::runtime::Model;
-use planner::collocation::{self, CollocationSettings, Scheme};
+use planner::collocation::{
+    self, CollocationConstraints, CollocationSettings, CollocationSolver, Scheme,
+};
 use planner::{PlanSettings, Stage};
 use std::time::Instant;
 
@@ -23,17 +25,24 @@ struct Outcome {
 fn collocation_case(eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64) -> Outcome {
     let mut m = models::Biped2::default();
     m.set_parameter("eps", eps).expect("eps");
+    let d = CollocationSettings::default();
     let s = CollocationSettings {
         intervals: n,
         scheme,
-        tol,
-        acceptable_tol: tol.max(1e-4),
-        step_length: Some(2.0 * q1.sin().abs()),
-        period_min: Some(0.5),
-        period_max: Some(3.0),
-        stance_rate: true,
-        ydd_margin: Some(0.02),
-        ..CollocationSettings::default()
+        solver: CollocationSolver {
+            tol,
+            acceptable_tol: tol.max(1e-4),
+            ..d.solver
+        },
+        constraints: CollocationConstraints {
+            step_length: Some(2.0 * q1.sin().abs()),
+            period_min: Some(0.5),
+            period_max: Some(3.0),
+            stance_rate: true,
+            ydd_margin: Some(0.02),
+            ..d.constraints
+        },
+        ..d
     };
     let t0 = Instant::now();
     let label = format!(

@@ -40,8 +40,8 @@ pub use reference::ReferenceBiped2;
 pub use samples::Sample;
 pub use seed_basis::SeedTrajectory;
 pub use settings::{
-    BasisKind, BasisSettings, ConstraintSettings, Derivatives, Guess, Objective, PlanSettings,
-    SettingsError, SolverSettings, StageSettings, VerifySettings,
+    BasisKind, BasisSettings, ConfigError, ConstraintSettings, Derivatives, Guess, Objective,
+    PlanSettings, SettingsError, SolverSettings, StageSettings, VerifySettings,
 };
 pub use simulate::{SimOptions, SimResult, simulate};
 pub use stage::Stage;

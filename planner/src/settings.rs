@@ -17,8 +17,13 @@
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
 
-mod validate;
+pub mod source;
+pub(crate) mod validate;
+
+pub use source::{ConfigError, Location};
 
 pub use solver::{HessianApprox, MuStrategy};
 pub use validate::{MAX_GRID, MAX_ITER_LIMIT, MAX_SOLVER_TOL, MAX_VERIFY_TOL, MIN_SPLINE_SEGMENTS};
@@ -298,15 +303,27 @@ pub enum SettingsError {
     },
     /// A key of the old flat layout.
     #[error(
-        "bad config: `{old}` is now `{new}` (settings are nested tables by concern: \
-         [basis], [guess], [constraints], [stages], [solver], [verify])"
+        "bad config: `{old}` is now `{new}` (settings are nested tables by concern: write `{}` \
+         under `[{}]`)",
+        leaf(new),
+        table(new)
     )]
     Moved {
-        /// The key as written (top level).
+        /// The key's dotted path as written (`grid`, `collocation.tol`).
         old: String,
         /// Its full dotted path now.
         new: &'static str,
     },
+}
+
+/// The last segment of a dotted path.
+fn leaf(path: &str) -> &str {
+    path.rsplit_once('.').map_or(path, |(_, l)| l)
+}
+
+/// A dotted path without its last segment.
+fn table(path: &str) -> &str {
+    path.rsplit_once('.').map_or("", |(t, _)| t)
 }
 
 /// Where each key of the old flat layout went: (old top-level key, full dotted path).
@@ -345,10 +362,11 @@ pub const MOVED: [(&str, &str); 32] = [
     ("verify_factor", "verify.factor"),
 ];
 
-/// The error for a top-level `key = value` of the old flat layout, if it is one.
-fn moved(key: &str, value: &toml::Value) -> Option<SettingsError> {
+/// The error for a top-level key of the old flat layout, if it is one
+/// (`is_table`: its value is a table).
+fn moved(key: &str, is_table: bool) -> Option<SettingsError> {
     // `basis` is a table now and was a string before.
-    if key == "basis" && value.is_table() {
+    if key == "basis" && is_table {
         return None;
     }
     let (_, new) = MOVED.iter().find(|(old, _)| *old == key)?;
@@ -359,32 +377,39 @@ fn moved(key: &str, value: &toml::Value) -> Option<SettingsError> {
 }
 
 impl PlanSettings {
-    /// Parse TOML (every key optional, unknown keys rejected) and validate.
-    pub fn from_toml(text: &str) -> Result<Self, SettingsError> {
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| SettingsError::Parse(e.to_string()))?;
-        Self::from_table(table)
+    /// Parse TOML (every key optional, unknown keys rejected) and validate;
+    /// an error points at its line and column ([`ConfigError`]).
+    pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
+        let doc = source::parse(text)?;
+        Self::from_document(doc, text)
     }
 
-    /// [`PlanSettings::from_toml`] from a parsed table. `eps` (a model
-    /// parameter, no longer a plan setting) and the keys of the old flat
-    /// layout are clear errors.
-    pub fn from_table(table: toml::Table) -> Result<Self, SettingsError> {
-        if table.contains_key("eps") {
-            return Err(SettingsError::Invalid {
+    /// [`PlanSettings::from_toml`] from the spanned document of `text`
+    /// (holding the flat tables only). `eps` (a model parameter, no longer
+    /// a plan setting) and the keys of the old flat layout are clear errors.
+    pub(crate) fn from_document(
+        doc: Spanned<DeTable<'_>>,
+        text: &str,
+    ) -> Result<Self, ConfigError> {
+        let root = doc.get_ref().clone();
+        if let Some(span) = source::key_span(&root, "eps") {
+            let e = SettingsError::Invalid {
                 name: "eps",
                 reason: "eps is a model parameter, not a plan setting: use `--set eps=VALUE` \
                          or a `[model]` table (`eps = VALUE` under `[model]`)"
                     .into(),
-            });
+            };
+            return Err(ConfigError::at(e, text, Some(span)));
         }
-        if let Some(e) = table.iter().find_map(|(k, v)| moved(k, v)) {
-            return Err(e);
+        for (k, v) in &root {
+            if let Some(e) = moved(k.get_ref(), v.get_ref().is_table()) {
+                return Err(ConfigError::at(e, text, Some(k.span())));
+            }
         }
-        let s: Self = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| SettingsError::Parse(e.to_string()))?;
-        s.validate()?;
+        let span = doc.span();
+        let value = Spanned::new(span, DeValue::Table(doc.into_inner()));
+        let s: Self = source::deserialize(value, text, "")?;
+        s.validate().map_err(|e| source::locate(e, text, &root))?;
         Ok(s)
     }
 }

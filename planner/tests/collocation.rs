@@ -62,7 +62,10 @@ fn check_plan<M: Model>(m: &M, s: &CollocationSettings) -> collocation::Collocat
         "{:?}",
         v.sim
     );
-    let want = collocation::plan::resolve(m, s).step_length.unwrap();
+    let want = collocation::plan::resolve(m, s)
+        .constraints
+        .step_length
+        .unwrap();
     assert!((mm.step_length - want).abs() < 1e-8);
     assert!(mm.impulse[1] > 0.0 && mm.min_normal > 0.0);
     plan
@@ -97,11 +100,9 @@ fn a_flat_biped_written_here_is_planned_and_verified() {
     let mut m = Interpreted::from_source("hipmass.model", HIPMASS).expect("derives");
     assert!(m.is_flat(), "the hip mass keeps the flat-output structure");
     m.set_parameter("mh", 0.5).unwrap();
-    let s = CollocationSettings {
-        ydd_margin: Some(0.02),
-        stance_rate: true,
-        ..CollocationSettings::default()
-    };
+    let mut s = CollocationSettings::default();
+    s.constraints.ydd_margin = Some(0.02);
+    s.constraints.stance_rate = true;
     let plan = check_plan(&m, &s);
     let names: Vec<_> = plan.stages[1]
         .verification
@@ -121,10 +122,8 @@ fn models_that_cannot_be_planned_get_one_clear_error() {
     assert!(t.contains("hipmass") && t.contains("no input"), "{t}");
     // Legs of length 1: the foot cannot land 2.5 ahead.
     let m = models::Compass::default();
-    let s = CollocationSettings {
-        step_length: Some(2.5),
-        ..CollocationSettings::default()
-    };
+    let mut s = CollocationSettings::default();
+    s.constraints.step_length = Some(2.5);
     let t = collocation::plan(&m, &s).unwrap_err().to_string();
     assert!(
         t.contains("compass") && t.contains("ahead of the stance foot"),

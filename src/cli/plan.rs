@@ -71,7 +71,7 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
         Some(p) => {
             let text =
                 std::fs::read_to_string(p).map_err(|e| format!("reading {}: {e}", p.display()))?;
-            PlanConfig::from_toml(&text).map_err(|e| format!("{}: {e}", p.display()))?
+            PlanConfig::from_toml(&text).map_err(|e| e.in_file(p.display()).to_string())?
         }
         None => PlanConfig::default(),
     };
@@ -215,9 +215,9 @@ fn run_collocation<M: Model>(
         "collocation: {:?}, {} intervals (verification: {} dense points per interval, re-simulation), step length {:.4}{}, objective {:?}",
         s.scheme,
         s.intervals,
-        s.dense_factor,
-        s.step_length.unwrap_or(f64::NAN),
-        if s.free_step {
+        s.verify.factor,
+        s.constraints.step_length.unwrap_or(f64::NAN),
+        if s.constraints.free_step {
             " (guess; free)"
         } else {
             " (fixed)"

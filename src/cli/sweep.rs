@@ -124,7 +124,7 @@ pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
         Some(p) => {
             let text =
                 std::fs::read_to_string(p).map_err(|e| format!("reading {}: {e}", p.display()))?;
-            PlanSettings::from_toml(&text).map_err(|e| format!("{}: {e}", p.display()))?
+            PlanSettings::from_toml(&text).map_err(|e| e.in_file(p.display()).to_string())?
         }
         None => PlanSettings::default(),
     };

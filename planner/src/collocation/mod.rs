@@ -32,6 +32,9 @@ pub use nlp::CollocationNlp;
 pub use plan::{
     CollocationError, CollocationPlan, CollocationStageResult, plan, plan_from, refine,
 };
-pub use settings::{CollocationObjective, CollocationSettings};
+pub use settings::{
+    COLLOCATION_MOVED, CollocationConstraints, CollocationGuess, CollocationObjective,
+    CollocationSettings, CollocationSolver, CollocationVerify,
+};
 pub use table::{RowSpec, STAGES, table};
 pub use verify::{CollocationVerification, DenseSample, RowCheck};

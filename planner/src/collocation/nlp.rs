@@ -107,8 +107,8 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
         locs.extend((0..layout.intervals).map(Loc::Interval));
         locs.push(Loc::Boundary);
         locs.extend((0..layout.points()).map(Loc::Point));
-        let free_step_cot =
-            settings.objective == CollocationObjective::CostOfTransport && settings.free_step;
+        let free_step_cot = settings.objective == CollocationObjective::CostOfTransport
+            && settings.constraints.free_step;
         let (mut blocks, mut rows) = (Vec::new(), Vec::new());
         let hs = layout.scheme == Scheme::HermiteSimpson;
         for loc in locs {
@@ -258,7 +258,10 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
                     None => h * (u2(&a) + u2(&e)) * 0.5,
                 };
                 if self.settings.objective == CollocationObjective::CostOfTransport {
-                    let len = match (self.settings.free_step, self.settings.step_length) {
+                    let len = match (
+                        self.settings.constraints.free_step,
+                        self.settings.constraints.step_length,
+                    ) {
                         (false, Some(len)) => D::from(len),
                         _ => {
                             let last = self.point_state(b, local, l.last())?;
@@ -438,11 +441,11 @@ mod tests {
     #[test]
     fn block_derivatives_match_finite_differences() {
         let m = models::Compass::default();
-        let s = CollocationSettings {
+        let mut s = CollocationSettings {
             intervals: 4,
-            friction: Some(0.8),
             ..CollocationSettings::default()
         };
+        s.constraints.friction = Some(0.8);
         let s = plan::resolve(&m, &s);
         let (x0, period) = plan::start(&m, &s).unwrap();
         let l = plan::layout(&m, &s);

@@ -136,6 +136,7 @@ pub fn start<M: Model>(
     check_model(model)?;
     let n = model.dof();
     let step = settings
+        .constraints
         .step_length
         .unwrap_or_else(|| 0.15 * guess::reach(model));
     let q_minus = guess::pre_impact_configuration(model, step, &vec![0.0; n - 2])?;
@@ -147,10 +148,10 @@ pub fn start<M: Model>(
         })?;
     let tau = guess::time_scale(model, &imp.q_plus, &q_minus);
     let (tmin, tmax) = (
-        settings.period_min.unwrap_or(0.2 * tau),
-        settings.period_max.unwrap_or(4.0 * tau),
+        settings.constraints.period_min.unwrap_or(0.2 * tau),
+        settings.constraints.period_max.unwrap_or(4.0 * tau),
     );
-    let period = settings.period.unwrap_or(2.5 * tau).clamp(tmin, tmax);
+    let period = settings.guess.period.unwrap_or(2.5 * tau).clamp(tmin, tmax);
     let x = guess::straight_line(model, &layout(model, settings), &q_minus, period)?;
     Ok((x, (tmin, tmax)))
 }
@@ -169,9 +170,12 @@ pub fn var_bounds(
     for p in 0..layout.points() {
         let w = layout.point(p);
         for i in w + n..w + 2 * n {
-            (lo[i], hi[i]) = (-settings.rate_max, settings.rate_max);
+            (lo[i], hi[i]) = (
+                -settings.constraints.rate_max,
+                settings.constraints.rate_max,
+            );
         }
-        if let Some(u) = settings.input_max {
+        if let Some(u) = settings.constraints.input_max {
             for i in w + 2 * n..w + layout.width() {
                 (lo[i], hi[i]) = (-u, u);
             }
@@ -183,16 +187,16 @@ pub fn var_bounds(
 /// Solver options of a collocation stage.
 pub fn options(settings: &CollocationSettings, warm: bool) -> Options {
     Options {
-        tol: settings.tol,
-        acceptable_tol: settings.acceptable_tol,
+        tol: settings.solver.tol,
+        acceptable_tol: settings.solver.acceptable_tol,
         acceptable_iter: 5,
-        max_iter: settings.max_iter,
+        max_iter: settings.solver.max_iter,
         mu_init: if warm { 1e-4 } else { 0.1 },
         mu_strategy: MuStrategy::Adaptive,
-        hessian: settings.hessian,
+        hessian: settings.solver.hessian,
         log: false,
-        print: settings.print,
-        linear_solver: settings.kkt,
+        print: settings.solver.print,
+        linear_solver: settings.solver.kkt,
         ..Options::default()
     }
 }
@@ -200,8 +204,8 @@ pub fn options(settings: &CollocationSettings, warm: bool) -> Options {
 /// `settings` with the step length resolved (`None` → `0.15 ×` the contact point's reach).
 pub fn resolve<M: Model>(model: &M, settings: &CollocationSettings) -> CollocationSettings {
     let mut s = settings.clone();
-    if s.step_length.is_none() {
-        s.step_length = Some(0.15 * guess::reach(model));
+    if s.constraints.step_length.is_none() {
+        s.constraints.step_length = Some(0.15 * guess::reach(model));
     }
     s
 }

@@ -1,9 +1,32 @@
-//! Settings of the collocation transcription (`[collocation]` in a plan config).
+//! Settings of the collocation transcription (`[collocation]` in a plan
+//! config), nested by concern like the flat transcription's
+//! ([`crate::settings`]), with the same key names where the meaning is the
+//! same:
+//!
+//! ```toml
+//! [collocation]              # scheme, intervals, objective
+//! [collocation.guess]        # the start (period)
+//! [collocation.constraints]  # step length, period bounds, rows and boxes
+//! [collocation.solver]       # the interior-point solver of every stage
+//! [collocation.verify]       # the dense check and the re-simulation
+//! ```
+//!
+//! Every key is optional, unknown keys are errors at every level, and a key
+//! of the old flat `[collocation]` table (`tol`) is an error naming its new
+//! place (`collocation.solver.tol`, see [`COLLOCATION_MOVED`]). To add a
+//! setting, add a field to the table it belongs to (or a new table: a field
+//! of [`CollocationSettings`] whose type has `Default` and
+//! `#[serde(deny_unknown_fields, default)]`), its default, a check in
+//! `validate.rs` and a line in the planner README's example config (a test
+//! fails until it is there).
 
 use super::layout::Scheme;
-use crate::settings::SettingsError;
 use serde::{Deserialize, Serialize};
 use solver::{HessianApprox, LinearSolverChoice};
+
+mod validate;
+
+pub use validate::MAX_SIM_TOL;
 
 /// What the collocation NLP minimises.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -15,9 +38,9 @@ pub enum CollocationObjective {
     CostOfTransport,
 }
 
-/// All settings of a collocation plan. Times are in the model's time unit;
-/// `None` for a period bound takes it from the model's time scale `τ`
-/// (see `collocation::guess`).
+/// All settings of a collocation plan, one table per concern. Times are in
+/// the model's time unit; `None` for a period bound takes it from the
+/// model's time scale `τ` (see `collocation::guess`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CollocationSettings {
@@ -25,6 +48,46 @@ pub struct CollocationSettings {
     pub scheme: Scheme,
     /// Intervals `N` (even; half before the feet pass, half after).
     pub intervals: usize,
+    /// Objective.
+    pub objective: CollocationObjective,
+    /// `[collocation.guess]`.
+    pub guess: CollocationGuess,
+    /// `[collocation.constraints]`.
+    pub constraints: CollocationConstraints,
+    /// `[collocation.solver]`.
+    pub solver: CollocationSolver,
+    /// `[collocation.verify]`.
+    pub verify: CollocationVerify,
+}
+
+impl Default for CollocationSettings {
+    fn default() -> Self {
+        Self {
+            scheme: Scheme::HermiteSimpson,
+            intervals: 20,
+            objective: CollocationObjective::Energy,
+            guess: CollocationGuess::default(),
+            constraints: CollocationConstraints::default(),
+            solver: CollocationSolver::default(),
+            verify: CollocationVerify::default(),
+        }
+    }
+}
+
+/// `[collocation.guess]`: the straight-line start.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CollocationGuess {
+    /// Initial guess of the period `T` (`None`: `2.5 τ`; clamped to the
+    /// period bounds).
+    pub period: Option<f64>,
+}
+
+/// `[collocation.constraints]`: the step, the period bounds, the optional
+/// rows and the boxes on the variables.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CollocationConstraints {
     /// Step length `L` (the contact point's distance ahead of the stance
     /// foot at impact), fixed unless `free_step`; `None`: `0.15 ×` the
     /// contact point's reach (resolved by `collocation::plan`).
@@ -33,14 +96,10 @@ pub struct CollocationSettings {
     pub free_step: bool,
     /// Lower bound on the step length when it is free.
     pub min_step: f64,
-    /// Initial guess of the period (`None`: `2.5 τ`).
-    pub period: Option<f64>,
     /// (34) lower bound on `T` (`None`: `0.2 τ`).
     pub period_min: Option<f64>,
     /// (34) upper bound on `T` (`None`: `4 τ`).
     pub period_max: Option<f64>,
-    /// Objective.
-    pub objective: CollocationObjective,
     /// Friction coefficient on the ground reaction and the impact impulse; `None`: not imposed.
     pub friction: Option<f64>,
     /// `−ẋ_c ≥ pass_margin` as the feet pass (the contact point moves forward through the stance foot).
@@ -60,19 +119,38 @@ pub struct CollocationSettings {
     pub rate_max: f64,
     /// Box on every input (`None`: unbounded).
     pub input_max: Option<f64>,
-    /// Dense verification points per interval (between the nodes; ≥ 10).
-    pub dense_factor: usize,
-    /// Verification tolerance of the path and point rows (an active path
-    /// row is violated between the points by the interpolant's `O(h⁴)`
-    /// error: `1e-5` at the default grid, smaller on refined grids).
-    pub verify_tol: f64,
-    /// Re-simulation: max state deviation, `|t_impact − T|` and periodicity error.
-    pub sim_tol: f64,
-    /// Solver tolerance.
+}
+
+impl Default for CollocationConstraints {
+    fn default() -> Self {
+        Self {
+            step_length: None,
+            free_step: false,
+            min_step: 0.05,
+            period_min: None,
+            period_max: None,
+            friction: None,
+            pass_margin: 0.02,
+            stance_rate: false,
+            no_scuffing: true,
+            swing_forward: false,
+            ydd_margin: None,
+            rate_max: 20.0,
+            input_max: None,
+        }
+    }
+}
+
+/// `[collocation.solver]`: the interior-point solver of every stage.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CollocationSolver {
+    /// Tolerance (scaled KKT error for `Solved`; at most
+    /// [`crate::settings::MAX_SOLVER_TOL`]).
     pub tol: f64,
-    /// Solver acceptable tolerance (≥ `tol`).
+    /// Tolerance for `SolvedToAcceptableLevel` (`tol ≤ acceptable_tol ≤ MAX_SOLVER_TOL`).
     pub acceptable_tol: f64,
-    /// Solver iteration limit per stage.
+    /// Iteration limit per stage (at most [`crate::settings::MAX_ITER_LIMIT`]).
     pub max_iter: usize,
     /// Hessian of the Lagrangian, `"exact"` or `"lbfgs"` (exact is cheap
     /// here: block-local sweeps).
@@ -83,29 +161,9 @@ pub struct CollocationSettings {
     pub kkt: LinearSolverChoice,
 }
 
-impl Default for CollocationSettings {
+impl Default for CollocationSolver {
     fn default() -> Self {
         Self {
-            scheme: Scheme::HermiteSimpson,
-            intervals: 20,
-            step_length: None,
-            free_step: false,
-            min_step: 0.05,
-            period: None,
-            period_min: None,
-            period_max: None,
-            objective: CollocationObjective::Energy,
-            friction: None,
-            pass_margin: 0.02,
-            stance_rate: false,
-            no_scuffing: true,
-            swing_forward: false,
-            ydd_margin: None,
-            rate_max: 20.0,
-            input_max: None,
-            dense_factor: 20,
-            verify_tol: 1e-5,
-            sim_tol: 1e-3,
             tol: 1e-6,
             acceptable_tol: 1e-4,
             max_iter: 300,
@@ -116,119 +174,59 @@ impl Default for CollocationSettings {
     }
 }
 
-fn invalid(name: &'static str, reason: impl Into<String>) -> SettingsError {
-    SettingsError::Invalid {
-        name,
-        reason: reason.into(),
+/// `[collocation.verify]`: the independent check of every stage.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CollocationVerify {
+    /// Tolerance of the path and point rows (absolute; at most
+    /// [`crate::settings::MAX_VERIFY_TOL`]). An active path row is violated
+    /// between the points by the interpolant's `O(h⁴)` error: `1e-5` at the
+    /// default grid, smaller on refined grids.
+    pub tol: f64,
+    /// Dense verification points per interval, between the nodes (10 … 100).
+    pub factor: usize,
+    /// Re-simulation: max state deviation, `|t_impact − T|` and periodicity
+    /// error (at most [`MAX_SIM_TOL`]).
+    pub sim_tol: f64,
+}
+
+impl Default for CollocationVerify {
+    fn default() -> Self {
+        Self {
+            tol: 1e-5,
+            factor: 20,
+            sim_tol: 1e-3,
+        }
     }
 }
 
-impl CollocationSettings {
-    /// Check every value; the first problem found is returned.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(a > b)` also rejects NaN
-    pub fn validate(&self) -> Result<(), SettingsError> {
-        if self.intervals < 4 || !self.intervals.is_multiple_of(2) || self.intervals > 400 {
-            return Err(invalid(
-                "collocation.intervals",
-                format!("must be even, 4 ≤ N ≤ 400, got {}", self.intervals),
-            ));
-        }
-        if let Some(l) = self.step_length
-            && !(l > 0.0 && l.is_finite())
-        {
-            return Err(invalid(
-                "collocation.step_length",
-                format!("must be finite and > 0, got {l}"),
-            ));
-        }
-        if !(self.min_step > 0.0 && self.min_step.is_finite()) {
-            return Err(invalid(
-                "collocation.min_step",
-                format!("must be finite and > 0, got {}", self.min_step),
-            ));
-        }
-        for (name, v) in [
-            ("collocation.period", self.period),
-            ("collocation.period_min", self.period_min),
-            ("collocation.period_max", self.period_max),
-        ] {
-            if let Some(v) = v
-                && !(v > 0.0 && v.is_finite())
-            {
-                return Err(invalid(name, format!("must be finite and > 0, got {v}")));
-            }
-        }
-        if let (Some(a), Some(b)) = (self.period_min, self.period_max)
-            && a > b
-        {
-            return Err(invalid(
-                "collocation.period_max",
-                format!("need period_min ≤ period_max, got {a} and {b}"),
-            ));
-        }
-        if let Some(mu) = self.friction
-            && !(mu > 0.0 && mu.is_finite())
-        {
-            return Err(invalid(
-                "collocation.friction",
-                format!("must be finite and > 0, got {mu}"),
-            ));
-        }
-        if let Some(m) = self.ydd_margin
-            && !(m > 0.0 && m < 1.0)
-        {
-            return Err(invalid("collocation.ydd_margin", "must lie in (0, 1)"));
-        }
-        if !(self.pass_margin >= 0.0 && self.pass_margin.is_finite()) {
-            return Err(invalid(
-                "collocation.pass_margin",
-                format!("must be finite and ≥ 0, got {}", self.pass_margin),
-            ));
-        }
-        if !(self.rate_max > 0.0 && self.rate_max.is_finite()) {
-            return Err(invalid(
-                "collocation.rate_max",
-                format!("must be finite and > 0, got {}", self.rate_max),
-            ));
-        }
-        if let Some(u) = self.input_max
-            && !(u > 0.0 && u.is_finite())
-        {
-            return Err(invalid(
-                "collocation.input_max",
-                format!("must be finite and > 0, got {u}"),
-            ));
-        }
-        if !(10..=100).contains(&self.dense_factor) {
-            return Err(invalid(
-                "collocation.dense_factor",
-                format!(
-                    "need 10 ≤ dense_factor ≤ 100 (≥ 10: the verification grid; ≤ 100: memory), got {}",
-                    self.dense_factor
-                ),
-            ));
-        }
-        for (name, v) in [
-            ("collocation.verify_tol", self.verify_tol),
-            ("collocation.sim_tol", self.sim_tol),
-            ("collocation.tol", self.tol),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(invalid(name, format!("must be finite and > 0, got {v}")));
-            }
-        }
-        if !(self.acceptable_tol >= self.tol && self.acceptable_tol.is_finite()) {
-            return Err(invalid(
-                "collocation.acceptable_tol",
-                format!(
-                    "need tol ≤ acceptable_tol (finite), got {} (tol {})",
-                    self.acceptable_tol, self.tol
-                ),
-            ));
-        }
-        if self.max_iter == 0 {
-            return Err(invalid("collocation.max_iter", "must be ≥ 1"));
-        }
-        Ok(())
-    }
-}
+/// Where each key of the old flat `[collocation]` table went: (old key,
+/// full dotted path now).
+pub const COLLOCATION_MOVED: [(&str, &str); 23] = [
+    ("period", "collocation.guess.period"),
+    ("step_length", "collocation.constraints.step_length"),
+    ("free_step", "collocation.constraints.free_step"),
+    ("min_step", "collocation.constraints.min_step"),
+    ("period_min", "collocation.constraints.period_min"),
+    ("period_max", "collocation.constraints.period_max"),
+    ("friction", "collocation.constraints.friction"),
+    ("pass_margin", "collocation.constraints.pass_margin"),
+    ("stance_rate", "collocation.constraints.stance_rate"),
+    ("no_scuffing", "collocation.constraints.no_scuffing"),
+    ("swing_forward", "collocation.constraints.swing_forward"),
+    ("ydd_margin", "collocation.constraints.ydd_margin"),
+    ("rate_max", "collocation.constraints.rate_max"),
+    ("input_max", "collocation.constraints.input_max"),
+    ("tol", "collocation.solver.tol"),
+    ("acceptable_tol", "collocation.solver.acceptable_tol"),
+    ("max_iter", "collocation.solver.max_iter"),
+    ("hessian", "collocation.solver.hessian"),
+    ("print", "collocation.solver.print"),
+    ("kkt", "collocation.solver.kkt"),
+    ("verify_tol", "collocation.verify.tol"),
+    ("dense_factor", "collocation.verify.factor"),
+    ("sim_tol", "collocation.verify.sim_tol"),
+];
+
+#[cfg(test)]
+mod tests;

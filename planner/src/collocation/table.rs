@@ -139,27 +139,27 @@ pub fn table(s: &CollocationSettings, flat: bool) -> Vec<RowSpec> {
     let row = |name, equation, from_stage, at, func, (lo, hi), check, tol| RowSpec {
         name, equation, from_stage, at, func, lo, hi, check, tol,
     };
-    let (t, sim, m) = (s.verify_tol, s.sim_tol, s.ydd_margin.unwrap_or(0.0));
+    let (t, sim, m) = (s.verify.tol, s.verify.sim_tol, s.constraints.ydd_margin.unwrap_or(0.0));
     let on = |b: bool| b;
     [
         (on(true), row("mid_fraction", None, 0, Where::Global, Func::MidFraction, (0.15, 0.85), Solution, t)),
         (on(true), row("defects", None, 0, Where::Intervals, Func::Defect, (0.0, 0.0), Simulation, sim)),
         (on(true), row("periodic", None, 0, Where::Boundary, Func::Periodic, (0.0, 0.0), Simulation, sim)),
         (on(true), row("switching_surface", None, 0, Where::Impact, Func::Surface, (0.0, 0.0), Solution, t)),
-        (!s.free_step, row("step_length", Some("35"), 0, Where::Impact, Func::Step, (0.0, 0.0), Solution, t)),
-        (s.free_step, row("contact_ahead", Some("35"), 0, Where::Impact, Func::Step, (s.min_step, INF), Solution, t)),
-        (s.no_scuffing, row("no_scuffing", Some("37"), 0, Where::Interior, Func::Height, (0.0, INF), Dense, t)),
-        (s.no_scuffing, row("pass_foot", Some("39"), 0, Where::Pass, Func::PassFoot, (0.0, 0.0), Solution, t)),
+        (!s.constraints.free_step, row("step_length", Some("35"), 0, Where::Impact, Func::Step, (0.0, 0.0), Solution, t)),
+        (s.constraints.free_step, row("contact_ahead", Some("35"), 0, Where::Impact, Func::Step, (s.constraints.min_step, INF), Solution, t)),
+        (s.constraints.no_scuffing, row("no_scuffing", Some("37"), 0, Where::Interior, Func::Height, (0.0, INF), Dense, t)),
+        (s.constraints.no_scuffing, row("pass_foot", Some("39"), 0, Where::Pass, Func::PassFoot, (0.0, 0.0), Solution, t)),
         // Two values: `ż_c = 0` and `−ẋ_c − margin ≥ 0` (see `bounds_of`).
-        (s.no_scuffing, row("pass_rate", Some("37"), 0, Where::Pass, Func::PassRate, (0.0, 0.0), Solution, t)),
-        (s.stance_rate, row("stance_rate", Some("38"), 0, Where::Grid, Func::StanceRate, (-INF, 0.0), Dense, t)),
-        (s.swing_forward, row("swing_forward", Some("41"), 0, Where::AfterPass, Func::SwingForward, (-INF, 0.0), Dense, t)),
-        (flat && s.ydd_margin.is_some(), row("ydd_bound", Some("40"), 0, Where::Grid, Func::Ydd, (m - 1.0, 1.0 - m), Dense, t)),
+        (s.constraints.no_scuffing, row("pass_rate", Some("37"), 0, Where::Pass, Func::PassRate, (0.0, 0.0), Solution, t)),
+        (s.constraints.stance_rate, row("stance_rate", Some("38"), 0, Where::Grid, Func::StanceRate, (-INF, 0.0), Dense, t)),
+        (s.constraints.swing_forward, row("swing_forward", Some("41"), 0, Where::AfterPass, Func::SwingForward, (-INF, 0.0), Dense, t)),
+        (flat && s.constraints.ydd_margin.is_some(), row("ydd_bound", Some("40"), 0, Where::Grid, Func::Ydd, (m - 1.0, 1.0 - m), Dense, t)),
         (on(true), row("normal_reaction", Some("36"), 1, Where::Grid, Func::Normal, (0.0, INF), Dense, t)),
         (on(true), row("impact_normal", None, 1, Where::Impact, Func::ImpactNormal, (0.0, INF), Solution, t)),
         (on(true), row("lift_off", None, 1, Where::Impact, Func::LiftOff, (0.0, INF), Solution, t)),
-        (s.friction.is_some(), row("friction", None, 1, Where::Grid, Func::Friction, (0.0, INF), Dense, t)),
-        (s.friction.is_some(), row("impact_friction", None, 1, Where::Impact, Func::ImpactFriction, (0.0, INF), Solution, t)),
+        (s.constraints.friction.is_some(), row("friction", None, 1, Where::Grid, Func::Friction, (0.0, INF), Dense, t)),
+        (s.constraints.friction.is_some(), row("impact_friction", None, 1, Where::Impact, Func::ImpactFriction, (0.0, INF), Solution, t)),
     ]
     .into_iter()
     .filter_map(|(keep, r)| keep.then_some(r))
@@ -223,7 +223,7 @@ impl Func {
         p: &PointState<D>,
         out: &mut Vec<D>,
     ) -> Result<(), RowError> {
-        let mu = s.friction.unwrap_or(0.0);
+        let mu = s.constraints.friction.unwrap_or(0.0);
         match self {
             Func::Height | Func::Surface => out.push(model.swing_foot(&p.q)[1]),
             Func::Normal => out.push(model.ground_reaction(&p.q, &p.dq, &p.ddq)[1]),
@@ -244,10 +244,12 @@ impl Func {
             Func::PassRate => {
                 let v = dynamics::contact_motion(model, &p.q, &p.dq).1;
                 out.push(v[1]);
-                out.push(-v[0] - s.pass_margin);
+                out.push(-v[0] - s.constraints.pass_margin);
             }
-            Func::Step if s.free_step => out.push(-model.swing_foot(&p.q)[0]),
-            Func::Step => out.push(-model.swing_foot(&p.q)[0] - s.step_length.unwrap_or(0.0)),
+            Func::Step if s.constraints.free_step => out.push(-model.swing_foot(&p.q)[0]),
+            Func::Step => {
+                out.push(-model.swing_foot(&p.q)[0] - s.constraints.step_length.unwrap_or(0.0))
+            }
             Func::ImpactNormal | Func::LiftOff | Func::ImpactFriction => {
                 let imp = model
                     .impact(&p.q, &p.dq)

@@ -117,7 +117,7 @@ pub fn verify<M: Model>(
     let tab = table::table(settings, model.is_flat());
     let mut dense = Vec::new();
     let mut states = Vec::new();
-    for t in ip.dense_times(settings.dense_factor) {
+    for t in ip.dense_times(settings.verify.factor) {
         let (z, u) = ip.eval(t);
         let p = PointState::new(model, z[..n].to_vec(), z[n..].to_vec(), u).map_err(|e| e.0)?;
         let c = model.swing_foot(&p.q);

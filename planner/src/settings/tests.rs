@@ -80,7 +80,10 @@ fn old_flat_keys_say_where_they_moved() {
         // The new place exists: the leaf is accepted there (or fails on its value only).
         let (table, leaf) = new.split_once('.').unwrap();
         if let Err(e) = PlanSettings::from_toml(&format!("[{table}]\n{leaf} = {value}")) {
-            assert!(!matches!(e, SettingsError::Moved { .. }), "{new}: {e}");
+            assert!(
+                !matches!(e.error, SettingsError::Moved { .. }),
+                "{new}: {e}"
+            );
             assert!(!e.to_string().contains("unknown field"), "{new}: {e}");
         }
     }
@@ -97,7 +100,7 @@ fn basis_errors_name_the_field() {
     names("[basis]\nkind = \"chebyshev\"", "basis.kind");
     for m in [0, 2, MIN_SPLINE_SEGMENTS - 1] {
         let text = format!("[basis]\nkind = \"bspline\"\nspline_segments = {m}");
-        let e = PlanSettings::from_toml(&text).unwrap_err();
+        let e = PlanSettings::from_toml(&text).unwrap_err().error;
         assert!(
             matches!(
                 e,

@@ -31,7 +31,7 @@ fn invalid(name: &'static str, reason: impl Into<String>) -> SettingsError {
 }
 
 /// `Err` naming `name` unless `ok`.
-fn need(
+pub(crate) fn need(
     ok: bool,
     name: &'static str,
     reason: impl FnOnce() -> String,

@@ -1,0 +1,134 @@
+//! [`CollocationSettings::validate`]: every value checked (numbers finite,
+//! ranges, ceilings on the tolerances), each error naming its field by the
+//! full dotted path (`collocation.solver.tol`).
+
+use super::CollocationSettings;
+use crate::settings::validate::need;
+use crate::settings::{MAX_ITER_LIMIT, MAX_SOLVER_TOL, MAX_VERIFY_TOL, SettingsError};
+
+/// Loosest re-simulation tolerance accepted (`collocation.verify.sim_tol`):
+/// state deviation, impact-time error and periodicity error, in the
+/// model's units; "verified" must not depend on a lax check.
+pub const MAX_SIM_TOL: f64 = 1e-2;
+
+/// Largest collocation grid (intervals).
+const MAX_INTERVALS: usize = 400;
+
+/// `Err` naming `name` unless `v` is a finite number `> 0`.
+fn positive(v: f64, name: &'static str) -> Result<(), SettingsError> {
+    need(v > 0.0 && v.is_finite(), name, || {
+        format!("must be finite and > 0, got {v}")
+    })
+}
+
+impl CollocationSettings {
+    /// Check every value; the first problem found is returned.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let n = self.intervals;
+        need(
+            (4..=MAX_INTERVALS).contains(&n) && n.is_multiple_of(2),
+            "collocation.intervals",
+            || format!("must be even, 4 ≤ N ≤ {MAX_INTERVALS}, got {n}"),
+        )?;
+        if let Some(t) = self.guess.period {
+            positive(t, "collocation.guess.period")?;
+        }
+        self.validate_constraints()?;
+        self.validate_solver()?;
+        self.validate_verify()
+    }
+
+    fn validate_constraints(&self) -> Result<(), SettingsError> {
+        let c = &self.constraints;
+        if let Some(l) = c.step_length {
+            positive(l, "collocation.constraints.step_length")?;
+        }
+        positive(c.min_step, "collocation.constraints.min_step")?;
+        if let Some(t) = c.period_min {
+            positive(t, "collocation.constraints.period_min")?;
+        }
+        if let Some(t) = c.period_max {
+            positive(t, "collocation.constraints.period_max")?;
+        }
+        if let (Some(a), Some(b)) = (c.period_min, c.period_max) {
+            need(a <= b, "collocation.constraints.period_max", || {
+                format!("need period_min ≤ period_max, got {a} and {b}")
+            })?;
+        }
+        if let Some(mu) = c.friction {
+            positive(mu, "collocation.constraints.friction")?;
+        }
+        if let Some(m) = c.ydd_margin {
+            need(
+                m > 0.0 && m < 1.0,
+                "collocation.constraints.ydd_margin",
+                || format!("must lie in (0, 1), got {m}"),
+            )?;
+        }
+        let p = c.pass_margin;
+        need(
+            p >= 0.0 && p.is_finite(),
+            "collocation.constraints.pass_margin",
+            || format!("must be finite and ≥ 0, got {p}"),
+        )?;
+        positive(c.rate_max, "collocation.constraints.rate_max")?;
+        if let Some(u) = c.input_max {
+            positive(u, "collocation.constraints.input_max")?;
+        }
+        Ok(())
+    }
+
+    fn validate_solver(&self) -> Result<(), SettingsError> {
+        let s = &self.solver;
+        need(
+            s.tol > 0.0 && s.tol <= MAX_SOLVER_TOL,
+            "collocation.solver.tol",
+            || format!("need 0 < tol ≤ {MAX_SOLVER_TOL:e}, got {}", s.tol),
+        )?;
+        need(
+            s.acceptable_tol >= s.tol && s.acceptable_tol <= MAX_SOLVER_TOL,
+            "collocation.solver.acceptable_tol",
+            || {
+                format!(
+                    "need tol ≤ acceptable_tol ≤ {MAX_SOLVER_TOL:e}, got {} (tol {})",
+                    s.acceptable_tol, s.tol
+                )
+            },
+        )?;
+        need(
+            (1..=MAX_ITER_LIMIT).contains(&s.max_iter),
+            "collocation.solver.max_iter",
+            || format!("need 1 ≤ max_iter ≤ {MAX_ITER_LIMIT}, got {}", s.max_iter),
+        )
+    }
+
+    fn validate_verify(&self) -> Result<(), SettingsError> {
+        let v = &self.verify;
+        need(
+            v.tol > 0.0 && v.tol <= MAX_VERIFY_TOL,
+            "collocation.verify.tol",
+            || {
+                format!(
+                    "need 0 < tol ≤ {MAX_VERIFY_TOL:e}, got {} (a looser check could call an \
+                     infeasible gait verified)",
+                    v.tol
+                )
+            },
+        )?;
+        need(
+            (10..=100).contains(&v.factor),
+            "collocation.verify.factor",
+            || {
+                format!(
+                    "need 10 ≤ factor ≤ 100 (≥ 10: the verification grid; ≤ 100: memory), got {}",
+                    v.factor
+                )
+            },
+        )?;
+        need(
+            v.sim_tol > 0.0 && v.sim_tol <= MAX_SIM_TOL,
+            "collocation.verify.sim_tol",
+            || format!("need 0 < sim_tol ≤ {MAX_SIM_TOL:e}, got {}", v.sim_tol),
+        )
+    }
+}
