@@ -77,6 +77,7 @@ pub fn solver_options(settings: &PlanSettings, stage: Stage) -> Options {
         acceptable_tol: s.acceptable_tol,
         acceptable_iter: 5,
         max_iter: s.max_iter,
+        max_wall_time: crate::settings::wall_time(s.max_time),
         mu_init: if stage == Stage::Feasibility {
             0.1
         } else {

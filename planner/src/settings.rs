@@ -26,7 +26,10 @@ pub(crate) mod validate;
 pub use source::{ConfigError, Location};
 
 pub use solver::{HessianApprox, MuStrategy};
-pub use validate::{MAX_GRID, MAX_ITER_LIMIT, MAX_SOLVER_TOL, MAX_VERIFY_TOL, MIN_SPLINE_SEGMENTS};
+pub use validate::{
+    DEFAULT_MAX_TIME, MAX_GRID, MAX_ITER_LIMIT, MAX_SOLVER_TOL, MAX_TIME_LIMIT, MAX_VERIFY_TOL,
+    MIN_SPLINE_SEGMENTS,
+};
 
 /// What the optimiser minimises.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -222,6 +225,12 @@ pub struct SolverSettings {
     pub derivatives: Derivatives,
     /// Iteration limit per stage.
     pub max_iter: usize,
+    /// Wall-clock limit of each solve in seconds (a stage, its polish and
+    /// each homotopy solve; the solver's `max_wall_time`): finite, `> 0`, at
+    /// most [`MAX_TIME_LIMIT`]. A solve that reaches it ends with the
+    /// status `MaxTime`; the run goes on to the next stage and exits 3 (not
+    /// verified) unless the final stage is verified.
+    pub max_time: f64,
     /// Tolerance (scaled KKT error for `Solved`).
     pub tol: f64,
     /// Tolerance for `SolvedToAcceptableLevel` (≥ `tol`).
@@ -241,6 +250,7 @@ impl Default for SolverSettings {
             hessian: HessianApprox::LBFGS,
             derivatives: Derivatives::Structured,
             max_iter: 500,
+            max_time: DEFAULT_MAX_TIME,
             tol: 1e-5,
             acceptable_tol: 1e-4,
             barrier: MuStrategy::Adaptive,
@@ -267,6 +277,13 @@ impl Default for VerifySettings {
             factor: 20,
         }
     }
+}
+
+/// `seconds` (a validated `max_time`) as the solver's `max_wall_time`; a
+/// value that is no duration (never after `validate()`) gives the default.
+pub fn wall_time(seconds: f64) -> std::time::Duration {
+    std::time::Duration::try_from_secs_f64(seconds)
+        .unwrap_or(std::time::Duration::from_secs_f64(DEFAULT_MAX_TIME))
 }
 
 /// All settings of a plan, one table per concern.
@@ -327,7 +344,7 @@ fn table(path: &str) -> &str {
 }
 
 /// Where each key of the old flat layout went: (old top-level key, full dotted path).
-pub const MOVED: [(&str, &str); 32] = [
+pub const MOVED: [(&str, &str); 33] = [
     ("basis", "basis.kind"),
     ("fourier_terms", "basis.fourier_terms"),
     ("spline_segments", "basis.spline_segments"),
@@ -353,6 +370,7 @@ pub const MOVED: [(&str, &str); 32] = [
     ("hessian", "solver.hessian"),
     ("derivatives", "solver.derivatives"),
     ("max_iter", "solver.max_iter"),
+    ("max_time", "solver.max_time"),
     ("tol", "solver.tol"),
     ("acceptable_tol", "solver.acceptable_tol"),
     ("barrier", "solver.barrier"),

@@ -234,6 +234,13 @@ fn run_collocation<M: Model>(
         for f in &r.verification.failures {
             outln!("  stage c{}: {f}", r.stage);
         }
+        if r.status == solver::Status::MaxTime {
+            outln!(
+                "  stage c{}: {}",
+                r.stage,
+                time_limit("collocation.solver.max_time", s.solver.max_time)
+            );
+        }
     }
     outln!(
         "wrote {}/collocation*.{{csv,json,svg,png}}",
@@ -294,6 +301,13 @@ fn run_flat<M: Model>(
         for f in &r.verification.failures {
             outln!("  stage {}: {f}", r.stage.index());
         }
+        if r.status == solver::Status::MaxTime {
+            outln!(
+                "  stage {}: {}",
+                r.stage.index(),
+                time_limit("solver.max_time", settings.solver.max_time)
+            );
+        }
     }
     out!("{}", super::plan_stability::table(&stab));
     let text = serde_json::to_string_pretty(&stab).map_err(|e| e.to_string())?;
@@ -331,6 +345,14 @@ fn run_flat<M: Model>(
     } else {
         Outcome::NotVerified
     })
+}
+
+/// What a stage stopped by its wall-clock limit prints.
+fn time_limit(key: &str, seconds: f64) -> String {
+    format!(
+        "the solver stopped at its time limit ({key} = {seconds} s) before converging; \
+         raise `{key}` for a longer solve"
+    )
 }
 
 fn describe_defaults(settings: &PlanSettings) -> String {

@@ -191,6 +191,7 @@ pub fn options(settings: &CollocationSettings, warm: bool) -> Options {
         acceptable_tol: settings.solver.acceptable_tol,
         acceptable_iter: 5,
         max_iter: settings.solver.max_iter,
+        max_wall_time: crate::settings::wall_time(settings.solver.max_time),
         mu_init: if warm { 1e-4 } else { 0.1 },
         mu_strategy: MuStrategy::Adaptive,
         hessian: settings.solver.hessian,

@@ -152,6 +152,12 @@ pub struct CollocationSolver {
     pub acceptable_tol: f64,
     /// Iteration limit per stage (at most [`crate::settings::MAX_ITER_LIMIT`]).
     pub max_iter: usize,
+    /// Wall-clock limit of each stage's solve in seconds (the solver's
+    /// `max_wall_time`): finite, `> 0`, at most
+    /// [`crate::settings::MAX_TIME_LIMIT`]; default
+    /// [`crate::settings::DEFAULT_MAX_TIME`]. A stage that reaches it ends
+    /// with the status `MaxTime`.
+    pub max_time: f64,
     /// Hessian of the Lagrangian, `"exact"` or `"lbfgs"` (exact is cheap
     /// here: block-local sweeps).
     pub hessian: HessianApprox,
@@ -167,6 +173,7 @@ impl Default for CollocationSolver {
             tol: 1e-6,
             acceptable_tol: 1e-4,
             max_iter: 300,
+            max_time: crate::settings::DEFAULT_MAX_TIME,
             hessian: HessianApprox::Exact,
             print: false,
             kkt: LinearSolverChoice::Auto,

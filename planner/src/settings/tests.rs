@@ -192,6 +192,17 @@ fn solver_errors_name_the_field() {
     let e = err(&format!("{s}max_iter = 18446744073709551615"));
     assert!(e.contains("max_iter"), "{e}");
     names(&format!("{s}max_iter = 1000000"), "solver.max_iter");
+    for t in ["0.0", "-1.0", "nan", "inf", "1e9"] {
+        names(&format!("{s}max_time = {t}"), "solver.max_time");
+    }
+    let ok = PlanSettings::from_toml(&format!("{s}max_time = 0.5")).unwrap();
+    assert_eq!(ok.solver.max_time, 0.5);
+    assert_eq!(PlanSettings::default().solver.max_time, DEFAULT_MAX_TIME);
+    assert_eq!(wall_time(2.5), std::time::Duration::from_millis(2500));
+    assert_eq!(
+        wall_time(f64::NAN),
+        std::time::Duration::from_secs(DEFAULT_MAX_TIME as u64)
+    );
 }
 
 #[test]

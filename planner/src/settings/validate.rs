@@ -20,6 +20,19 @@ pub const MAX_SOLVER_TOL: f64 = 1e-2;
 pub const MAX_GRID: usize = 400;
 /// Largest per-stage iteration limit.
 pub const MAX_ITER_LIMIT: usize = 20_000;
+/// Default wall-clock limit of one solve (`solver.max_time`, seconds): the
+/// default plans take well under a second a stage, so this only bounds a
+/// run that went wrong (a huge `max_iter`, a stiff model).
+pub const DEFAULT_MAX_TIME: f64 = 300.0;
+/// Largest `solver.max_time` accepted (seconds; one day).
+pub const MAX_TIME_LIMIT: f64 = 86_400.0;
+
+/// `Err` naming `name` unless `0 < t ≤ MAX_TIME_LIMIT` (so finite).
+pub(crate) fn time_limit(t: f64, name: &'static str) -> Result<(), SettingsError> {
+    need(t > 0.0 && t <= MAX_TIME_LIMIT, name, || {
+        format!("need 0 < max_time ≤ {MAX_TIME_LIMIT} (seconds, finite), got {t}")
+    })
+}
 /// Largest L-BFGS memory (pairs); each pair costs two vectors per iteration.
 const MAX_LBFGS_MEMORY: usize = 200;
 
@@ -60,6 +73,7 @@ impl PlanSettings {
             ("constraints.coefficient_max", c.coefficient_max),
             ("constraints.rate_max", c.rate_max),
             ("stages.objective_scale", self.stages.objective_scale),
+            ("solver.max_time", self.solver.max_time),
             ("solver.tol", self.solver.tol),
             ("solver.acceptable_tol", self.solver.acceptable_tol),
             ("verify.tol", self.verify.tol),
@@ -229,6 +243,7 @@ impl PlanSettings {
             "solver.max_iter",
             || format!("need 1 ≤ max_iter ≤ {MAX_ITER_LIMIT}, got {}", s.max_iter),
         )?;
+        time_limit(s.max_time, "solver.max_time")?;
         need(
             s.polish_iter <= MAX_ITER_LIMIT,
             "solver.polish_iter",

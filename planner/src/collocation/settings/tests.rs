@@ -143,6 +143,22 @@ fn errors_name_the_dotted_path() {
         &format!("{s}max_iter = 1000000"),
         "collocation.solver.max_iter",
     );
+    for t in ["0.0", "-1.0", "nan", "inf", "1e9"] {
+        names(&format!("{s}max_time = {t}"), "collocation.solver.max_time");
+    }
+}
+
+#[test]
+fn max_time_reaches_the_solver() {
+    let mut s = CollocationSettings::default();
+    assert_eq!(s.solver.max_time, crate::settings::DEFAULT_MAX_TIME);
+    s.solver.max_time = 0.25;
+    let o = crate::collocation::plan::options(&s, false);
+    assert_eq!(o.max_wall_time, std::time::Duration::from_millis(250));
+    let mut f = crate::PlanSettings::default();
+    f.solver.max_time = 1.5;
+    let o = crate::plan::solver_options(&f, crate::Stage::Final);
+    assert_eq!(o.max_wall_time, std::time::Duration::from_millis(1500));
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! full dotted path (`collocation.solver.tol`).
 
 use super::CollocationSettings;
-use crate::settings::validate::need;
+use crate::settings::validate::{need, time_limit};
 use crate::settings::{MAX_ITER_LIMIT, MAX_SOLVER_TOL, MAX_VERIFY_TOL, SettingsError};
 
 /// Loosest re-simulation tolerance accepted (`collocation.verify.sim_tol`):
@@ -99,7 +99,8 @@ impl CollocationSettings {
             (1..=MAX_ITER_LIMIT).contains(&s.max_iter),
             "collocation.solver.max_iter",
             || format!("need 1 ≤ max_iter ≤ {MAX_ITER_LIMIT}, got {}", s.max_iter),
-        )
+        )?;
+        time_limit(s.max_time, "collocation.solver.max_time")
     }
 
     fn validate_verify(&self) -> Result<(), SettingsError> {
