@@ -17,11 +17,19 @@
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
 
-mod validate;
+pub mod source;
+pub(crate) mod validate;
+
+pub use source::{ConfigError, Location};
 
 pub use solver::{HessianApprox, MuStrategy};
-pub use validate::{MAX_GRID, MAX_ITER_LIMIT, MAX_SOLVER_TOL, MAX_VERIFY_TOL, MIN_SPLINE_SEGMENTS};
+pub use validate::{
+    DEFAULT_MAX_TIME, MAX_GRID, MAX_ITER_LIMIT, MAX_SOLVER_TOL, MAX_TIME_LIMIT, MAX_VERIFY_TOL,
+    MIN_SPLINE_SEGMENTS,
+};
 
 /// What the optimiser minimises.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -223,6 +231,12 @@ pub struct SolverSettings {
     pub derivatives: Derivatives,
     /// Iteration limit per stage.
     pub max_iter: usize,
+    /// Wall-clock limit of each solve in seconds (a stage, its polish and
+    /// each homotopy solve; the solver's `max_wall_time`): finite, `> 0`, at
+    /// most [`MAX_TIME_LIMIT`]. A solve that reaches it ends with the
+    /// status `MaxTime`; the run goes on to the next stage and exits 3 (not
+    /// verified) unless the final stage is verified.
+    pub max_time: f64,
     /// Tolerance (scaled KKT error for `Solved`).
     pub tol: f64,
     /// Tolerance for `SolvedToAcceptableLevel` (≥ `tol`).
@@ -242,6 +256,7 @@ impl Default for SolverSettings {
             hessian: HessianApprox::LBFGS,
             derivatives: Derivatives::Structured,
             max_iter: 500,
+            max_time: DEFAULT_MAX_TIME,
             tol: 1e-5,
             acceptable_tol: 1e-4,
             barrier: MuStrategy::Adaptive,
@@ -268,6 +283,13 @@ impl Default for VerifySettings {
             factor: 20,
         }
     }
+}
+
+/// `seconds` (a validated `max_time`) as the solver's `max_wall_time`; a
+/// value that is no duration (never after `validate()`) gives the default.
+pub fn wall_time(seconds: f64) -> std::time::Duration {
+    std::time::Duration::try_from_secs_f64(seconds)
+        .unwrap_or(std::time::Duration::from_secs_f64(DEFAULT_MAX_TIME))
 }
 
 /// All settings of a plan, one table per concern.
@@ -304,19 +326,31 @@ pub enum SettingsError {
     },
     /// A key of the old flat layout.
     #[error(
-        "bad config: `{old}` is now `{new}` (settings are nested tables by concern: \
-         [basis], [guess], [constraints], [stages], [solver], [verify])"
+        "bad config: `{old}` is now `{new}` (settings are nested tables by concern: write `{}` \
+         under `[{}]`)",
+        leaf(new),
+        table(new)
     )]
     Moved {
-        /// The key as written (top level).
+        /// The key's dotted path as written (`grid`, `collocation.tol`).
         old: String,
         /// Its full dotted path now.
         new: &'static str,
     },
 }
 
+/// The last segment of a dotted path.
+fn leaf(path: &str) -> &str {
+    path.rsplit_once('.').map_or(path, |(_, l)| l)
+}
+
+/// A dotted path without its last segment.
+fn table(path: &str) -> &str {
+    path.rsplit_once('.').map_or("", |(t, _)| t)
+}
+
 /// Where each key of the old flat layout went: (old top-level key, full dotted path).
-pub const MOVED: [(&str, &str); 32] = [
+pub const MOVED: [(&str, &str); 33] = [
     ("basis", "basis.kind"),
     ("fourier_terms", "basis.fourier_terms"),
     ("spline_segments", "basis.spline_segments"),
@@ -342,6 +376,7 @@ pub const MOVED: [(&str, &str); 32] = [
     ("hessian", "solver.hessian"),
     ("derivatives", "solver.derivatives"),
     ("max_iter", "solver.max_iter"),
+    ("max_time", "solver.max_time"),
     ("tol", "solver.tol"),
     ("acceptable_tol", "solver.acceptable_tol"),
     ("barrier", "solver.barrier"),
@@ -351,10 +386,11 @@ pub const MOVED: [(&str, &str); 32] = [
     ("verify_factor", "verify.factor"),
 ];
 
-/// The error for a top-level `key = value` of the old flat layout, if it is one.
-fn moved(key: &str, value: &toml::Value) -> Option<SettingsError> {
+/// The error for a top-level key of the old flat layout, if it is one
+/// (`is_table`: its value is a table).
+fn moved(key: &str, is_table: bool) -> Option<SettingsError> {
     // `basis` is a table now and was a string before.
-    if key == "basis" && value.is_table() {
+    if key == "basis" && is_table {
         return None;
     }
     let (_, new) = MOVED.iter().find(|(old, _)| *old == key)?;
@@ -365,32 +401,39 @@ fn moved(key: &str, value: &toml::Value) -> Option<SettingsError> {
 }
 
 impl PlanSettings {
-    /// Parse TOML (every key optional, unknown keys rejected) and validate.
-    pub fn from_toml(text: &str) -> Result<Self, SettingsError> {
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| SettingsError::Parse(e.to_string()))?;
-        Self::from_table(table)
+    /// Parse TOML (every key optional, unknown keys rejected) and validate;
+    /// an error points at its line and column ([`ConfigError`]).
+    pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
+        let doc = source::parse(text)?;
+        Self::from_document(doc, text)
     }
 
-    /// [`PlanSettings::from_toml`] from a parsed table. `eps` (a model
-    /// parameter, no longer a plan setting) and the keys of the old flat
-    /// layout are clear errors.
-    pub fn from_table(table: toml::Table) -> Result<Self, SettingsError> {
-        if table.contains_key("eps") {
-            return Err(SettingsError::Invalid {
+    /// [`PlanSettings::from_toml`] from the spanned document of `text`
+    /// (holding the flat tables only). `eps` (a model parameter, no longer
+    /// a plan setting) and the keys of the old flat layout are clear errors.
+    pub(crate) fn from_document(
+        doc: Spanned<DeTable<'_>>,
+        text: &str,
+    ) -> Result<Self, ConfigError> {
+        let root = doc.get_ref().clone();
+        if let Some(span) = source::key_span(&root, "eps") {
+            let e = SettingsError::Invalid {
                 name: "eps",
                 reason: "eps is a model parameter, not a plan setting: use `--set eps=VALUE` \
                          or a `[model]` table (`eps = VALUE` under `[model]`)"
                     .into(),
-            });
+            };
+            return Err(ConfigError::at(e, text, Some(span)));
         }
-        if let Some(e) = table.iter().find_map(|(k, v)| moved(k, v)) {
-            return Err(e);
+        for (k, v) in &root {
+            if let Some(e) = moved(k.get_ref(), v.get_ref().is_table()) {
+                return Err(ConfigError::at(e, text, Some(k.span())));
+            }
         }
-        let s: Self = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| SettingsError::Parse(e.to_string()))?;
-        s.validate()?;
+        let span = doc.span();
+        let value = Spanned::new(span, DeValue::Table(doc.into_inner()));
+        let s: Self = source::deserialize(value, text, "")?;
+        s.validate().map_err(|e| source::locate(e, text, &root))?;
         Ok(s)
     }
 }

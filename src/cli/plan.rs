@@ -71,7 +71,7 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
         Some(p) => {
             let text =
                 std::fs::read_to_string(p).map_err(|e| format!("reading {}: {e}", p.display()))?;
-            PlanConfig::from_toml(&text).map_err(|e| format!("{}: {e}", p.display()))?
+            PlanConfig::from_toml(&text).map_err(|e| e.in_file(p.display()).to_string())?
         }
         None => PlanConfig::default(),
     };
@@ -216,9 +216,9 @@ fn run_collocation<M: Model>(
         s.scheme,
         s.intervals,
         s.max_intervals,
-        s.dense_factor,
-        s.step_length.unwrap_or(f64::NAN),
-        if s.free_step {
+        s.verify.factor,
+        s.constraints.step_length.unwrap_or(f64::NAN),
+        if s.constraints.free_step {
             " (guess; free)"
         } else {
             " (fixed)"
@@ -234,6 +234,13 @@ fn run_collocation<M: Model>(
             .map_err(|e| CliError::Failed(e.to_string()))?;
         for f in &r.verification.failures {
             outln!("  stage c{}: {f}", r.stage);
+        }
+        if r.status == solver::Status::MaxTime {
+            outln!(
+                "  stage c{}: {}",
+                r.stage,
+                time_limit("collocation.solver.max_time", s.solver.max_time)
+            );
         }
     }
     outln!(
@@ -296,6 +303,13 @@ fn run_flat<M: Model>(
         for f in &r.verification.failures {
             outln!("  stage {}: {f}", r.stage.index());
         }
+        if r.status == solver::Status::MaxTime {
+            outln!(
+                "  stage {}: {}",
+                r.stage.index(),
+                time_limit("solver.max_time", settings.solver.max_time)
+            );
+        }
     }
     out!("{}", super::plan_stability::table(&stab));
     let text = serde_json::to_string_pretty(&stab).map_err(|e| e.to_string())?;
@@ -333,6 +347,14 @@ fn run_flat<M: Model>(
     } else {
         Outcome::NotVerified
     })
+}
+
+/// What a stage stopped by its wall-clock limit prints.
+fn time_limit(key: &str, seconds: f64) -> String {
+    format!(
+        "the solver stopped at its time limit ({key} = {seconds} s) before converging; \
+         raise `{key}` for a longer solve"
+    )
 }
 
 fn describe_defaults(settings: &PlanSettings) -> String {

@@ -80,7 +80,10 @@ fn old_flat_keys_say_where_they_moved() {
         // The new place exists: the leaf is accepted there (or fails on its value only).
         let (table, leaf) = new.split_once('.').unwrap();
         if let Err(e) = PlanSettings::from_toml(&format!("[{table}]\n{leaf} = {value}")) {
-            assert!(!matches!(e, SettingsError::Moved { .. }), "{new}: {e}");
+            assert!(
+                !matches!(e.error, SettingsError::Moved { .. }),
+                "{new}: {e}"
+            );
             assert!(!e.to_string().contains("unknown field"), "{new}: {e}");
         }
     }
@@ -97,7 +100,7 @@ fn basis_errors_name_the_field() {
     names("[basis]\nkind = \"chebyshev\"", "basis.kind");
     for m in [0, 2, MIN_SPLINE_SEGMENTS - 1] {
         let text = format!("[basis]\nkind = \"bspline\"\nspline_segments = {m}");
-        let e = PlanSettings::from_toml(&text).unwrap_err();
+        let e = PlanSettings::from_toml(&text).unwrap_err().error;
         assert!(
             matches!(
                 e,
@@ -189,6 +192,17 @@ fn solver_errors_name_the_field() {
     let e = err(&format!("{s}max_iter = 18446744073709551615"));
     assert!(e.contains("max_iter"), "{e}");
     names(&format!("{s}max_iter = 1000000"), "solver.max_iter");
+    for t in ["0.0", "-1.0", "nan", "inf", "1e9"] {
+        names(&format!("{s}max_time = {t}"), "solver.max_time");
+    }
+    let ok = PlanSettings::from_toml(&format!("{s}max_time = 0.5")).unwrap();
+    assert_eq!(ok.solver.max_time, 0.5);
+    assert_eq!(PlanSettings::default().solver.max_time, DEFAULT_MAX_TIME);
+    assert_eq!(wall_time(2.5), std::time::Duration::from_millis(2500));
+    assert_eq!(
+        wall_time(f64::NAN),
+        std::time::Duration::from_secs(DEFAULT_MAX_TIME as u64)
+    );
 }
 
 #[test]
