@@ -13,8 +13,8 @@ use model_dsl::runtime::Model;
 use planner::collocation::{
     self, CollocationConstraints, CollocationSettings, CollocationSolver, Scheme,
 };
-use planner::{PlanSettings, Stage};
-use solver::LinearSolverChoice;
+use planner::{Derivatives, PlanSettings, Stage};
+use solver::{LinearSolverChoice, Status};
 use std::time::Instant;
 
 struct Outcome {
@@ -26,6 +26,10 @@ struct Outcome {
     objective: f64,
     /// Why the final stage did not verify (empty when it did).
     failures: Vec<String>,
+    /// A solve of the final stage ended `LocallyInfeasible`: the solver's
+    /// restoration phase stopped at a stationary point of the constraint
+    /// violation that is not feasible (local evidence that no gait exists).
+    infeasible: bool,
 }
 
 fn collocation_case(
@@ -84,6 +88,7 @@ fn collocation_case(
                 seconds: t0.elapsed().as_secs_f64(),
                 objective: last.objective,
                 failures: last.verification.failures.clone(),
+                infeasible: last.status == Status::LocallyInfeasible,
             }
         }
         Err(e) => Outcome {
@@ -94,15 +99,17 @@ fn collocation_case(
             seconds: t0.elapsed().as_secs_f64(),
             objective: f64::NAN,
             failures: vec![],
+            infeasible: false,
         },
     }
 }
 
-fn flat_case(eps: f64, q1: f64) -> Outcome {
+fn flat_case(eps: f64, q1: f64, derivatives: Derivatives) -> Outcome {
     let mut m = models::Biped2::default();
     m.set_parameter("eps", eps).expect("eps");
     let mut s = PlanSettings::default();
     s.constraints.q1_minus_fixed = Some(q1);
+    s.solver.derivatives = derivatives;
     let t0 = Instant::now();
     let label = format!("flat   F14 grid=40 tol=1e-5 eps={eps:<5} q1-={q1:<6}");
     match planner::plan(&m, &s, &Stage::ALL) {
@@ -121,6 +128,12 @@ fn flat_case(eps: f64, q1: f64) -> Outcome {
                 seconds: t0.elapsed().as_secs_f64(),
                 objective: last.objective,
                 failures: last.verification.failures.clone(),
+                // The stage's own solve or its exact-Hessian polish (logged).
+                infeasible: last.status == Status::LocallyInfeasible
+                    || last
+                        .homotopy
+                        .iter()
+                        .any(|(_, what, _)| what.ends_with("LocallyInfeasible")),
             }
         }
         Err(e) => Outcome {
@@ -131,16 +144,19 @@ fn flat_case(eps: f64, q1: f64) -> Outcome {
             seconds: t0.elapsed().as_secs_f64(),
             objective: f64::NAN,
             failures: vec![],
+            infeasible: false,
         },
     }
 }
 
-/// One configuration: collocation runs take the KKT back-end (each is run
-/// with the sparse and the dense one: a different order of floating-point
-/// operations), flat runs have one.
-enum Case {
-    Collocation(Box<dyn Fn(LinearSolverChoice) -> Outcome>),
-    Flat(Box<dyn Fn() -> Outcome>),
+/// One configuration and its transcription (`true`: collocation). Each is
+/// run twice, the second time with another order of floating-point
+/// operations and the same mathematics (`alt = true`): collocation on the
+/// dense instead of the sparse KKT back-end, the flat transcription with
+/// num-dual derivatives of the whole NLP instead of the structured chain.
+struct Case {
+    collocation: bool,
+    run: Box<dyn Fn(bool) -> Outcome>,
 }
 
 fn main() {
@@ -149,9 +165,17 @@ fn main() {
     let tr = Scheme::Trapezoid;
     let mut cases = Vec::new();
     let mut colloc = |eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64| {
-        cases.push(Case::Collocation(Box::new(move |kkt| {
-            collocation_case(eps, q1, n, scheme, tol, kkt)
-        })))
+        cases.push(Case {
+            collocation: true,
+            run: Box::new(move |alt| {
+                let kkt = if alt {
+                    LinearSolverChoice::Dense
+                } else {
+                    LinearSolverChoice::Sparse
+                };
+                collocation_case(eps, q1, n, scheme, tol, kkt)
+            }),
+        })
     };
     for eps in [0.03, 0.07, 0.12, 0.20] {
         for q1 in [-0.05, -0.10, -0.20, -0.30] {
@@ -170,40 +194,45 @@ fn main() {
     if with_flat {
         for eps in [0.03, 0.07, 0.12, 0.20] {
             for q1 in [-0.05, -0.10, -0.15, -0.20] {
-                cases.push(Case::Flat(Box::new(move || flat_case(eps, q1))));
+                cases.push(Case {
+                    collocation: false,
+                    run: Box::new(move |alt| {
+                        let d = if alt {
+                            Derivatives::Autodiff
+                        } else {
+                            Derivatives::Structured
+                        };
+                        flat_case(eps, q1, d)
+                    }),
+                });
             }
         }
     }
     println!(
-        "{:<60} {:<24} {:>8} {:>6} {:>8} {:>12}  dense KKT",
+        "{:<60} {:<24} {:>8} {:>6} {:>8} {:>12}  reordered (dense KKT / autodiff)",
         "configuration", "status", "verified", "iter", "time[s]", "objective"
     );
     let mut out: Vec<(bool, Outcome)> = Vec::new();
     let mut flips = 0;
     for c in &cases {
-        let (o, other) = match c {
-            Case::Collocation(f) => (
-                f(LinearSolverChoice::Sparse),
-                Some(f(LinearSolverChoice::Dense)),
-            ),
-            Case::Flat(f) => (f(), None),
-        };
-        let again = match &other {
-            Some(d) if d.verified != o.verified => {
-                flips += 1;
-                format!("FLIPS: verified {}", d.verified)
-            }
-            Some(d) => format!("same ({:+.1e} in objective)", d.objective - o.objective),
-            None => "-".into(),
+        let (o, d) = ((c.run)(false), (c.run)(true));
+        let again = if d.verified != o.verified {
+            flips += 1;
+            format!("FLIPS: verified {}", d.verified)
+        } else {
+            format!("same ({:+.1e} in objective)", d.objective - o.objective)
         };
         println!(
             "{:<60} {:<24} {:>8} {:>6} {:>8.3} {:>12.5e}  {again}",
             o.label, o.status, o.verified, o.iterations, o.seconds, o.objective
         );
+        if o.infeasible {
+            println!("    a final-stage solve ended LocallyInfeasible (local evidence of no gait)");
+        }
         for f in &o.failures {
             println!("    {f}");
         }
-        out.push((other.is_some(), o));
+        out.push((c.collocation, o));
     }
     let slow = out.iter().map(|(_, o)| o.seconds).fold(0.0, f64::max);
     let over = out.iter().filter(|(_, o)| o.seconds > 10.0).count();
@@ -216,11 +245,25 @@ fn main() {
         (ok, n)
     };
     let ((ca, cn), (fa, fn_)) = (tally(true), tally(false));
+    let certified = out
+        .iter()
+        .filter(|(_, o)| o.infeasible && !o.verified)
+        .count();
+    let rest = out.len() - certified;
     println!(
-        "{} configurations: {} converged and verified ({:.0} %): collocation {ca}/{cn}, flat {fa}/{fn_}; \
-         slowest {slow:.2}s, {over} over 10 s; {flips} of {cn} collocation outcomes flip between the sparse and dense KKT paths",
+        "{} configurations: {} converged and verified ({:.0} %): collocation {ca}/{cn}, flat {fa}/{fn_}",
         out.len(),
         ca + fa,
         100.0 * (ca + fa) as f64 / out.len().max(1) as f64
+    );
+    println!(
+        "{certified} end LocallyInfeasible (local evidence, not proof, that no gait exists); \
+         of the other {rest}: {} verified ({:.1} %)",
+        ca + fa,
+        100.0 * (ca + fa) as f64 / rest.max(1) as f64
+    );
+    println!(
+        "slowest {slow:.2}s, {over} over 10 s; {flips} of {} outcomes flip when reordered (collocation: dense KKT; flat: autodiff)",
+        out.len()
     );
 }

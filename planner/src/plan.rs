@@ -481,8 +481,23 @@ pub fn plan_with<M: Model>(
         if settings.solver.polish_iter > 0 && stage != Stage::Feasibility && !r.status.is_success()
         {
             let (keep, drop) = polish(model, settings, stage, r, &guess, &opts, &mut log)?;
-            work.add(&drop);
-            r = keep;
+            r = if !keep.feasible() && drop.status.is_success() && !drop.verification.passed {
+                // The polish converged but failed verification (kept was
+                // the verified, unconverged iterate): refine the polish's grid.
+                let p = refine_grid(
+                    model, settings, stage, drop, &guess, &opts, &mut log, &mut work,
+                )?;
+                if p.feasible() {
+                    work.add(&keep);
+                    p
+                } else {
+                    work.add(&p);
+                    keep
+                }
+            } else {
+                work.add(&drop);
+                keep
+            };
         }
         let r = refine_grid(
             model, settings, stage, r, &guess, &opts, &mut log, &mut work,

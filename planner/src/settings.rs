@@ -261,7 +261,7 @@ impl Default for SolverSettings {
             acceptable_tol: 1e-4,
             barrier: MuStrategy::Adaptive,
             barrier_final: MuStrategy::Monotone,
-            polish_iter: 150,
+            polish_iter: 300,
         }
     }
 }

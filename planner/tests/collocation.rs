@@ -166,11 +166,14 @@ fn a_grid_too_coarse_for_the_verification_is_refined_until_it_passes() {
         scheme: collocation::Scheme::Trapezoid,
         intervals: 8,
         max_intervals: 8,
-        step_length: Some(0.2),
-        period_min: Some(0.5),
-        period_max: Some(3.0),
-        stance_rate: true,
-        ydd_margin: Some(0.02),
+        constraints: collocation::CollocationConstraints {
+            step_length: Some(0.2),
+            period_min: Some(0.5),
+            period_max: Some(3.0),
+            stance_rate: true,
+            ydd_margin: Some(0.02),
+            ..Default::default()
+        },
         ..CollocationSettings::default()
     };
     let plan = collocation::plan(&m, &coarse).expect("plan runs");
