@@ -106,9 +106,62 @@ fn a_tiny_max_time_ends_each_stage_at_the_time_limit() {
         assert_eq!(c, Some(3), "{stdout}\n{err}");
         assert!(stdout.contains("MaxTime"), "{stdout}");
         assert!(
-            stdout.contains(&format!("stopped at its time limit ({key} = 0.000001 s)")),
+            stdout.contains(&format!("stopped at its time limit ({key} = 1e-6 s)")),
             "{stdout}"
         );
         assert!(out.join("flatwalk-run.json").exists());
     }
+}
+
+#[test]
+fn period_bounds_against_the_models_time_scale_are_errors_not_panics() {
+    // compass: τ-based defaults 0.2 τ ≈ 0.058 … 4 τ ≈ 1.17.
+    for (text, key) in [
+        (
+            "[collocation.constraints]\nperiod_min = 100.0\n",
+            "`collocation.constraints.period_min`",
+        ),
+        (
+            "[collocation.constraints]\nperiod_max = 0.001\n",
+            "`collocation.constraints.period_max`",
+        ),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let cfg = dir.path().join("c.toml");
+        std::fs::write(&cfg, text).unwrap();
+        let out = dir.path().join("plan");
+        let (c, _, err) = run(&["plan", "--model", "models/compass.model"], &cfg, &out);
+        assert_eq!(c, Some(1), "{err}");
+        assert!(err.contains(key) && err.contains("time scale τ"), "{err}");
+        assert!(!out.exists(), "{err}");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn endless_configs_and_stage_files_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (c, _, err) = run(&["plan"], Path::new("/dev/zero"), &dir.path().join("p"));
+    assert_eq!(c, Some(1), "{err}");
+    assert!(
+        err.contains("/dev/zero: cannot read config file: larger than 1024 KiB"),
+        "{err}"
+    );
+    let (c, _, err) = run(&["plan"], dir.path(), &dir.path().join("p"));
+    assert_eq!(c, Some(1), "{err}");
+    assert!(err.contains("it is a folder"), "{err}");
+    let stage = dir.path().join("zero.json");
+    std::os::unix::fs::symlink("/dev/zero", &stage).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_flatwalk"))
+        .arg("stability")
+        .arg(&stage)
+        .args(["--controller", "open-loop"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("cannot read stage result: larger than"),
+        "{err}"
+    );
 }

@@ -139,7 +139,7 @@ fn bad_input_is_a_clear_error() {
         (&["limit-cycle", "no_such.model"], "no such file"),
         (
             &["stability", "missing.json", "--controller", "open-loop"],
-            "reading missing.json",
+            "missing.json: cannot read stage result",
         ),
         (
             &[

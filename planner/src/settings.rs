@@ -21,7 +21,7 @@ use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 pub mod source;
-pub(crate) mod validate;
+pub mod validate;
 
 pub use source::{ConfigError, Location};
 

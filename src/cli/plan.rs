@@ -69,8 +69,7 @@ pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, f64)>, CliError> {
 pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
     let config = match &args.config {
         Some(p) => {
-            let text =
-                std::fs::read_to_string(p).map_err(|e| format!("reading {}: {e}", p.display()))?;
+            let text = super::input::read_config(p)?;
             PlanConfig::from_toml(&text).map_err(|e| e.in_file(p.display()).to_string())?
         }
         None => PlanConfig::default(),
@@ -349,6 +348,7 @@ fn run_flat<M: Model>(
 
 /// What a stage stopped by its wall-clock limit prints.
 fn time_limit(key: &str, seconds: f64) -> String {
+    let seconds = planner::settings::validate::Num(seconds);
     format!(
         "the solver stopped at its time limit ({key} = {seconds} s) before converging; \
          raise `{key}` for a longer solve"

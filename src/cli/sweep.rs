@@ -122,8 +122,7 @@ pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
     }
     let settings = match &args.config {
         Some(p) => {
-            let text =
-                std::fs::read_to_string(p).map_err(|e| format!("reading {}: {e}", p.display()))?;
+            let text = super::input::read_config(p)?;
             PlanSettings::from_toml(&text).map_err(|e| e.in_file(p.display()).to_string())?
         }
         None => PlanSettings::default(),

@@ -99,8 +99,7 @@ pub fn is_stage(arg: &Path) -> bool {
 
 /// Read a planner stage result and the biped2 it was planned on.
 pub fn load_stage(path: &Path) -> Result<(PlannedGait, models::Biped2), CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Failed(format!("reading {}: {e}", path.display())))?;
+    let text = super::input::read_text(path, "stage result", super::input::MAX_STAGE_BYTES)?;
     let gait = PlannedGait::from_json(&text)
         .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
     // Model parameters are written beside the settings (`model_parameters`).

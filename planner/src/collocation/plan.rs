@@ -151,6 +151,7 @@ pub fn start<M: Model>(
         settings.constraints.period_min.unwrap_or(0.2 * tau),
         settings.constraints.period_max.unwrap_or(4.0 * tau),
     );
+    settings.check_period_bounds(tmin, tmax)?;
     let period = settings.guess.period.unwrap_or(2.5 * tau).clamp(tmin, tmax);
     let x = guess::straight_line(model, &layout(model, settings), &q_minus, period)?;
     Ok((x, (tmin, tmax)))

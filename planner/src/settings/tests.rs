@@ -234,3 +234,16 @@ fn non_finite_numbers_are_named_as_such() {
         assert!(e.contains("finite"), "{text}: {e}");
     }
 }
+
+#[test]
+fn numbers_in_messages_stay_short() {
+    use validate::Num;
+    assert_eq!(Num(1e-300).to_string(), "1e-300");
+    assert_eq!(Num(-1.0).to_string(), "-1");
+    assert_eq!(Num(0.25).to_string(), "0.25");
+    assert_eq!(Num(0.0).to_string(), "0");
+    assert_eq!(Num(1e20).to_string(), "1e20");
+    assert_eq!(Num(f64::NAN).to_string(), "NaN");
+    let e = err("[guess]\nperiod = 1e-300\nt_mid = 1e-301");
+    assert!(e.contains("got 1e-300\n"), "{e}");
+}

@@ -30,11 +30,29 @@ pub const MAX_TIME_LIMIT: f64 = 86_400.0;
 /// `Err` naming `name` unless `0 < t ≤ MAX_TIME_LIMIT` (so finite).
 pub(crate) fn time_limit(t: f64, name: &'static str) -> Result<(), SettingsError> {
     need(t > 0.0 && t <= MAX_TIME_LIMIT, name, || {
-        format!("need 0 < max_time ≤ {MAX_TIME_LIMIT} (seconds, finite), got {t}")
+        format!(
+            "need 0 < max_time ≤ {MAX_TIME_LIMIT} (seconds, finite), got {}",
+            Num(t)
+        )
     })
 }
 /// Largest L-BFGS memory (pairs); each pair costs two vectors per iteration.
 const MAX_LBFGS_MEMORY: usize = 200;
+
+/// A number as a message shows it: plain, or with an exponent when it is
+/// very small or large (`1e-300`, not 300 zeros).
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v.is_finite() && v != 0.0 && !(1e-4..1e15).contains(&v.abs()) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
+    }
+}
 
 fn invalid(name: &'static str, reason: impl Into<String>) -> SettingsError {
     SettingsError::Invalid {
@@ -96,7 +114,10 @@ impl PlanSettings {
         named.extend(Q_MINUS.iter().zip(g.q_minus).map(|(n, v)| (*n, v)));
         named.extend(Q_MID.iter().zip(g.q_mid).map(|(n, v)| (*n, v)));
         match named.into_iter().find(|(_, v)| !v.is_finite()) {
-            Some((name, v)) => Err(invalid(name, format!("must be a finite number, got {v}"))),
+            Some((name, v)) => Err(invalid(
+                name,
+                format!("must be a finite number, got {}", Num(v)),
+            )),
             None => Ok(()),
         }
     }
@@ -134,7 +155,7 @@ impl PlanSettings {
     fn validate_guess_and_constraints(&self) -> Result<(), SettingsError> {
         let (g, c) = (&self.guess, &self.constraints);
         need(c.period_min > 0.0, "constraints.period_min", || {
-            format!("must be > 0, got {}", c.period_min)
+            format!("must be > 0, got {}", Num(c.period_min))
         })?;
         need(
             c.period_max >= c.period_min,
@@ -142,7 +163,8 @@ impl PlanSettings {
             || {
                 format!(
                     "need period_min ≤ period_max, got {} and {}",
-                    c.period_min, c.period_max
+                    Num(c.period_min),
+                    Num(c.period_max)
                 )
             },
         )?;
@@ -152,17 +174,23 @@ impl PlanSettings {
             || {
                 format!(
                     "need constraints.period_min ≤ T ≤ constraints.period_max ({} … {}), got {}",
-                    c.period_min, c.period_max, g.period
+                    Num(c.period_min),
+                    Num(c.period_max),
+                    Num(g.period)
                 )
             },
         )?;
         need(g.t_mid > 0.0 && g.t_mid < g.period, "guess.t_mid", || {
-            format!("need 0 < t_mid < period ({}), got {}", g.period, g.t_mid)
+            format!(
+                "need 0 < t_mid < period ({}), got {}",
+                Num(g.period),
+                Num(g.t_mid)
+            )
         })?;
         need(
             c.q1_minus_min >= -PI / 2.0,
             "constraints.q1_minus_min",
-            || format!("need -π/2 ≤ q1_minus_min, got {}", c.q1_minus_min),
+            || format!("need -π/2 ≤ q1_minus_min, got {}", Num(c.q1_minus_min)),
         )?;
         need(
             c.q1_minus_max > c.q1_minus_min && c.q1_minus_max <= PI / 2.0,
@@ -170,7 +198,8 @@ impl PlanSettings {
             || {
                 format!(
                     "need q1_minus_min < q1_minus_max ≤ π/2, got {} and {}",
-                    c.q1_minus_min, c.q1_minus_max
+                    Num(c.q1_minus_min),
+                    Num(c.q1_minus_max)
                 )
             },
         )?;
@@ -178,37 +207,42 @@ impl PlanSettings {
             need(
                 q >= c.q1_minus_min && q <= c.q1_minus_max && q != 0.0,
                 "constraints.q1_minus_fixed",
-                || format!("{q} is outside [q1_minus_min, q1_minus_max] or zero (no step)"),
+                || {
+                    format!(
+                        "{} is outside [q1_minus_min, q1_minus_max] or zero (no step)",
+                        Num(q)
+                    )
+                },
             )?;
         }
         if let Some(v) = c.speed {
             need(v > 0.0, "constraints.speed", || {
-                format!("must be > 0, got {v}")
+                format!("must be > 0, got {}", Num(v))
             })?;
         }
         need(
             c.ydd_margin > 0.0 && c.ydd_margin < 1.0,
             "constraints.ydd_margin",
-            || format!("must lie in (0, 1), got {}", c.ydd_margin),
+            || format!("must lie in (0, 1), got {}", Num(c.ydd_margin)),
         )?;
         need(c.q1_mid_max > 0.0, "constraints.q1_mid_max", || {
-            format!("must be > 0, got {}", c.q1_mid_max)
+            format!("must be > 0, got {}", Num(c.q1_mid_max))
         })?;
         if let Some(mu) = c.friction {
             need(mu > 0.0, "constraints.friction", || {
-                format!("must be > 0, got {mu}")
+                format!("must be > 0, got {}", Num(mu))
             })?;
         }
         need(c.pass_margin >= 0.0, "constraints.pass_margin", || {
-            format!("must be ≥ 0, got {}", c.pass_margin)
+            format!("must be ≥ 0, got {}", Num(c.pass_margin))
         })?;
         need(
             c.coefficient_max > 0.0,
             "constraints.coefficient_max",
-            || format!("must be > 0, got {}", c.coefficient_max),
+            || format!("must be > 0, got {}", Num(c.coefficient_max)),
         )?;
         need(c.rate_max > 0.0, "constraints.rate_max", || {
-            format!("must be > 0, got {}", c.rate_max)
+            format!("must be > 0, got {}", Num(c.rate_max))
         })
     }
 
@@ -225,7 +259,7 @@ impl PlanSettings {
             },
         )?;
         need(s.objective_scale > 0.0, "stages.objective_scale", || {
-            format!("must be > 0, got {}", s.objective_scale)
+            format!("must be > 0, got {}", Num(s.objective_scale))
         })
     }
 
@@ -250,7 +284,7 @@ impl PlanSettings {
             || format!("need polish_iter ≤ {MAX_ITER_LIMIT}, got {}", s.polish_iter),
         )?;
         need(s.tol > 0.0 && s.tol <= MAX_SOLVER_TOL, "solver.tol", || {
-            format!("need 0 < tol ≤ {MAX_SOLVER_TOL:e}, got {}", s.tol)
+            format!("need 0 < tol ≤ {MAX_SOLVER_TOL:e}, got {}", Num(s.tol))
         })?;
         need(
             s.acceptable_tol >= s.tol && s.acceptable_tol <= MAX_SOLVER_TOL,
@@ -258,7 +292,8 @@ impl PlanSettings {
             || {
                 format!(
                     "need tol ≤ acceptable_tol ≤ {MAX_SOLVER_TOL:e}, got {} (tol {})",
-                    s.acceptable_tol, s.tol
+                    Num(s.acceptable_tol),
+                    Num(s.tol)
                 )
             },
         )
@@ -270,7 +305,7 @@ impl PlanSettings {
             format!(
                 "need 0 < tol ≤ {MAX_VERIFY_TOL:e}, got {} (a looser check could call an \
                      infeasible gait verified)",
-                v.tol
+                Num(v.tol)
             )
         })?;
         need((10..=100).contains(&v.factor), "verify.factor", || {

@@ -3,7 +3,7 @@
 //! full dotted path (`collocation.solver.tol`).
 
 use super::CollocationSettings;
-use crate::settings::validate::{need, time_limit};
+use crate::settings::validate::{Num, need, time_limit};
 use crate::settings::{MAX_ITER_LIMIT, MAX_SOLVER_TOL, MAX_VERIFY_TOL, SettingsError};
 
 /// Loosest re-simulation tolerance accepted (`collocation.verify.sim_tol`):
@@ -17,11 +17,31 @@ const MAX_INTERVALS: usize = 400;
 /// `Err` naming `name` unless `v` is a finite number `> 0`.
 fn positive(v: f64, name: &'static str) -> Result<(), SettingsError> {
     need(v > 0.0 && v.is_finite(), name, || {
-        format!("must be finite and > 0, got {v}")
+        format!("must be finite and > 0, got {}", Num(v))
     })
 }
 
 impl CollocationSettings {
+    /// The period bounds `(tmin, tmax)` once the defaults from the model's
+    /// time scale are filled in: an error naming the bound that was set
+    /// unless `tmin ≤ tmax` (a set `period_min` above the default `4 τ`,
+    /// or a set `period_max` below the default `0.2 τ`).
+    pub fn check_period_bounds(&self, tmin: f64, tmax: f64) -> Result<(), SettingsError> {
+        let c = &self.constraints;
+        let name = match (c.period_min, c.period_max) {
+            (Some(_), None) => "collocation.constraints.period_min",
+            _ => "collocation.constraints.period_max",
+        };
+        need(tmin <= tmax, name, || {
+            format!(
+                "need period_min ≤ period_max, got {} and {} (an unset bound comes from the \
+                 model's time scale τ: period_min = 0.2 τ, period_max = 4 τ)",
+                Num(tmin),
+                Num(tmax)
+            )
+        })
+    }
+
     /// Check every value; the first problem found is returned.
     pub fn validate(&self) -> Result<(), SettingsError> {
         let n = self.intervals;
@@ -52,7 +72,11 @@ impl CollocationSettings {
         }
         if let (Some(a), Some(b)) = (c.period_min, c.period_max) {
             need(a <= b, "collocation.constraints.period_max", || {
-                format!("need period_min ≤ period_max, got {a} and {b}")
+                format!(
+                    "need period_min ≤ period_max, got {} and {}",
+                    Num(a),
+                    Num(b)
+                )
             })?;
         }
         if let Some(mu) = c.friction {
@@ -62,14 +86,14 @@ impl CollocationSettings {
             need(
                 m > 0.0 && m < 1.0,
                 "collocation.constraints.ydd_margin",
-                || format!("must lie in (0, 1), got {m}"),
+                || format!("must lie in (0, 1), got {}", Num(m)),
             )?;
         }
         let p = c.pass_margin;
         need(
             p >= 0.0 && p.is_finite(),
             "collocation.constraints.pass_margin",
-            || format!("must be finite and ≥ 0, got {p}"),
+            || format!("must be finite and ≥ 0, got {}", Num(p)),
         )?;
         positive(c.rate_max, "collocation.constraints.rate_max")?;
         if let Some(u) = c.input_max {
@@ -83,7 +107,7 @@ impl CollocationSettings {
         need(
             s.tol > 0.0 && s.tol <= MAX_SOLVER_TOL,
             "collocation.solver.tol",
-            || format!("need 0 < tol ≤ {MAX_SOLVER_TOL:e}, got {}", s.tol),
+            || format!("need 0 < tol ≤ {MAX_SOLVER_TOL:e}, got {}", Num(s.tol)),
         )?;
         need(
             s.acceptable_tol >= s.tol && s.acceptable_tol <= MAX_SOLVER_TOL,
@@ -91,7 +115,8 @@ impl CollocationSettings {
             || {
                 format!(
                     "need tol ≤ acceptable_tol ≤ {MAX_SOLVER_TOL:e}, got {} (tol {})",
-                    s.acceptable_tol, s.tol
+                    Num(s.acceptable_tol),
+                    Num(s.tol)
                 )
             },
         )?;
@@ -112,7 +137,7 @@ impl CollocationSettings {
                 format!(
                     "need 0 < tol ≤ {MAX_VERIFY_TOL:e}, got {} (a looser check could call an \
                      infeasible gait verified)",
-                    v.tol
+                    Num(v.tol)
                 )
             },
         )?;
@@ -129,7 +154,7 @@ impl CollocationSettings {
         need(
             v.sim_tol > 0.0 && v.sim_tol <= MAX_SIM_TOL,
             "collocation.verify.sim_tol",
-            || format!("need 0 < sim_tol ≤ {MAX_SIM_TOL:e}, got {}", v.sim_tol),
+            || format!("need 0 < sim_tol ≤ {MAX_SIM_TOL:e}, got {}", Num(v.sim_tol)),
         )
     }
 }

@@ -1,0 +1,76 @@
+//! Reading the text files a command is given (plan configs, stage results)
+//! with a size cap, so that `/dev/zero` or a mistyped path to a huge file
+//! ends in a clear error instead of exhausting memory. Model files have
+//! their own cap (`model_dsl::derive::read_model_file`).
+
+use super::CliError;
+use std::io::Read;
+use std::path::Path;
+
+/// Largest plan config (`--config`): the full example config is ~5 KiB.
+pub const MAX_CONFIG_BYTES: u64 = 1024 * 1024;
+/// Largest stage result (`STAGE.json`): a planned stage is a few KiB.
+pub const MAX_STAGE_BYTES: u64 = 16 * 1024 * 1024;
+
+/// The text of `path` (a regular UTF-8 file of at most `limit` bytes);
+/// `what` names it in errors (`config file`).
+pub fn read_text(path: &Path, what: &str, limit: u64) -> Result<String, CliError> {
+    let fail =
+        |why: String| CliError::Failed(format!("{}: cannot read {what}: {why}", path.display()));
+    let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+    let meta = file.metadata().map_err(|e| fail(e.to_string()))?;
+    if meta.is_dir() {
+        return Err(fail("it is a folder".into()));
+    }
+    let mut bytes = Vec::new();
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| fail(e.to_string()))?;
+    if bytes.len() as u64 > limit {
+        return Err(fail(format!(
+            "larger than {} KiB (the limit for a {what})",
+            limit / 1024
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        fail(format!(
+            "not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })
+}
+
+/// A plan config's text ([`MAX_CONFIG_BYTES`]).
+pub fn read_config(path: &Path) -> Result<String, CliError> {
+    read_text(path, "config file", MAX_CONFIG_BYTES)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn caps_folders_and_encodings_are_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("c.toml");
+        std::fs::write(&p, "[solver]\n").unwrap();
+        assert_eq!(read_text(&p, "config file", 9).unwrap(), "[solver]\n");
+        let e = read_text(&p, "config file", 8).unwrap_err().to_string();
+        assert!(
+            e.contains("larger than 0 KiB (the limit for a config file)"),
+            "{e}"
+        );
+        let e = read_config(dir.path()).unwrap_err().to_string();
+        assert!(e.contains("it is a folder"), "{e}");
+        std::fs::write(&p, b"a = \xff\n").unwrap();
+        let e = read_config(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("not UTF-8 text (invalid byte at offset 4)"),
+            "{e}"
+        );
+        let e = read_config(&dir.path().join("missing.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing.toml: cannot read config file"), "{e}");
+    }
+}
