@@ -156,3 +156,54 @@ fn parameters_set_at_run_time_meet_the_models_own_checks() {
         assert!(!out.exists());
     }
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn an_unwritable_out_is_found_before_planning() {
+    // Root may write anywhere chmod allows; /proc refuses new folders to all.
+    for out in ["/proc/flatwalk-test/plan", "/proc/flatwalk-test"] {
+        let o = flatwalk().args(["plan", "--out", out]).output().unwrap();
+        let (stdout, err) = (
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr),
+        );
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains(&format!("--out {out}")), "{err}");
+        // No stage was solved.
+        assert!(
+            !stdout.contains("stage ") && !err.contains("done:"),
+            "{stdout}{err}"
+        );
+    }
+}
+
+#[test]
+fn a_killed_runs_temporary_folders_are_removed_by_the_next_run() {
+    let dir = tempfile::tempdir().unwrap();
+    // As a run killed while writing leaves them (a full-size file inside).
+    for leftover in [".plan.tmp-Ab12Cd", ".plan.old-4242"] {
+        let p = dir.path().join(leftover);
+        std::fs::create_dir(&p).unwrap();
+        std::fs::write(p.join("stage0.csv"), vec![b'0'; 1 << 16]).unwrap();
+    }
+    // Another folder's temporaries are not ours to remove.
+    std::fs::create_dir(dir.path().join(".other.tmp-Xy")).unwrap();
+    // A run that fails once its output is staged (a period bound the
+    // compass cannot meet) still cleans up: its own and the old temporaries.
+    let cfg = dir.path().join("c.toml");
+    std::fs::write(&cfg, "[collocation.constraints]\nperiod_min = 100.0\n").unwrap();
+    let (c, err) = outcome(
+        flatwalk()
+            .args(["plan", "--model", "models/compass.model", "--config"])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(dir.path().join("plan")),
+    );
+    assert_eq!(c, Some(1), "{err}");
+    let mut left: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .collect();
+    left.sort();
+    assert_eq!(left, [".other.tmp-Xy", ".plan.lock", "c.toml"], "{err}");
+}
