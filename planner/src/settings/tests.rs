@@ -173,6 +173,13 @@ fn stage_errors_name_the_field() {
     names("[stages]\ngrid = 2000", "stages.grid");
     names("[stages]\ngrid = 41", "stages.grid");
     names("[stages]\nobjective_scale = 0.0", "stages.objective_scale");
+    // Each relaxed solve is a whole solve: the count is bounded.
+    names(
+        "[stages]\nswing_homotopy = 1000000",
+        "stages.swing_homotopy",
+    );
+    names("[stages]\ncontact_homotopy = 51", "stages.contact_homotopy");
+    PlanSettings::from_toml("[stages]\nswing_homotopy = 50").unwrap();
     names("[stages]\nobjective = \"speed\"", "stages.objective");
 }
 

@@ -36,6 +36,10 @@ pub(crate) fn time_limit(t: f64, name: &'static str) -> Result<(), SettingsError
         )
     })
 }
+/// Most relaxed solves before a stage (`stages.swing_homotopy`,
+/// `stages.contact_homotopy`): each is a whole solve, so the count bounds
+/// the run's cost with `solver.max_time`.
+pub const MAX_HOMOTOPY: usize = 50;
 /// Largest L-BFGS memory (pairs); each pair costs two vectors per iteration.
 const MAX_LBFGS_MEMORY: usize = 200;
 
@@ -258,6 +262,14 @@ impl PlanSettings {
                 )
             },
         )?;
+        for (name, n) in [
+            ("stages.swing_homotopy", s.swing_homotopy),
+            ("stages.contact_homotopy", s.contact_homotopy),
+        ] {
+            need(n <= MAX_HOMOTOPY, name, || {
+                format!("at most {MAX_HOMOTOPY} relaxed solves (each a whole solve), got {n}")
+            })?;
+        }
         need(s.objective_scale > 0.0, "stages.objective_scale", || {
             format!("must be > 0, got {}", Num(s.objective_scale))
         })
