@@ -173,6 +173,13 @@ fn stage_errors_name_the_field() {
     names("[stages]\ngrid = 2000", "stages.grid");
     names("[stages]\ngrid = 41", "stages.grid");
     names("[stages]\nobjective_scale = 0.0", "stages.objective_scale");
+    // Each relaxed solve is a whole solve: the count is bounded.
+    names(
+        "[stages]\nswing_homotopy = 1000000",
+        "stages.swing_homotopy",
+    );
+    names("[stages]\ncontact_homotopy = 51", "stages.contact_homotopy");
+    PlanSettings::from_toml("[stages]\nswing_homotopy = 50").unwrap();
     names("[stages]\nobjective = \"speed\"", "stages.objective");
 }
 
@@ -233,4 +240,17 @@ fn non_finite_numbers_are_named_as_such() {
         assert!(e.contains(&format!("`{name}`")), "{text}: {e}");
         assert!(e.contains("finite"), "{text}: {e}");
     }
+}
+
+#[test]
+fn numbers_in_messages_stay_short() {
+    use validate::Num;
+    assert_eq!(Num(1e-300).to_string(), "1e-300");
+    assert_eq!(Num(-1.0).to_string(), "-1");
+    assert_eq!(Num(0.25).to_string(), "0.25");
+    assert_eq!(Num(0.0).to_string(), "0");
+    assert_eq!(Num(1e20).to_string(), "1e20");
+    assert_eq!(Num(f64::NAN).to_string(), "NaN");
+    let e = err("[guess]\nperiod = 1e-300\nt_mid = 1e-301");
+    assert!(e.contains("got 1e-300\n"), "{e}");
 }
