@@ -25,16 +25,19 @@ pub fn stage_figures(r: &StageResult, settings: &PlanSettings) -> Vec<(String, F
     let lim = 1.0 - settings.constraints.ydd_margin;
     let t_lab = "t";
     let tm = (m.t_mid, "t_m".to_string());
+    let name = |i: usize, d: &str| r.coordinates.get(i).cloned().unwrap_or_else(|| d.into());
+    let (a, b) = (name(0, "q1"), name(1, "q2"));
+    let u = r.inputs.first().cloned().unwrap_or_else(|| "u".into());
     vec![
         (
             format!("stage{k}_q"),
             pair(
                 &format!("stage {k}: joint angles"),
-                Plot::new("q1", t_lab, "q1")
-                    .with_series(series("q1", s, |p| p.q[0]))
+                Plot::new(&a, t_lab, &a)
+                    .with_series(series(&a, s, |p| p.q[0]))
                     .with_vline(tm.0, tm.1.clone()),
-                Plot::new("q2", t_lab, "q2")
-                    .with_series(series("q2", s, |p| p.q[1]))
+                Plot::new(&b, t_lab, &b)
+                    .with_series(series(&b, s, |p| p.q[1]))
                     .with_vline(tm.0, tm.1.clone()),
             ),
         ),
@@ -42,12 +45,12 @@ pub fn stage_figures(r: &StageResult, settings: &PlanSettings) -> Vec<(String, F
             format!("stage{k}_dq"),
             pair(
                 &format!("stage {k}: joint rates"),
-                Plot::new("dq1/dt", t_lab, "dq1")
-                    .with_series(series("dq1", s, |p| p.dq[0]))
+                Plot::new(format!("d{a}/dt"), t_lab, format!("d{a}"))
+                    .with_series(series(&format!("d{a}"), s, |p| p.dq[0]))
                     .with_hline(0.0, "0"),
-                Plot::new("dq2/dt and swing rate", t_lab, "rate")
-                    .with_series(series("dq2", s, |p| p.dq[1]))
-                    .with_series(series("dphi = dq1+dq2", s, Sample::swing_rate))
+                Plot::new(format!("d{b}/dt and swing rate"), t_lab, "rate")
+                    .with_series(series(&format!("d{b}"), s, |p| p.dq[1]))
+                    .with_series(series(&format!("dphi = d{a}+d{b}"), s, Sample::swing_rate))
                     .with_hline(0.0, "0"),
             ),
         ),
@@ -79,7 +82,7 @@ pub fn stage_figures(r: &StageResult, settings: &PlanSettings) -> Vec<(String, F
             format!("stage{k}_u"),
             pair(
                 &format!("stage {k}: input and friction"),
-                Plot::new("u", t_lab, "u").with_series(series("u", s, |p| p.u)),
+                Plot::new(&u, t_lab, &u).with_series(series(&u, s, |p| p.u)),
                 Plot::new("F_T and N", t_lab, "force")
                     .with_series(series("F_T", s, |p| p.tangential))
                     .with_series(series("N", s, |p| p.normal)),

@@ -13,13 +13,18 @@ use std::path::Path;
 pub type Extra = serde_json::Map<String, serde_json::Value>;
 
 /// `stageK.csv` as bytes.
-pub fn stage_csv(samples: &[Sample]) -> Result<Vec<u8>, OutputError> {
+pub fn stage_csv(
+    samples: &[Sample],
+    coordinates: &[String],
+    inputs: &[String],
+) -> Result<Vec<u8>, OutputError> {
     let enc = |e: &dyn std::fmt::Display| OutputError::Encode {
         what: "stage CSV".into(),
         reason: e.to_string(),
     };
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(Sample::COLUMNS).map_err(|e| enc(&e))?;
+    w.write_record(Sample::columns(coordinates, inputs))
+        .map_err(|e| enc(&e))?;
     for s in samples {
         w.write_record(s.values().iter().map(|x| format!("{x:.10e}")))
             .map_err(|e| enc(&e))?;
@@ -65,7 +70,10 @@ pub fn write_stage(
 ) -> Result<Vec<String>, OutputError> {
     let k = r.stage.index();
     let csv_name = format!("stage{k}.csv");
-    atomic::write(&dir.join(&csv_name), &stage_csv(&r.samples)?)?;
+    atomic::write(
+        &dir.join(&csv_name),
+        &stage_csv(&r.samples, &r.coordinates, &r.inputs)?,
+    )?;
     let mut figs = Vec::new();
     if with_figures {
         for (stem, fig) in figures::stage_figures(r, settings) {
@@ -105,7 +113,16 @@ mod tests {
     #[test]
     fn csv_is_the_header_and_one_line_of_ten_digit_exponents_per_sample() {
         let s = [sample(0.0), sample(1.25)];
-        let text = String::from_utf8(stage_csv(&s).unwrap()).unwrap();
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let other = stage_csv(&s, &names(&["th", "ph"]), &names(&["tau"])).unwrap();
+        assert!(
+            String::from_utf8(other)
+                .unwrap()
+                .starts_with("t,th,ph,dth,dph,ddth,ddph,tau,y,"),
+            "columns are not named after the model"
+        );
+        let text = String::from_utf8(stage_csv(&s, &names(&["q1", "q2"]), &names(&["u"])).unwrap())
+            .unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(
             lines[0],

@@ -63,6 +63,10 @@ pub struct StageResult {
     /// The optimiser's grid this stage was solved on (`stages.grid`, or
     /// finer after a grid refinement).
     pub grid: usize,
+    /// The model's coordinate names (CSV columns, figure labels).
+    pub coordinates: Vec<String>,
+    /// The model's input names.
+    pub inputs: Vec<String>,
 }
 
 impl StageResult {
@@ -152,6 +156,8 @@ pub fn run_stage<M: Model>(
         warm: sol.warm_start(),
         homotopy: Vec::new(),
         grid: settings.stages.grid,
+        coordinates: model.coordinates(),
+        inputs: model.inputs(),
     })
 }
 

@@ -44,6 +44,31 @@ impl Sample {
         "t", "q1", "q2", "dq1", "dq2", "ddq1", "ddq2", "u", "y", "dy", "ddy", "d3y", "d4y", "h",
         "foot_x", "N", "F_T", "phi", "dphi",
     ];
+    /// [`Sample::COLUMNS`] with the model's names: `q1, q2` → its two
+    /// coordinates (and `dq1`, `ddq1`, … after them), `u` → its input.
+    pub fn columns(coordinates: &[String], inputs: &[String]) -> Vec<String> {
+        let name = |i: usize, default: &str| {
+            coordinates
+                .get(i)
+                .cloned()
+                .unwrap_or_else(|| default.to_string())
+        };
+        let (a, b) = (name(0, "q1"), name(1, "q2"));
+        let u = inputs.first().cloned().unwrap_or_else(|| "u".into());
+        Self::COLUMNS
+            .iter()
+            .map(|c| match *c {
+                "q1" => a.clone(),
+                "q2" => b.clone(),
+                "dq1" => format!("d{a}"),
+                "dq2" => format!("d{b}"),
+                "ddq1" => format!("dd{a}"),
+                "ddq2" => format!("dd{b}"),
+                "u" => u.clone(),
+                other => other.to_string(),
+            })
+            .collect()
+    }
     /// The sample's values in the order of [`Sample::COLUMNS`].
     pub fn values(&self) -> [f64; 19] {
         [
