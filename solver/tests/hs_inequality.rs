@@ -20,7 +20,7 @@ hs!(Hs014, x0: [2, 2], xl: [-INF, -INF], xu: [INF, INF], gl: [0, 0], gu: [0, INF
 hs!(Hs015, x0: [-2, 1], xl: [-INF, -INF], xu: [0.5, INF], gl: [0, 0], gu: [INF, INF],
     f: |x| (x[1] - x[0] * x[0]).powi(2) * 100.0 + (x[0] - 1.0).powi(2),
     g: |x, g| { g[0] = x[0] * x[1] - 1.0; g[1] = x[0] + x[1] * x[1]; });
-hs!(Hs016, x0: [-2, 1], xl: [-2, -INF], xu: [0.5, 1], gl: [0, 0], gu: [INF, INF],
+hs!(Hs016, x0: [-2, 1], xl: [-0.5, -INF], xu: [0.5, 1], gl: [0, 0], gu: [INF, INF],
     f: |x| (x[1] - x[0] * x[0]).powi(2) * 100.0 + (x[0] - 1.0).powi(2),
     g: |x, g| { g[0] = x[0] + x[1] * x[1]; g[1] = x[0] * x[0] + x[1]; });
 hs!(Hs017, x0: [-2, 1], xl: [-2, -INF], xu: [0.5, 1], gl: [0, 0], gu: [INF, INF],
