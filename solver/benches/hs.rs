@@ -54,7 +54,12 @@ fn main() {
     };
     // Reached: a success status and f no more than 1e-6 max(1, |f*|) above
     // the literature value (hs059 and hs116 end slightly below it).
-    let below = |f: f64, f_star: f64| f - f_star <= 1e-6 * f_star.abs().max(1.0);
+    // At most 1e-6 above f*, and at most 1e-4 below it (further below is a
+    // near-infeasible point, hs013: `tests/common/set.rs::at_least_as_good`).
+    let below = |f: f64, f_star: f64| {
+        let scale = f_star.abs().max(1.0);
+        f - f_star <= 1e-6 * scale && f_star - f <= 1e-4 * scale
+    };
     let reached =
         |s: &solver::Solution, f_star: f64| s.status.is_success() && below(s.objective, f_star);
     let ropt = ripopt_nlp::options();

@@ -139,14 +139,22 @@ g: |x, g| {
     g[3] = -(x[0] * x[0] * 4.0) - x[1] * x[1] + x[0] * x[1] * 3.0 - x[2] * x[2] * 2.0 - x[5] * 5.0 + x[6] * 11.0;
 });
 
-/// From the standard start a local method reaches the local minimiser
-/// (-0.99097, 0.99547), f = 3.98206 (`x1 + x2² >= 0` active); from a start
+/// hs016's bounds are -0.5 <= x1 <= 0.5, x2 <= 1 (Hock & Schittkowski; the
+/// set had -2 until 2026-12-21). From the standard start the iterates reach
+/// the vertex x = (-0.5, 1/√2) (x1 at its bound, `x1 + x2² >= 0` active,
+/// both multipliers positive: a strict local minimiser, see `examples/
+/// second_order.rs`), f = 100 (1/√2 - 1/4)² + 9/4 = 23.14466; from a start
 /// near the literature solution it finds f* = 0.25 at (0.5, 0.25).
+const HS016_VERTEX: f64 = 23.1446609407;
 
 #[test]
 fn hs016() {
-    let s = common::check(Hs016, 3.982060498, None);
-    assert!(s.g[0].abs() < 1e-6);
+    let s = common::check(
+        Hs016,
+        HS016_VERTEX,
+        Some(&[-0.5, std::f64::consts::FRAC_1_SQRT_2]),
+    );
+    assert!(s.g[0].abs() < 1e-6 && s.z_l[0] > 0.0);
     let near = common::run_from(Hs016, &[0.4, 0.4]);
     assert!(near.status.is_success());
     assert!((near.objective - 0.25).abs() < 1e-6, "{}", near.objective);
@@ -204,7 +212,7 @@ hs_table! {
     hs076: Hs076 => -4.681818181, None;
     hs100: Hs100 => 680.6300573, None;
     ; extra:
-    hs016: Hs016 => 3.982060498;
+    hs016: Hs016 => HS016_VERTEX;
     hs020: Hs020 => 83.5 - 25.0 * S3;
     hs071: Hs071 => 17.0140173;
 }

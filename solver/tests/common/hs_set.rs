@@ -20,6 +20,9 @@ mod hs_more_a;
 #[allow(dead_code)]
 #[path = "../hs_more_b.rs"]
 mod hs_more_b;
+#[allow(dead_code)]
+#[path = "../hs_more_c.rs"]
+mod hs_more_c;
 
 /// A problem with its name and its literature optimum.
 pub type Entry = (&'static str, Box<dyn solver::Nlp>, f64);
@@ -42,6 +45,7 @@ pub fn all() -> Vec<Entry> {
     all.extend(hs_hard::all());
     all.extend(hs_more_a::all());
     all.extend(hs_more_b::all());
+    all.extend(hs_more_c::all());
     all.sort_by(|a, b| a.0.cmp(b.0));
     for (name, _, f_star) in all.iter_mut() {
         if let Some(&(_, lit)) = LITERATURE.iter().find(|(n, _)| n == name) {

@@ -5,6 +5,7 @@ use solver::{AutoDiff, Options, Problem, Solution, WarmStart, solve};
 
 #[macro_use]
 pub mod set;
+pub mod second_order;
 
 /// `f64::INFINITY`.
 pub const INF: f64 = f64::INFINITY;

@@ -47,7 +47,11 @@ impl SecondOrder {
         } else {
             "degenerate KKT point (weak activity or zero curvature)"
         };
-        let eig: Vec<String> = self.eigenvalues.iter().map(|e| format!("{e:.3e}")).collect();
+        let eig: Vec<String> = self
+            .eigenvalues
+            .iter()
+            .map(|e| format!("{e:.3e}"))
+            .collect();
         format!(
             "{kind}; active [{}] (rank {}), weakly active [{}], reduced Hessian eigenvalues [{}]",
             self.active.join(", "),
@@ -85,11 +89,25 @@ pub fn analyse(nlp: &dyn Nlp, sol: &Solution, tol: f64) -> SecondOrder {
         rows.push(row);
     };
     for j in 0..n {
-        let unit = |j: usize| (0..n).map(|k| f64::from(u8::from(k == j))).collect::<Vec<_>>();
+        let unit = |j: usize| {
+            (0..n)
+                .map(|k| f64::from(u8::from(k == j)))
+                .collect::<Vec<_>>()
+        };
         if near(x[j], xl[j]) {
-            push(unit(j), format!("x{} >= {}", j + 1, xl[j]), sol.z_l[j], &mut weak);
+            push(
+                unit(j),
+                format!("x{} >= {}", j + 1, xl[j]),
+                sol.z_l[j],
+                &mut weak,
+            );
         } else if near(x[j], xu[j]) {
-            push(unit(j), format!("x{} <= {}", j + 1, xu[j]), sol.z_u[j], &mut weak);
+            push(
+                unit(j),
+                format!("x{} <= {}", j + 1, xu[j]),
+                sol.z_u[j],
+                &mut weak,
+            );
         }
     }
     for i in 0..m {
@@ -97,9 +115,19 @@ pub fn analyse(nlp: &dyn Nlp, sol: &Solution, tol: f64) -> SecondOrder {
         if gl[i] == gu[i] {
             push(row, format!("g{} = {}", i + 1, gl[i]), 1.0, &mut weak);
         } else if near(g[i], gl[i]) {
-            push(row, format!("g{} >= {}", i + 1, gl[i]), sol.lambda[i], &mut weak);
+            push(
+                row,
+                format!("g{} >= {}", i + 1, gl[i]),
+                sol.lambda[i],
+                &mut weak,
+            );
         } else if near(g[i], gu[i]) {
-            push(row, format!("g{} <= {}", i + 1, gu[i]), sol.lambda[i], &mut weak);
+            push(
+                row,
+                format!("g{} <= {}", i + 1, gu[i]),
+                sol.lambda[i],
+                &mut weak,
+            );
         }
     }
     // Null space of A from the eigenvectors of AᵀA with (relatively) zero
@@ -128,7 +156,11 @@ pub fn analyse(nlp: &dyn Nlp, sol: &Solution, tol: f64) -> SecondOrder {
     let mut eigenvalues: Vec<f64> = if null.is_empty() {
         Vec::new()
     } else {
-        SymmetricEigen::new(reduced).eigenvalues.iter().copied().collect()
+        SymmetricEigen::new(reduced)
+            .eigenvalues
+            .iter()
+            .copied()
+            .collect()
     };
     eigenvalues.sort_by(f64::total_cmp);
     SecondOrder {

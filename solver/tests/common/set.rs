@@ -24,12 +24,15 @@ pub fn reaches(f: f64, f_star: f64) -> bool {
     (f - f_star).abs() <= 1e-6 * f_star.abs().max(1.0)
 }
 
-/// [`reaches`], or lower than the published value (a feasible point that
-/// is better than the literature's: hs059's published x* lies 8.4e-4
-/// inside its active constraint x1 x2 >= 700, and the solver, on the
-/// constraint, finds f 1.2e-6 relative below the published f*).
+/// [`reaches`], or lower than the published value by at most 1e-4
+/// relative (a feasible point that is better than the literature's:
+/// hs059's published x* lies 8.4e-4 inside its active constraint
+/// x1 x2 >= 700, and the solver, on the constraint, finds f 1.2e-6 relative
+/// below the published f*). Further below is not a reach: hs013's
+/// 1e-8-infeasible point 5e-3 below f* (see `hs_more_c.rs`).
 pub fn at_least_as_good(f: f64, f_star: f64) -> bool {
-    f - f_star <= 1e-6 * f_star.abs().max(1.0)
+    let scale = f_star.abs().max(1.0);
+    f - f_star <= 1e-6 * scale && f_star - f <= 1e-4 * scale
 }
 
 /// Evaluate every problem at its published `x*`: `f(x*) = f*` (1e-6
