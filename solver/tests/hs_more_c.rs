@@ -5,10 +5,12 @@
 //!
 //! Typed and not kept (2026-12-21), because `transcription` rejected them:
 //! hs070 (f at the published x* = (12.27695, 4.631788, 0.3128625, 2.029290)
-//! evaluates to 1.078e-2, published f* 7.498464e-3: a formula or data detail
-//! differs from the source typed from) and hs105 (f(x*) = 1136.670 against
-//! the published 1138.416240, and the solver finds 1136.307 < f*, so the
-//! 235 observations or the formula differ). hs058's remembered x* is 2e-6
+//! evaluates to 1.078e-2, published f* 7.498464e-3; CUTEst's SIF header
+//! calls the book's statement of problem 70 incorrect) and hs105 (with the
+//! 235 observations, formula, x* and f* as in sif2jax's docstring and
+//! OptimizationProblems.jl, f(x*) = 1136.670 against the published
+//! 1138.416240, and the solver finds 1136.307 below both: the published pair
+//! does not fit its own data). hs058's remembered x* is 2e-6
 //! infeasible in x1² - x2 >= 0, so it was not typed. Not in the set at all:
 //! hs067–hs069 (inner iterations, the normal distribution function), hs082,
 //! hs094, hs115 (not in the collection as distributed), hs085, hs087–hs092
