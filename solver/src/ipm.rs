@@ -8,7 +8,7 @@
 
 use std::time::Instant;
 
-use crate::core::{Core, Ctx, Derivs, Iterate, Obj, Point};
+use crate::core::{Core, Ctx, Derivs, Iterate, Point};
 use crate::filter::Filter;
 use crate::inertia::factor_with_correction;
 use crate::kkt::{KktSystem, LinearSolver};
@@ -17,9 +17,11 @@ use crate::linesearch::{self, Accepted, Dir, LsInput};
 use crate::mu::{BarrierUpdate, Errors};
 use crate::options::HessianApprox;
 use crate::resto_target::RestoTarget;
-use crate::solution::{IterLog, Status};
+use crate::solution::Status;
 use crate::watchdog::{self, Verdict, Watch};
 use crate::zstep;
+
+mod stop;
 
 /// Successive filter-blocked iterations that trigger a filter reset.
 const FILTER_RESET_TRIGGER: usize = 5;
@@ -31,9 +33,6 @@ const CREEP_TRIALS: usize = 8;
 /// ... and this many such steps in a row at an infeasible point (`θ > θ_min`)
 /// send the iterate to restoration (the count of IPOPT's watchdog trigger).
 const CREEP_ITERS: usize = 10;
-/// Consecutive steps below `10 ε (1 + |w|)` in every component that end the
-/// run at an acceptable point once `μ` is at its floor.
-const TINY_STEPS_STOP: usize = 2;
 
 /// Why [`Loop::run`] returned.
 pub(crate) enum Outcome {
@@ -287,73 +286,6 @@ impl<'c> Loop<'c> {
             }
             None => self.search_failed(&err),
         }
-    }
-
-    /// Append the iteration's log line.
-    fn log(&self, ctx: &mut Ctx, err: &Errors) {
-        let in_resto = !matches!(self.core.obj, Obj::Original);
-        let (ad, ap, dn, ls, rg) = self.last;
-        let objective = if in_resto {
-            self.point.fx
-        } else {
-            self.point.fx / ctx.ev.obj_scale
-        };
-        ctx.push_log(IterLog {
-            iter: ctx.iter,
-            restoration: in_resto,
-            objective,
-            inf_pr: err.primal_unscaled,
-            inf_du: err.dual_unscaled,
-            mu: self.mu_up.mu,
-            d_norm: dn,
-            regularization: rg,
-            alpha_du: ad,
-            alpha_pr: ap,
-            ls,
-        });
-    }
-
-    /// Restoration's target, convergence, the acceptable level, divergence
-    /// and the limits.
-    fn termination(&mut self, ctx: &mut Ctx, it: &Iterate, err: &Errors) -> Option<Outcome> {
-        let opt = ctx.opt;
-        if let Some(t) = self.target
-            && t.reached(ctx, &it.w, &self.point)
-        {
-            return Some(Outcome::Restored);
-        }
-        let converged = err.e0 <= opt.tol
-            && err.primal_unscaled <= opt.constr_viol_tol
-            && err.dual_unscaled <= opt.dual_inf_tol
-            && err.compl_unscaled <= opt.compl_inf_tol;
-        if converged {
-            return Some(Outcome::Done(Status::Solved));
-        }
-        if err.e0 <= opt.acceptable_tol {
-            self.n_acceptable += 1;
-            // Tiny steps at the μ floor: no further progress is possible
-            // (IPOPT stops there too, "search direction becomes too small").
-            let stalled = self.tiny_steps >= TINY_STEPS_STOP && self.mu_up.at_floor();
-            if self.n_acceptable >= opt.acceptable_iter || stalled {
-                return Some(Outcome::Done(Status::SolvedToAcceptableLevel));
-            }
-        } else {
-            self.n_acceptable = 0;
-        }
-        let n = self.core.n();
-        let status = if it.w[..n]
-            .iter()
-            .any(|v| v.abs() > opt.diverging_iterates_tol)
-        {
-            Status::Diverging
-        } else if ctx.iter >= opt.max_iter {
-            Status::MaxIterations
-        } else if ctx.start.elapsed() >= opt.max_wall_time {
-            Status::MaxTime
-        } else {
-            return None;
-        };
-        Some(Outcome::Done(status))
     }
 
     /// Factorise the KKT system (with inertia correction), compute the
