@@ -1,10 +1,10 @@
 //! The perturbation suite (issue 7): `cargo run --release -p planner
-//! --example perturbation [collocation]`. Plans biped2 (compiled) at ε from
+//! --example perturbation [collocation|flat]`. Plans biped2 (compiled) at ε from
 //! 0.03 to 0.20 and q1⁻ from −0.05 to −0.30: by collocation under the
 //! report's rows (34)–(40) on several grids, schemes and tolerances, each
 //! twice (sparse and dense KKT back-ends: another order of floating-point
 //! operations, whose outcomes must agree), and (unless the argument
-//! `collocation` is given) by the flat transcription's five stages, all of
+//! `collocation` is given; `flat`: these only) by the flat transcription's five stages, all of
 //! (34)–(41), at q1⁻ from −0.05 to −0.20. Prints status, verified,
 //! iterations, wall time and why a case failed, per configuration; then the
 //! share verified per transcription, the slowest and the flips.
@@ -161,10 +161,14 @@ struct Case {
 
 fn main() {
     let with_flat = !std::env::args().any(|a| a == "collocation");
+    let with_collocation = !std::env::args().any(|a| a == "flat");
     let hs = Scheme::HermiteSimpson;
     let tr = Scheme::Trapezoid;
     let mut cases = Vec::new();
     let mut colloc = |eps: f64, q1: f64, n: usize, scheme: Scheme, tol: f64| {
+        if !with_collocation {
+            return;
+        }
         cases.push(Case {
             collocation: true,
             run: Box::new(move |alt| {
