@@ -185,7 +185,13 @@ fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings, relax: f6
 }
 
 /// Exact-Hessian polish of a stage's solve `r` that stopped at its iteration
-/// limit, from its own primal-dual point (logged in `log`).
+/// limit, from its own primal-dual point (logged in `log`), under the
+/// monotone (Fiacco–McCormick) barrier rule from the stage's `mu_init`: the
+/// adaptive rule sends μ to its floor within a few iterations and, on the
+/// flat transcription's grid rows, the Newton steps then creep through
+/// shallow local minima (ε = 0.12, q1⁻ = −0.1, stage 1: 300 iterations at
+/// the limit, 779 to converge, and outcomes that depend on rounding;
+/// monotone: 278).
 /// Returns the result to keep first (the polish if it converges and
 /// verifies at least as well as `r`) and the discarded one second, whose
 /// work still counts.
@@ -201,6 +207,7 @@ fn polish<M: Model>(
     let popts = Options {
         hessian: HessianApprox::Exact,
         max_iter: settings.solver.polish_iter,
+        mu_strategy: solver::MuStrategy::Monotone,
         ..opts.clone()
     };
     let p = run_stage(

@@ -237,3 +237,28 @@ fn a_converged_stage_that_fails_between_the_points_is_solved_again_on_a_finer_gr
         last.homotopy
     );
 }
+
+#[test]
+fn a_stage_at_its_iteration_limit_is_polished_to_convergence() {
+    // ε = 0.12, q1⁻ = −0.1: stage 1's L-BFGS solve stops at its limit; the
+    // exact-Hessian polish under the monotone barrier converges (under the
+    // adaptive rule it needed 779 iterations, more than `polish_iter`).
+    let mut m = models::Biped2::default();
+    m.set_parameter("eps", 0.12).unwrap();
+    let mut s = PlanSettings::default();
+    s.constraints.q1_minus_fixed = Some(-0.1);
+    let r = planner::plan(&m, &s, &[Stage::Feasibility, Stage::First]).unwrap();
+    let one = &r[1];
+    let polish = one
+        .homotopy
+        .iter()
+        .find(|(_, what, _)| what.starts_with("polish"))
+        .expect("stage 1 stopped at its limit and was polished");
+    assert!(polish.1.ends_with("Solved"), "{polish:?}");
+    assert!(polish.2 < s.solver.polish_iter, "{polish:?}");
+    assert!(
+        one.status.is_success() && one.feasible(),
+        "{:?}",
+        one.status
+    );
+}
