@@ -4,12 +4,14 @@
 //! one), carries its gait onto collocation grids of N intervals (the flat
 //! samples at the collocation points), solves the collocation NLP from
 //! there with the matching rows, and prints both objectives and their
-//! relative difference for each N.
+//! relative difference for each N. From stage 3 on, collocation carries
+//! the swing reversal ((41) as meant, `swing_reversal`) started at the
+//! flat gait's `t_r`; `REVERSAL=0` leaves it out.
 
 use model_dsl::runtime::Model;
 use planner::collocation::{
-    self, CollocationConstraints, CollocationSettings, CollocationSolver, Layout, Scheme,
-    layout::PERIOD, layout::T_MID,
+    self, CollocationConstraints, CollocationSettings, CollocationSolver, layout::PERIOD,
+    layout::T_MID, layout::T_REV,
 };
 use planner::{PlanSettings, Stage};
 
@@ -37,6 +39,8 @@ fn main() {
     );
     let period = r.verification.metrics.period;
     let t_mid = r.verification.metrics.t_mid;
+    let t_rev = r.verification.metrics.t_reversal;
+    let reversal = upto >= 3 && !std::env::var("REVERSAL").is_ok_and(|v| v == "0");
     let sample = |t: f64| {
         let s = &r.samples;
         let i = s.partition_point(|p| p.t < t).clamp(1, s.len() - 1);
@@ -64,6 +68,7 @@ fn main() {
             stance_rate: fs.constraints.q1_minus_fixed.is_some() && upto >= 2,
             ydd_margin: Some(fs.constraints.ydd_margin),
             no_scuffing: upto >= 4,
+            swing_reversal: reversal,
             ..d.constraints
         },
         solver: CollocationSolver {
@@ -85,17 +90,16 @@ fn main() {
             intervals: n,
             ..cs.clone()
         };
-        let l = Layout {
-            dof: 2,
-            inputs: 1,
-            intervals: n,
-            scheme: Scheme::HermiteSimpson,
-        };
+        let l = collocation::plan::layout(&model, &s);
         let mut x = vec![0.0; l.n_vars()];
         x[PERIOD] = period;
         x[T_MID] = t_mid;
+        if l.reversal > 0 {
+            x[T_REV] = t_rev;
+        }
+        let (_, _, tr) = l.times(&x);
         for p in 0..l.points() {
-            let v = sample(l.time(p, period, t_mid));
+            let v = sample(l.time(p, period, t_mid, tr));
             let w = l.point(p);
             x[w..w + 5].copy_from_slice(&v);
         }

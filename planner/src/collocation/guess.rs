@@ -4,7 +4,7 @@
 //! configuration to the pre-impact one.
 
 use super::dynamics;
-use super::layout::{Layout, PERIOD, T_MID};
+use super::layout::{Layout, PERIOD, T_MID, T_REV};
 use model_dsl::runtime::Model;
 use num_dual::Dual64;
 
@@ -141,7 +141,8 @@ pub fn time_scale<M: Model>(model: &M, q_plus: &[f64], q_minus: &[f64]) -> f64 {
 }
 
 /// The straight-line guess: `q` linear from `q⁺ = Δ_q(q⁻)` to `q⁻` over
-/// `[0, period]`, `q̇` constant, `u = 0`, `t_m = period / 2`.
+/// `[0, period]`, `q̇` constant, `u = 0`, `t_m = period / 2` (and, with
+/// the swing reversal, `t_r = period / 20`).
 pub fn straight_line<M: Model>(
     model: &M,
     layout: &Layout,
@@ -159,8 +160,12 @@ pub fn straight_line<M: Model>(
     let mut x = vec![0.0; layout.n_vars()];
     x[PERIOD] = period;
     x[T_MID] = 0.5 * period;
+    if layout.reversal > 0 {
+        x[T_REV] = 0.05 * period;
+    }
+    let (_, t_mid, t_rev) = layout.times(&x);
     for p in 0..layout.points() {
-        let s = layout.time(p, period, 0.5 * period) / period;
+        let s = layout.time(p, period, t_mid, t_rev) / period;
         let w = layout.point(p);
         for i in 0..n {
             x[w + i] = q_plus[i] + s * (q_minus[i] - q_plus[i]);

@@ -8,7 +8,7 @@
 //! * trapezoid: `z(τ) = z_k + f_k τ + (f_{k+1} − f_k) τ²/(2h)`, `u` linear.
 
 use super::dynamics;
-use super::layout::{Layout, PERIOD, PointVars, Scheme, T_MID};
+use super::layout::{Layout, PointVars, Scheme};
 use model_dsl::runtime::Model;
 
 /// A solution's points with their dynamics, ready to interpolate.
@@ -17,6 +17,8 @@ pub struct Interpolant {
     layout: Layout,
     period: f64,
     t_mid: f64,
+    /// Swing reversal time (`0` without it).
+    t_rev: f64,
     /// Per point: state `z = (q, q̇)`, `f = (q̇, q̈)`, `u`.
     pts: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)>,
 }
@@ -34,10 +36,12 @@ impl Interpolant {
             let f: Vec<f64> = v.dq.iter().chain(&ddq).copied().collect();
             pts.push((z, f, v.u));
         }
+        let (period, t_mid, t_rev) = layout.times(x);
         Some(Self {
             layout,
-            period: x[PERIOD],
-            t_mid: x[T_MID],
+            period,
+            t_mid,
+            t_rev,
             pts,
         })
     }
@@ -50,16 +54,24 @@ impl Interpolant {
     pub fn t_mid(&self) -> f64 {
         self.t_mid
     }
+    /// Swing reversal time (`0` without the reversal).
+    pub fn t_rev(&self) -> f64 {
+        self.t_rev
+    }
     /// Start and length of interval `k`.
     pub fn interval(&self, k: usize) -> (f64, f64) {
-        let (h, t0) = self.layout.interval(k, self.period, self.t_mid);
+        let (h, t0) = self.layout.interval(k, self.period, self.t_mid, self.t_rev);
         (t0, h)
     }
 
     fn locate(&self, t: f64) -> (usize, f64) {
         let l = &self.layout;
-        let k = if t < self.t_mid {
-            ((t / self.t_mid) * l.phase_a() as f64).floor() as usize
+        let nr = l.reversal;
+        let k = if nr > 0 && t < self.t_rev {
+            ((t / self.t_rev) * nr as f64).floor() as usize
+        } else if t < self.t_mid {
+            let t0 = if nr > 0 { self.t_rev } else { 0.0 };
+            nr + (((t - t0) / (self.t_mid - t0)) * (l.phase_a() - nr) as f64).floor() as usize
         } else {
             l.phase_a()
                 + (((t - self.t_mid) / (self.period - self.t_mid))
@@ -134,36 +146,47 @@ mod tests {
     #[test]
     fn hermite_simpson_interpolant_hits_the_points_and_integrates_f() {
         // A free particle under constant "acceleration" (u only enters through
-        // the data here): build points on z = (t³, 3t²) by hand.
-        let layout = Layout {
-            dof: 1,
-            inputs: 1,
-            intervals: 4,
-            scheme: Scheme::HermiteSimpson,
-        };
-        let (period, t_mid) = (2.0, 1.0);
-        let mut pts = Vec::new();
-        for p in 0..layout.points() {
-            let t = layout.time(p, period, t_mid);
-            pts.push((
-                vec![t * t * t, 3.0 * t * t],
-                vec![3.0 * t * t, 6.0 * t],
-                vec![t * t],
-            ));
+        // the data here): build points on z = (t³, 3t²) by hand; with and
+        // without the reversal phase (non-uniform intervals).
+        for (reversal, t_rev) in [(0, 0.0), (1, 0.3)] {
+            let layout = Layout {
+                dof: 1,
+                inputs: 1,
+                intervals: 4,
+                scheme: Scheme::HermiteSimpson,
+                reversal,
+            };
+            let (period, t_mid) = (2.0, 1.0);
+            let mut pts = Vec::new();
+            for p in 0..layout.points() {
+                let t = layout.time(p, period, t_mid, t_rev);
+                pts.push((
+                    vec![t * t * t, 3.0 * t * t],
+                    vec![3.0 * t * t, 6.0 * t],
+                    vec![t * t],
+                ));
+            }
+            let ip = Interpolant {
+                layout,
+                period,
+                t_mid,
+                t_rev,
+                pts,
+            };
+            for &t in &[0.0, 0.2, 0.3, 0.5, 0.77, 1.0, 1.6, 2.0] {
+                let (z, u) = ip.eval(t);
+                // Cubic in z and quadratic in u are reproduced exactly.
+                assert!((z[0] - t * t * t).abs() < 1e-12, "t = {t}: {z:?}");
+                assert!((z[1] - 3.0 * t * t).abs() < 1e-12);
+                assert!((u[0] - t * t).abs() < 1e-12);
+            }
+            assert_eq!(ip.dense_times(3).len(), 13);
+            if reversal > 0 {
+                // Interval 0 is [0, t_r], interval 1 [t_r, t_m].
+                assert_eq!(ip.interval(0), (0.0, 0.3));
+                assert!((ip.interval(1).0 - 0.3).abs() < 1e-15);
+                assert!((ip.interval(1).1 - 0.7).abs() < 1e-15);
+            }
         }
-        let ip = Interpolant {
-            layout,
-            period,
-            t_mid,
-            pts,
-        };
-        for &t in &[0.0, 0.3, 0.5, 0.77, 1.0, 1.6, 2.0] {
-            let (z, u) = ip.eval(t);
-            // Cubic in z and quadratic in u are reproduced exactly.
-            assert!((z[0] - t * t * t).abs() < 1e-12, "t = {t}: {z:?}");
-            assert!((z[1] - 3.0 * t * t).abs() < 1e-12);
-            assert!((u[0] - t * t).abs() < 1e-12);
-        }
-        assert_eq!(ip.dense_times(3).len(), 13);
     }
 }

@@ -8,6 +8,12 @@
 //! `[0, t_m]` (post-impact to the feet passing) and `N − N_a` on
 //! `[t_m, T]` (feet passing to the pre-impact state), so the passing is
 //! the node `N_a` and `t_m` is a variable.
+//!
+//! With the swing reversal (`reversal = N_r > 0`, the report's (41) as
+//! meant) the first phase is split once more at a third time variable
+//! `t_r`: `x = [T, t_m, t_r, w_0, …]`, `N_r` uniform intervals on
+//! `[0, t_r]` and `N_a − N_r` on `[t_r, t_m]`, so the reversal is the node
+//! `N_r`.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,8 +32,8 @@ pub enum Scheme {
 pub const PERIOD: usize = 0;
 /// Index of `t_m` in `x`.
 pub const T_MID: usize = 1;
-/// Variables before the first point block.
-pub const HEAD: usize = 2;
+/// Index of `t_r` in `x` (only with the swing reversal).
+pub const T_REV: usize = 2;
 
 /// Sizes and index arithmetic of one collocation NLP.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +46,9 @@ pub struct Layout {
     pub intervals: usize,
     /// The scheme.
     pub scheme: Scheme,
+    /// Intervals `N_r` on `[0, t_r]` before the swing reversal (`0`: no
+    /// reversal variable; else `1 ≤ N_r < N/2`).
+    pub reversal: usize,
 }
 
 impl Layout {
@@ -58,13 +67,30 @@ impl Layout {
     pub fn points(&self) -> usize {
         self.stride() * self.intervals + 1
     }
+    /// Variables before the first point block: `T, t_m` (and `t_r`).
+    pub fn head(&self) -> usize {
+        if self.reversal > 0 { 3 } else { 2 }
+    }
     /// Number of decision variables.
     pub fn n_vars(&self) -> usize {
-        HEAD + self.points() * self.width()
+        self.head() + self.points() * self.width()
     }
     /// First variable of point `p`.
     pub fn point(&self, p: usize) -> usize {
-        HEAD + p * self.width()
+        self.head() + p * self.width()
+    }
+    /// `(T, t_m, t_r)` of a decision vector (`t_r = 0` without the reversal).
+    pub fn times<D: Copy + From<f64>>(&self, x: &[D]) -> (D, D, D) {
+        let t_rev = if self.reversal > 0 {
+            x[T_REV]
+        } else {
+            D::from(0.0)
+        };
+        (x[PERIOD], x[T_MID], t_rev)
+    }
+    /// Point index of the swing reversal (node `N_r`; `None` without it).
+    pub fn reversal_point(&self) -> Option<usize> {
+        (self.reversal > 0).then(|| self.node(self.reversal))
     }
     /// Point index of node `k`.
     pub fn node(&self, k: usize) -> usize {
@@ -86,21 +112,38 @@ impl Layout {
     pub fn in_phase_b(&self, p: usize) -> bool {
         p > self.pass_point()
     }
-    /// Interval length `h` of interval `k` and its start time, from `T`, `t_m`.
-    pub fn interval<D: model_dsl::runtime::Scalar>(&self, k: usize, period: D, t_mid: D) -> (D, D) {
-        let na = self.phase_a();
-        if k < na {
-            let h = t_mid / na as f64;
+    /// Interval length `h` of interval `k` and its start time, from `T`,
+    /// `t_m` and `t_r` (ignored without the reversal).
+    pub fn interval<D: model_dsl::runtime::Scalar>(
+        &self,
+        k: usize,
+        period: D,
+        t_mid: D,
+        t_rev: D,
+    ) -> (D, D) {
+        let (na, nr) = (self.phase_a(), self.reversal);
+        if k < nr {
+            let h = t_rev / nr as f64;
             (h, h * k as f64)
+        } else if k < na {
+            let t0 = if nr > 0 { t_rev } else { D::from(0.0) };
+            let h = (t_mid - t0) / (na - nr) as f64;
+            (h, t0 + h * (k - nr) as f64)
         } else {
             let h = (period - t_mid) / (self.intervals - na) as f64;
             (h, t_mid + h * (k - na) as f64)
         }
     }
     /// Time of point `p`.
-    pub fn time<D: model_dsl::runtime::Scalar>(&self, p: usize, period: D, t_mid: D) -> D {
+    pub fn time<D: model_dsl::runtime::Scalar>(
+        &self,
+        p: usize,
+        period: D,
+        t_mid: D,
+        t_rev: D,
+    ) -> D {
         let k = (p / self.stride()).min(self.intervals - 1);
-        let (h, t0) = self.interval(k, period, t_mid);
+        let (h, t0) = self.interval(k, period, t_mid, t_rev);
         t0 + h * ((p - self.stride() * k) as f64 / self.stride() as f64)
     }
 }
@@ -138,21 +181,35 @@ mod tests {
             inputs: 1,
             intervals: 6,
             scheme: Scheme::HermiteSimpson,
+            reversal: 0,
         };
         assert_eq!(l.points(), 13);
         assert_eq!(l.n_vars(), 2 + 13 * 5);
         assert_eq!(l.pass_point(), 6);
         // t_m = 1 over 3 intervals, then 2 over 3 intervals.
-        assert!((l.time(6, 3.0f64, 1.0) - 1.0).abs() < 1e-15);
-        assert!((l.time(1, 3.0f64, 1.0) - 1.0 / 6.0).abs() < 1e-15);
-        assert!((l.time(7, 3.0f64, 1.0) - 4.0 / 3.0).abs() < 1e-15);
-        assert!((l.time(12, 3.0f64, 1.0) - 3.0).abs() < 1e-15);
+        assert!((l.time(6, 3.0f64, 1.0, 0.0) - 1.0).abs() < 1e-15);
+        assert!((l.time(1, 3.0f64, 1.0, 0.0) - 1.0 / 6.0).abs() < 1e-15);
+        assert!((l.time(7, 3.0f64, 1.0, 0.0) - 4.0 / 3.0).abs() < 1e-15);
+        assert!((l.time(12, 3.0f64, 1.0, 0.0) - 3.0).abs() < 1e-15);
         let t = Layout {
             scheme: Scheme::Trapezoid,
             ..l
         };
         assert_eq!(t.points(), 7);
-        assert!((t.time(6, 3.0f64, 1.0) - 3.0).abs() < 1e-15);
+        assert!((t.time(6, 3.0f64, 1.0, 0.0) - 3.0).abs() < 1e-15);
         assert!(!t.in_phase_b(3) && t.in_phase_b(4));
+        // With the reversal: t_r = 0.2 over 1 interval, then 0.8 over 2.
+        let r = Layout { reversal: 1, ..l };
+        assert_eq!(r.n_vars(), 3 + 13 * 5);
+        assert_eq!(r.point(0), 3);
+        assert_eq!(r.reversal_point(), Some(2));
+        assert_eq!(l.reversal_point(), None);
+        assert!((r.time(2, 3.0f64, 1.0, 0.2) - 0.2).abs() < 1e-15);
+        assert!((r.time(1, 3.0f64, 1.0, 0.2) - 0.1).abs() < 1e-15);
+        assert!((r.time(3, 3.0f64, 1.0, 0.2) - 0.4).abs() < 1e-15);
+        assert!((r.time(6, 3.0f64, 1.0, 0.2) - 1.0).abs() < 1e-15);
+        assert!((r.time(7, 3.0f64, 1.0, 0.2) - 4.0 / 3.0).abs() < 1e-15);
+        assert_eq!(r.times(&[3.0, 1.0, 0.2]), (3.0, 1.0, 0.2));
+        assert_eq!(l.times(&[3.0, 1.0, 0.2]), (3.0, 1.0, 0.0));
     }
 }

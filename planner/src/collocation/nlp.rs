@@ -10,7 +10,7 @@
 //! transcription. The objective `∫|u|² dt` is a sum of interval terms and
 //! lives in the interval blocks.
 
-use super::layout::{HEAD, Layout, PERIOD, Scheme, T_MID};
+use super::layout::{Layout, PERIOD, Scheme, T_MID, T_REV};
 use super::settings::{CollocationObjective, CollocationSettings};
 use super::table::{self, PointState, RowError, RowSpec, Where};
 use model_dsl::runtime::{Model, Scalar};
@@ -88,6 +88,8 @@ fn matches(at: Where, loc: Loc, l: &Layout) -> bool {
         (Where::AfterPass, Loc::Point(p)) => l.in_phase_b(p),
         (Where::Pass, Loc::Point(p)) => p == l.pass_point(),
         (Where::Impact, Loc::Point(p)) => p == l.last(),
+        (Where::BeforeReversal, Loc::Point(p)) => l.reversal_point().is_some_and(|r| p <= r),
+        (Where::AfterReversal, Loc::Point(p)) => l.reversal_point().is_some_and(|r| p >= r),
         _ => false,
     }
 }
@@ -132,6 +134,9 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
                 points.push(layout.last());
             }
             let mut vars = vec![PERIOD, T_MID];
+            if layout.reversal > 0 {
+                vars.push(T_REV);
+            }
             for &p in &points {
                 let s = layout.point(p);
                 vars.extend(s..s + layout.width());
@@ -220,7 +225,8 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
     ) -> Result<PointState<D>, RowError> {
         let pos = b.points.iter().position(|&q| q == p).unwrap_or(0);
         let n = self.layout.dof;
-        let w = &local[HEAD + pos * self.layout.width()..HEAD + (pos + 1) * self.layout.width()];
+        let (head, width) = (self.layout.head(), self.layout.width());
+        let w = &local[head + pos * width..head + (pos + 1) * width];
         PointState::new(
             self.model,
             w[..n].to_vec(),
@@ -231,18 +237,21 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
 
     /// Rows and objective term of block `b` at its local variables.
     pub fn eval_block<D: Scalar>(&self, b: &Block, local: &[D]) -> Result<(Vec<D>, D), RowError> {
-        let (period, t_mid) = (local[0], local[1]);
+        let (period, t_mid, t_rev) = self.layout.times(local);
         let mut out = Vec::with_capacity(b.n_rows);
         let mut obj = D::from(0.0);
         let l = &self.layout;
         match b.loc {
             Loc::Global => {
-                for _ in &b.specs {
-                    out.push(t_mid / period);
+                for &i in &b.specs {
+                    out.push(match self.table[i].func {
+                        table::Func::ReversalFraction => t_rev / t_mid,
+                        _ => t_mid / period,
+                    });
                 }
             }
             Loc::Interval(k) => {
-                let (h, _) = l.interval(k, period, t_mid);
+                let (h, _) = l.interval(k, period, t_mid, t_rev);
                 let a = self.point_state(b, local, l.node(k))?;
                 let e = self.point_state(b, local, l.node(k + 1))?;
                 let m = match l.scheme {
@@ -437,15 +446,22 @@ mod tests {
     use crate::collocation::plan;
 
     /// Jacobian and Hessian of the block-local sweeps against central
-    /// differences of the values (and of the Lagrangian's gradient).
+    /// differences of the values (and of the Lagrangian's gradient), with
+    /// and without the swing reversal's third time variable.
     #[test]
     fn block_derivatives_match_finite_differences() {
+        derivatives_match(false);
+        derivatives_match(true);
+    }
+
+    fn derivatives_match(reversal: bool) {
         let m = models::Compass::default();
         let mut s = CollocationSettings {
             intervals: 4,
             ..CollocationSettings::default()
         };
         s.constraints.friction = Some(0.8);
+        s.constraints.swing_reversal = reversal;
         let s = plan::resolve(&m, &s);
         let (x0, period) = plan::start(&m, &s).unwrap();
         let l = plan::layout(&m, &s);
@@ -458,6 +474,16 @@ mod tests {
             .collect();
         let nlp = CollocationNlp::new(&m, &s, l, 1, x.clone(), bounds);
         let (n, mc) = (nlp.n_vars(), nlp.n_cons());
+        if reversal {
+            // t_r is a variable and the swing rows are there.
+            assert_eq!(n, l.n_vars());
+            assert_eq!(l.head(), 3);
+            assert!(
+                nlp.rows()
+                    .iter()
+                    .any(|r| nlp.table()[r.spec].name == "swing_back")
+            );
+        }
         let jac_s = nlp.jacobian_structure();
         let mut jv = vec![0.0; jac_s.len()];
         nlp.eval_jac_g(&x, &mut jv).unwrap();

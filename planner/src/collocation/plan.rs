@@ -4,7 +4,7 @@
 
 use super::guess::{self, GuessError};
 use super::interp::Interpolant;
-use super::layout::{Layout, PERIOD, T_MID};
+use super::layout::{Layout, PERIOD, T_MID, T_REV};
 use super::nlp::CollocationNlp;
 use super::settings::CollocationSettings;
 use super::table::{Check, STAGES};
@@ -124,14 +124,38 @@ pub fn check_model<M: Model>(model: &M) -> Result<(), CollocationError> {
     Ok(())
 }
 
-/// The layout of `settings` on `model`.
+/// The layout of `settings` on `model` (with the swing reversal: `N/8`
+/// intervals, at least one, on `[0, t_r]`).
 pub fn layout<M: Model>(model: &M, settings: &CollocationSettings) -> Layout {
     Layout {
         dof: model.dof(),
         inputs: model.inputs().len(),
         intervals: settings.intervals,
         scheme: settings.scheme,
+        reversal: if settings.constraints.swing_reversal {
+            (settings.intervals / 8).max(1)
+        } else {
+            0
+        },
     }
+}
+
+/// The swing reversal row is defined on two-coordinate bipeds only.
+fn check_reversal<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+) -> Result<(), CollocationError> {
+    if settings.constraints.swing_reversal && model.dof() != 2 {
+        return Err(CollocationError::Model {
+            model: model.name().to_string(),
+            reason: format!(
+                "`swing_reversal` ((41) as meant) is defined on φ = q₀ + q₁ − π, the swing leg's \
+                 absolute angle of a two-coordinate biped; this model has {} coordinates",
+                model.dof()
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The straight-line start of `settings` on `model` and the period bounds.
@@ -140,6 +164,7 @@ pub fn start<M: Model>(
     settings: &CollocationSettings,
 ) -> Result<(Vec<f64>, (f64, f64)), CollocationError> {
     check_model(model)?;
+    check_reversal(model, settings)?;
     let n = model.dof();
     let step = settings
         .constraints
@@ -173,6 +198,9 @@ pub fn var_bounds(
     let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; nv], vec![f64::INFINITY; nv]);
     (lo[PERIOD], hi[PERIOD]) = period;
     (lo[T_MID], hi[T_MID]) = (0.15 * period.0, 0.85 * period.1);
+    if layout.reversal > 0 {
+        (lo[T_REV], hi[T_REV]) = (0.0, hi[T_MID]);
+    }
     let n = layout.dof;
     for p in 0..layout.points() {
         let w = layout.point(p);
@@ -238,6 +266,7 @@ pub fn plan_from<M: Model>(
 ) -> Result<CollocationPlan, CollocationError> {
     settings.validate()?;
     check_model(model)?;
+    check_reversal(model, settings)?;
     let resolved = resolve(model, settings);
     let settings = &resolved;
     let mut layout = layout(model, settings);
@@ -253,6 +282,7 @@ pub fn plan_from<M: Model>(
         while needs_refinement(&r) && 2 * layout.intervals <= settings.max_intervals {
             let finer = Layout {
                 intervals: 2 * layout.intervals,
+                reversal: 2 * layout.reversal,
                 ..layout
             };
             let Some(xr) = refine(model, layout, &r.x, finer) else {
@@ -340,10 +370,19 @@ fn solve_stage<M: Model>(
 pub fn refine<M: Model>(model: &M, from: Layout, x: &[f64], to: Layout) -> Option<Vec<f64>> {
     let ip = Interpolant::new(model, from, x)?;
     let mut y = vec![0.0; to.n_vars()];
-    y[PERIOD] = x[PERIOD];
-    y[T_MID] = x[T_MID];
+    let (period, t_mid, t_rev) = from.times(x);
+    y[PERIOD] = period;
+    y[T_MID] = t_mid;
+    let t_rev = match (to.reversal > 0, from.reversal > 0) {
+        (false, _) => 0.0,
+        (true, true) => t_rev,
+        (true, false) => 0.05 * period,
+    };
+    if to.reversal > 0 {
+        y[T_REV] = t_rev;
+    }
     for p in 0..to.points() {
-        let t = to.time(p, x[PERIOD], x[T_MID]);
+        let t = to.time(p, period, t_mid, t_rev);
         let (z, u) = ip.eval(t);
         let w = to.point(p);
         y[w..w + z.len()].copy_from_slice(&z);

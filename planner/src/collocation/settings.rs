@@ -119,6 +119,11 @@ pub struct CollocationConstraints {
     pub no_scuffing: bool,
     /// The contact point never moves backwards after the feet pass: `ẋ_c ≤ 0` on `[t_m, T]`.
     pub swing_forward: bool,
+    /// The report's (41) as meant: the swing leg's absolute angle
+    /// `φ = q₀ + q₁ − π` swings back, reverses once at a free time `t_r`
+    /// (a node of its own, a third time variable), then forward:
+    /// `φ̇ ≤ 0` on `[0, t_r]`, `φ̇ ≥ 0` on `[t_r, T]`. Two-coordinate models only.
+    pub swing_reversal: bool,
     /// (40) for a flat model: `|ÿ| ≤ 1 − ydd_margin` (`ÿ` from the state); `None`: not imposed.
     pub ydd_margin: Option<f64>,
     /// Box on every velocity variable.
@@ -140,6 +145,7 @@ impl Default for CollocationConstraints {
             stance_rate: false,
             no_scuffing: true,
             swing_forward: false,
+            swing_reversal: false,
             ydd_margin: None,
             rate_max: 20.0,
             input_max: None,

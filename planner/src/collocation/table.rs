@@ -34,6 +34,10 @@ pub enum Where {
     Pass,
     /// The pre-impact state (last point).
     Impact,
+    /// Points up to the swing reversal, `t ∈ [0, t_r]` (with the reversal only).
+    BeforeReversal,
+    /// Points from the swing reversal on, `t ∈ [t_r, T]` (with the reversal only).
+    AfterReversal,
 }
 
 /// How verification checks a row.
@@ -54,6 +58,8 @@ pub enum Check {
 pub enum Func {
     /// `t_m / T`.
     MidFraction,
+    /// `t_r / t_m` (the swing reversal before the feet pass).
+    ReversalFraction,
     /// Hermite–Simpson defects (`4n` per interval; trapezoid `2n`).
     Defect,
     /// `z(0) − Δ(z(T))`: post-impact state of the step's end = start state (`2n`).
@@ -68,6 +74,9 @@ pub enum Func {
     StanceRate,
     /// Contact point's horizontal velocity `ẋ_c`.
     SwingForward,
+    /// Swing leg's absolute rate `φ̇ = q̇₀ + q̇₁` (two-coordinate bipeds whose
+    /// second coordinate is the swing leg's angle relative to the stance leg).
+    SwingRate,
     /// Flat output's second derivative `ÿ`.
     Ydd,
     /// Contact point beside the stance foot: `x_c` (the feet pass).
@@ -154,6 +163,10 @@ pub fn table(s: &CollocationSettings, flat: bool) -> Vec<RowSpec> {
         (s.constraints.no_scuffing, row("pass_rate", Some("37"), 0, Where::Pass, Func::PassRate, (0.0, 0.0), Solution, t)),
         (s.constraints.stance_rate, row("stance_rate", Some("38"), 0, Where::Grid, Func::StanceRate, (-INF, 0.0), Dense, t)),
         (s.constraints.swing_forward, row("swing_forward", Some("41"), 0, Where::AfterPass, Func::SwingForward, (-INF, 0.0), Dense, t)),
+        // (41) as meant: φ̇ ≤ 0 on [0, t_r], φ̇ ≥ 0 on [t_r, T], t_r free.
+        (s.constraints.swing_reversal, row("reversal_fraction", Some("41"), 0, Where::Global, Func::ReversalFraction, (0.02, 0.9), Solution, t)),
+        (s.constraints.swing_reversal, row("swing_back", Some("41"), 1, Where::BeforeReversal, Func::SwingRate, (-INF, 0.0), Dense, t)),
+        (s.constraints.swing_reversal, row("swing_ahead", Some("41"), 1, Where::AfterReversal, Func::SwingRate, (0.0, INF), Dense, t)),
         (flat && s.constraints.ydd_margin.is_some(), row("ydd_bound", Some("40"), 0, Where::Grid, Func::Ydd, (m - 1.0, 1.0 - m), Dense, t)),
         (on(true), row("normal_reaction", Some("36"), 1, Where::Grid, Func::Normal, (0.0, INF), Dense, t)),
         (on(true), row("impact_normal", None, 1, Where::Impact, Func::ImpactNormal, (0.0, INF), Solution, t)),
@@ -234,6 +247,7 @@ impl Func {
             }
             Func::StanceRate => out.push(p.dq[0]),
             Func::SwingForward => out.push(dynamics::contact_motion(model, &p.q, &p.dq).1[0]),
+            Func::SwingRate => out.push(p.dq[0] + p.dq[1]),
             Func::Ydd => {
                 let y = model
                     .flat_derivatives(&p.q, &p.dq)
@@ -263,7 +277,7 @@ impl Func {
                     }
                 }
             }
-            Func::MidFraction | Func::Defect | Func::Periodic => {
+            Func::MidFraction | Func::ReversalFraction | Func::Defect | Func::Periodic => {
                 return Err(RowError(format!("{self:?} is not a point row")));
             }
         }

@@ -63,6 +63,8 @@ pub struct CollocationMetrics {
     pub period: f64,
     /// Feet-passing time `t_m`.
     pub t_mid: f64,
+    /// Swing reversal time `t_r` (`0` without the reversal row).
+    pub t_reversal: f64,
     /// Step length `L = −x_c(T)`.
     pub step_length: f64,
     /// Average speed `L/T`.
@@ -113,7 +115,7 @@ pub fn verify<M: Model>(
     let n = layout.dof;
     let ip = Interpolant::new(model, layout, x)
         .ok_or_else(|| format!("singular mass matrix of `{}` on the solution", model.name()))?;
-    let (period, t_mid) = (ip.period(), ip.t_mid());
+    let (period, t_mid, t_rev) = (ip.period(), ip.t_mid(), ip.t_rev());
     let tab = table::table(settings, model.is_flat());
     let mut dense = Vec::new();
     let mut states = Vec::new();
@@ -154,6 +156,8 @@ pub fn verify<M: Model>(
                         Where::Grid => true,
                         Where::Interior => !near(*t, 0.0) && !near(*t, period),
                         Where::AfterPass => *t > t_mid && !near(*t, t_mid),
+                        Where::BeforeReversal => *t <= t_rev || near(*t, t_rev),
+                        Where::AfterReversal => *t >= t_rev || near(*t, t_rev),
                         _ => false,
                     };
                     if !inside {
@@ -245,6 +249,7 @@ pub fn verify<M: Model>(
     let metrics = CollocationMetrics {
         period,
         t_mid,
+        t_reversal: t_rev,
         step_length: l_step,
         speed: l_step / period,
         energy,
