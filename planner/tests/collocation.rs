@@ -204,3 +204,44 @@ fn a_grid_too_coarse_for_the_verification_is_refined_until_it_passes() {
     assert_eq!(last.layout.intervals, 8 << doublings);
     assert_eq!(plan.layout.intervals, last.layout.intervals);
 }
+
+#[test]
+fn the_swing_reversal_rows_hold_where_they_claim() {
+    // (41) as meant on biped2's straight-line start: φ = q1 + q2 − π runs
+    // linearly from φ⁺ = −0.1 to φ⁻ = 0.1 (q1⁻ = −0.1), so φ̇ = 0.2/T > 0
+    // everywhere: "back until t_r" fails by φ̇, "forward after t_r" holds.
+    let m = models::Biped2::default();
+    let mut s = CollocationSettings::default();
+    s.constraints.step_length = Some(2.0 * 0.1f64.sin());
+    s.constraints.swing_reversal = true;
+    s.guess.period = Some(2.0);
+    let s = collocation::plan::resolve(&m, &s);
+    let (x, _) = collocation::plan::start(&m, &s).unwrap();
+    let l = collocation::plan::layout(&m, &s);
+    assert_eq!((l.reversal, l.head()), (2, 3));
+    let (v, _) = collocation::verify::verify(&m, &s, l, 1, &x).unwrap();
+    let row = |name: &str| v.rows.iter().find(|r| r.name == name).unwrap().clone();
+    let back = row("swing_back");
+    assert!(!back.passed, "{back:?}");
+    assert!((back.worst - 0.2 / 2.0).abs() < 1e-6, "{back:?}");
+    assert!(row("swing_ahead").passed);
+    assert!(row("reversal_fraction").passed);
+    // Stage c0 does not impose the swing rows yet.
+    let (v0, _) = collocation::verify::verify(&m, &s, l, 0, &x).unwrap();
+    assert!(v0.rows.iter().all(|r| r.name != "swing_back"));
+    // Defined on two-coordinate bipeds only: a clear error otherwise.
+    let torso = Interpreted::from_source(
+        "torso_biped.model",
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../models/torso_biped.model"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let e = collocation::plan(&torso, &s).unwrap_err().to_string();
+    assert!(
+        e.contains("swing_reversal") && e.contains("3 coordinates"),
+        "{e}"
+    );
+}
