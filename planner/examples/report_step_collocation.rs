@@ -17,6 +17,9 @@ fn settings(n: usize, q1: f64, period: Option<f64>) -> CollocationSettings {
     let d = CollocationSettings::default();
     CollocationSettings {
         intervals: n,
+        // Twice the default ceiling: near the edge the swing rows hold at
+        // the points and fail between them by 1e-5 on N = 160.
+        max_intervals: 320,
         constraints: CollocationConstraints {
             step_length: Some(2.0 * q1.sin().abs()),
             period_max: Some(3.0),
