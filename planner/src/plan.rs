@@ -512,11 +512,10 @@ pub fn plan_with<M: Model>(
                 keep
             };
         }
-        let r = refine_grid(
+        r = refine_grid(
             model, settings, stage, r, &guess, &opts, &mut log, &mut work,
         )?;
         fine.stages.grid = r.grid;
-        let mut r = r;
         r.homotopy = log;
         work.charge(&mut r);
         x = r.x.clone();

@@ -140,9 +140,13 @@ pub fn time_scale<M: Model>(model: &M, q_plus: &[f64], q_minus: &[f64]) -> f64 {
     dynamics::time_scale(model, &mid).unwrap_or(1.0)
 }
 
+/// The guessed swing reversal time `t_r` as a fraction of the period (the
+/// flat gaits reverse at 2–8 % of the step).
+pub const REVERSAL_GUESS: f64 = 0.05;
+
 /// The straight-line guess: `q` linear from `q⁺ = Δ_q(q⁻)` to `q⁻` over
 /// `[0, period]`, `q̇` constant, `u = 0`, `t_m = period / 2` (and, with
-/// the swing reversal, `t_r = period / 20`).
+/// the swing reversal, `t_r = REVERSAL_GUESS × period`).
 pub fn straight_line<M: Model>(
     model: &M,
     layout: &Layout,
@@ -161,7 +165,7 @@ pub fn straight_line<M: Model>(
     x[PERIOD] = period;
     x[T_MID] = 0.5 * period;
     if layout.reversal > 0 {
-        x[T_REV] = 0.05 * period;
+        x[T_REV] = REVERSAL_GUESS * period;
     }
     let (_, t_mid, t_rev) = layout.times(&x);
     for p in 0..layout.points() {

@@ -64,23 +64,20 @@ impl Interpolant {
         (t0, h)
     }
 
+    /// The interval holding `t` (the last one whose start is `≤ t`, by
+    /// bisection over [`Layout::interval`]'s starts) and `t`'s offset in it.
     fn locate(&self, t: f64) -> (usize, f64) {
-        let l = &self.layout;
-        let nr = l.reversal;
-        let k = if nr > 0 && t < self.t_rev {
-            ((t / self.t_rev) * nr as f64).floor() as usize
-        } else if t < self.t_mid {
-            let t0 = if nr > 0 { self.t_rev } else { 0.0 };
-            nr + (((t - t0) / (self.t_mid - t0)) * (l.phase_a() - nr) as f64).floor() as usize
-        } else {
-            l.phase_a()
-                + (((t - self.t_mid) / (self.period - self.t_mid))
-                    * (l.intervals - l.phase_a()) as f64)
-                    .floor() as usize
-        };
-        let k = k.min(l.intervals - 1);
-        let (t0, _) = self.interval(k);
-        (k, (t - t0).max(0.0))
+        let (mut lo, mut hi) = (0, self.layout.intervals - 1);
+        while lo < hi {
+            let mid = (lo + hi).div_ceil(2);
+            if self.interval(mid).0 <= t {
+                lo = mid;
+            } else {
+                hi = mid - 1;
+            }
+        }
+        let (t0, _) = self.interval(lo);
+        (lo, (t - t0).max(0.0))
     }
 
     /// State `z = (q, q̇)` and input `u` at time `t ∈ [0, T]` (clamped).

@@ -245,8 +245,9 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
             Loc::Global => {
                 for &i in &b.specs {
                     out.push(match self.table[i].func {
+                        table::Func::MidFraction => t_mid / period,
                         table::Func::ReversalFraction => t_rev / t_mid,
-                        _ => t_mid / period,
+                        f => return Err(RowError(format!("{f:?} is not a global row"))),
                     });
                 }
             }

@@ -376,7 +376,7 @@ pub fn refine<M: Model>(model: &M, from: Layout, x: &[f64], to: Layout) -> Optio
     let t_rev = match (to.reversal > 0, from.reversal > 0) {
         (false, _) => 0.0,
         (true, true) => t_rev,
-        (true, false) => 0.05 * period,
+        (true, false) => guess::REVERSAL_GUESS * period,
     };
     if to.reversal > 0 {
         y[T_REV] = t_rev;
