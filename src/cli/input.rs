@@ -1,10 +1,11 @@
 //! Reading the text files a command is given (plan configs, stage results)
 //! with a size cap, so that `/dev/zero` or a mistyped path to a huge file
 //! ends in a clear error instead of exhausting memory. Model files have
-//! their own cap (`model_dsl::derive::read_model_file`).
+//! their own cap and wording (`model_dsl::derive::read_model_file`); both
+//! read through `model_dsl::derive::read_capped`.
 
 use super::CliError;
-use std::io::Read;
+use model_dsl::derive::{ReadFailure, read_capped};
 use std::path::Path;
 
 /// Largest plan config (`--config`): the full example config is ~5 KiB.
@@ -12,31 +13,22 @@ pub const MAX_CONFIG_BYTES: u64 = 1024 * 1024;
 /// Largest stage result (`STAGE.json`): a planned stage is a few KiB.
 pub const MAX_STAGE_BYTES: u64 = 16 * 1024 * 1024;
 
-/// The text of `path` (a regular UTF-8 file of at most `limit` bytes);
-/// `what` names it in errors (`config file`).
+/// The text of `path` (a regular UTF-8 file of at most `limit` bytes, read
+/// by [`model_dsl::derive::read_capped`]); `what` names it in errors
+/// (`config file`).
 pub fn read_text(path: &Path, what: &str, limit: u64) -> Result<String, CliError> {
-    let fail =
-        |why: String| CliError::Failed(format!("{}: cannot read {what}: {why}", path.display()));
-    let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
-    let meta = file.metadata().map_err(|e| fail(e.to_string()))?;
-    if meta.is_dir() {
-        return Err(fail("it is a folder".into()));
-    }
-    let mut bytes = Vec::new();
-    file.take(limit + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| fail(e.to_string()))?;
-    if bytes.len() as u64 > limit {
-        return Err(fail(format!(
-            "larger than {} KiB (the limit for a {what})",
-            limit / 1024
-        )));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        fail(format!(
-            "not UTF-8 text (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        ))
+    read_capped(path, limit).map_err(|f| {
+        let why = match f {
+            ReadFailure::Io(e) => e.to_string(),
+            ReadFailure::Folder => "it is a folder".into(),
+            ReadFailure::TooLarge => {
+                format!("larger than {} KiB (the limit for a {what})", limit / 1024)
+            }
+            ReadFailure::NotUtf8 { offset } => {
+                format!("not UTF-8 text (invalid byte at offset {offset})")
+            }
+        };
+        CliError::Failed(format!("{}: cannot read {what}: {why}", path.display()))
     })
 }
 

@@ -140,31 +140,54 @@ pub fn env_f64<'a>(
 /// `/dev/zero` or a mistyped path to a huge file from exhausting memory.
 pub const MAX_MODEL_FILE_BYTES: u64 = 256 * 1024;
 
-/// Read a model file: a regular UTF-8 file of at most [`MAX_MODEL_FILE_BYTES`].
-pub fn read_model_file(path: &std::path::Path) -> Result<String, String> {
+/// Why [`read_capped`] could not read a file (each caller words it).
+#[derive(Debug)]
+pub enum ReadFailure {
+    /// Opening, inspecting or reading it failed.
+    Io(std::io::Error),
+    /// It is a directory.
+    Folder,
+    /// It has more bytes than the limit.
+    TooLarge,
+    /// It is not UTF-8; the first invalid byte is at `offset`.
+    NotUtf8 {
+        /// Byte offset of the first invalid byte.
+        offset: usize,
+    },
+}
+
+/// The text of `path`: a regular UTF-8 file of at most `limit` bytes (no
+/// more than `limit + 1` bytes are read, so `/dev/zero` ends at once).
+pub fn read_capped(path: &std::path::Path, limit: u64) -> Result<String, ReadFailure> {
     use std::io::Read;
-    let file = std::fs::File::open(path).map_err(|e| format!("cannot read model file: {e}"))?;
-    let meta = file
-        .metadata()
-        .map_err(|e| format!("cannot read model file: {e}"))?;
-    if meta.is_dir() {
-        return Err("cannot read model file: it is a directory".into());
+    let file = std::fs::File::open(path).map_err(ReadFailure::Io)?;
+    if file.metadata().map_err(ReadFailure::Io)?.is_dir() {
+        return Err(ReadFailure::Folder);
     }
     let mut bytes = Vec::new();
-    file.take(MAX_MODEL_FILE_BYTES + 1)
+    file.take(limit + 1)
         .read_to_end(&mut bytes)
-        .map_err(|e| format!("cannot read model file: {e}"))?;
-    if bytes.len() as u64 > MAX_MODEL_FILE_BYTES {
-        return Err(format!(
+        .map_err(ReadFailure::Io)?;
+    if bytes.len() as u64 > limit {
+        return Err(ReadFailure::TooLarge);
+    }
+    String::from_utf8(bytes).map_err(|e| ReadFailure::NotUtf8 {
+        offset: e.utf8_error().valid_up_to(),
+    })
+}
+
+/// Read a model file: a regular UTF-8 file of at most [`MAX_MODEL_FILE_BYTES`].
+pub fn read_model_file(path: &std::path::Path) -> Result<String, String> {
+    read_capped(path, MAX_MODEL_FILE_BYTES).map_err(|f| match f {
+        ReadFailure::Io(e) => format!("cannot read model file: {e}"),
+        ReadFailure::Folder => "cannot read model file: it is a directory".into(),
+        ReadFailure::TooLarge => format!(
             "model file is larger than {} KiB (the limit for a model file; real models are a few KiB)",
             MAX_MODEL_FILE_BYTES / 1024
-        ));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        format!(
-            "model file is not UTF-8 (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        )
+        ),
+        ReadFailure::NotUtf8 { offset } => {
+            format!("model file is not UTF-8 (invalid byte at offset {offset})")
+        }
     })
 }
 
