@@ -55,7 +55,10 @@ fn main() {
         &Controllers::none(),
         &[0.2003, 2.741, -0.1998, 0.0158],
     );
-    let g = PlannedGait::from_json(include_str!("../tests/fixtures/biped2_stage4.json")).unwrap();
+    let g = PlannedGait::from_json(include_str!(
+        "../tests/integration/fixtures/biped2_stage4.json"
+    ))
+    .unwrap();
     let b = models::Biped2::default();
     let x = g.post_impact(&b).unwrap();
     for kind in [ControllerKind::OpenLoop, ControllerKind::FlatTracking] {

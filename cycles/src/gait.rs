@@ -32,7 +32,8 @@ pub struct PlannedGait {
 
 impl PlannedGait {
     /// Parse a `stageK.json` written by `flatwalk plan`: `settings` and `variables`
-    /// (decision variables by name) are required.
+    /// (decision variables by name) are required, and `settings` must pass
+    /// [`PlanSettings::validate`] (the same caps as a config file).
     pub fn from_json(text: &str) -> Result<Self, GaitError> {
         let doc: serde_json::Value =
             serde_json::from_str(text).map_err(|e| GaitError::Format(format!("not JSON: {e}")))?;
@@ -51,6 +52,11 @@ impl PlannedGait {
         }
         let settings: PlanSettings = serde_json::from_value(raw.clone())
             .map_err(|e| GaitError::Format(format!("`settings`: {e}")))?;
+        // Checked as the config that made it was, before anything is built
+        // from it (a basis of a million terms is refused, not built).
+        settings
+            .validate()
+            .map_err(|e| GaitError::Format(format!("stage file `settings`: {e}")))?;
         let vars = doc
             .get("variables")
             .and_then(|v| v.as_object())

@@ -1,6 +1,8 @@
 //! Atomic writes through tempfile: the bytes go to a temporary file in the
 //! target's folder, are flushed to disk and the file is renamed over the
 //! target, so a reader sees the old file or the whole new one, never a part.
+//! Files are created `0644` (tempfile's own default is `0600`): output folders
+//! are shared.
 
 use crate::OutputError;
 use std::io::Write;
@@ -51,9 +53,11 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
+    use std::os::unix::fs::PermissionsExt;
     let mut tmp = tempfile::Builder::new()
         .prefix(".flatwalk-")
         .suffix(".tmp")
+        .permissions(std::fs::Permissions::from_mode(0o644))
         .tempfile_in(dir)
         .map_err(io)?;
     tmp.write_all(bytes).map_err(io)?;
@@ -99,6 +103,9 @@ mod tests {
             .map(|e| e.unwrap().file_name().into_string().unwrap())
             .collect();
         assert_eq!(names, ["a.txt"]);
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(&p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o644, "{mode:o}");
     }
 
     #[test]

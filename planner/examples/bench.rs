@@ -1,6 +1,6 @@
 //! Benchmark of the whole default plan (release binary), on the model the
 //! CLI plans by default (the compiled biped2):
-//! `cargo run --release -p planner --example bench [CONFIG.toml]`.
+//! `cargo run --release -p planner --features examples --example bench [CONFIG.toml]`.
 //!
 //! Runs the plan twice in the same process, with the structured first
 //! derivatives (`derivatives = "structured"`, the default) and with

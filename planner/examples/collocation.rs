@@ -1,5 +1,5 @@
 //! Collocation on a compiled model:
-//! `cargo run --release -p planner --example collocation -- MODEL [N] [KEY=VALUE]...`
+//! `cargo run --release -p planner --features examples --example collocation -- MODEL [N] [KEY=VALUE]...`
 //! with MODEL `compass`, `biped2` or a `.model` path, and settings such as
 //! `constraints.step_length=0.3`, `scheme=trapezoid` (dotted paths under
 //! `[collocation]`). Prints each stage and its row checks.

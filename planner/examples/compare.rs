@@ -1,5 +1,5 @@
 //! Flat vs collocation on biped2, the same gait (issue 7 evidence):
-//! `cargo run --release -p planner --example compare -- [STAGE] [N...]`.
+//! `cargo run --release -p planner --features examples --example compare -- [STAGE] [N...]`.
 //! Plans the flat transcription's stages up to STAGE (default 4, the final
 //! one), carries its gait onto collocation grids of N intervals (the flat
 //! samples at the collocation points), solves the collocation NLP from

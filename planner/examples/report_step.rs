@@ -1,6 +1,6 @@
 //! Evidence on the report's own step (issue 7 item 5): how far from
 //! feasible the swing rows (41) are, as the step grows, at ε = 0.07.
-//! `cargo run --release -p planner --example report_step [-- Q1 ...]`.
+//! `cargo run --release -p planner --features examples --example report_step [-- Q1 ...]`.
 //!
 //! For each q1⁻ and several starts (guessed periods, both bases) it runs the
 //! staged flat plan up to stage 3 with the planner's adaptive swing homotopy

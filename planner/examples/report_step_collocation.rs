@@ -1,5 +1,5 @@
 //! The report's step by the second transcription (issue 7, item 5):
-//! `cargo run --release -p planner --example report_step_collocation -- [N...]`.
+//! `cargo run --release -p planner --features examples --example report_step_collocation -- [N...]`.
 //! biped2 at ε = 0.07 by collocation with every row of the flat final
 //! stage's kind — (34) `T ≤ 3`, (35) the fixed step `2|sin q1⁻|`, (36),
 //! (37) with the mid-step pinning, (38), (40) with margin 0.02, (41) as

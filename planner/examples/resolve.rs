@@ -1,7 +1,7 @@
 //! Solver reproducer: solve stage 1 from stage 0, then solve the *same*
 //! stage-1 problem again, cold (no warm start), from its own solution.
 //! A robust interior point should stop after a few iterations at the same
-//! objective. `cargo run --release -p planner --example resolve`
+//! objective. `cargo run --release -p planner --features examples --example resolve`
 
 use planner::plan::{guess_vector, run_stage, solver_options};
 use planner::{PlanSettings, ReferenceBiped2, Stage};

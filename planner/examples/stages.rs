@@ -1,5 +1,5 @@
 //! Run the staged plan on the reference model and print a summary.
-//! `cargo run --release -p planner --example stages [CONFIG.toml]`
+//! `cargo run --release -p planner --features examples --example stages [CONFIG.toml]`
 
 use planner::{PlanSettings, ReferenceBiped2, Stage};
 

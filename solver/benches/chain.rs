@@ -1,5 +1,5 @@
 //! `cargo bench -p solver --bench chain`: the banded optimal-control chain
-//! (`tests/common/chain.rs`) for growing N, sparse vs dense KKT back-end, as
+//! (`tests/integration/common/chain.rs`) for growing N, sparse vs dense KKT back-end, as
 //! a Markdown table: iterations, time per iteration, linear-algebra time per
 //! factorisation, derivative sweeps. Dense only while it stays sane.
 
@@ -7,7 +7,7 @@ use std::time::Duration;
 
 use solver::{AutoDiff, LinearSolverChoice, Nlp, Options, Problem, solve};
 
-#[path = "../tests/common/chain.rs"]
+#[path = "../tests/integration/common/chain.rs"]
 mod chain;
 
 fn per(d: Duration, k: usize) -> f64 {

@@ -1,17 +1,21 @@
-//! `cargo bench -p solver --bench hs`: iterations and wall time per
+//! `cargo bench -p solver --features tools --bench hs`: iterations and wall time per
 //! Hock–Schittkowski problem (the test set), as a Markdown table, with
 //! ripopt 0.8.2 on the same problems and the same exact derivatives as the
 //! baseline (same run, same timing rule).
 
-// Each family file carries its own copy of the tiny `common` builders.
+// `common` and `hs_set` share files with the test binary.
 #![allow(clippy::duplicate_mod)]
 
 use std::time::{Duration, Instant};
 
 use solver::{Nlp, Options, solve};
 
+// The family files of `hs_set` name `crate::common` (as in the test binary).
+#[path = "../tests/integration/common/mod.rs"]
+#[macro_use]
+mod common;
 #[allow(dead_code)]
-#[path = "../tests/common/hs_set.rs"]
+#[path = "../tests/integration/common/hs_set.rs"]
 mod hs_set;
 mod ripopt_nlp;
 
@@ -55,7 +59,7 @@ fn main() {
     // Reached: a success status and f no more than 1e-6 max(1, |f*|) above
     // the literature value (hs059 and hs116 end slightly below it).
     // At most 1e-6 above f*, and at most 1e-4 below it (further below is a
-    // near-infeasible point, hs013: `tests/common/set.rs::at_least_as_good`).
+    // near-infeasible point, hs013: `tests/integration/common/set.rs::at_least_as_good`).
     let below = |f: f64, f_star: f64| {
         let scale = f_star.abs().max(1.0);
         f - f_star <= 1e-6 * scale && f_star - f <= 1e-4 * scale

@@ -1,16 +1,20 @@
 //! Print the iteration log of named Hock–Schittkowski test problems:
-//! `cargo run --release -p solver --example hs_trace -- [--sparse] [--max-iter N] [--ripopt] hs109 hs054`
+//! `cargo run --release -p solver --features tools --example hs_trace -- [--sparse] [--max-iter N] [--ripopt] hs109 hs054`
 //! (`--ripopt`: ripopt 0.8.2's log and result instead, same derivatives),
 //! or one line per problem (status, iterations and objective with the dense,
 //! sparse and L-BFGS paths; deterministic, for before/after comparisons):
-//! `cargo run --release -p solver --example hs_trace -- --all`
+//! `cargo run --release -p solver --features tools --example hs_trace -- --all`
 //! (`RUST_LOG`-style tracing is the `log` crate's, if a logger is installed).
 #![allow(clippy::duplicate_mod)]
 
 use solver::{Options, solve};
 
+// The family files of `hs_set` name `crate::common` (as in the test binary).
+#[path = "../tests/integration/common/mod.rs"]
+#[macro_use]
+mod common;
 #[allow(dead_code)]
-#[path = "../tests/common/hs_set.rs"]
+#[path = "../tests/integration/common/hs_set.rs"]
 mod hs_set;
 #[allow(dead_code)]
 #[path = "../benches/ripopt_nlp.rs"]

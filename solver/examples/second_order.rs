@@ -2,16 +2,20 @@
 //! Hock–Schittkowski problems (default: the set's misses): active set,
 //! weakly active constraints and the eigenvalues of the reduced Hessian of
 //! the Lagrangian, i.e. local minimiser or saddle.
-//! `cargo run --release -p solver --example second_order -- [--all] [hs044 ...]`
+//! `cargo run --release -p solver --features tools --example second_order -- [--all] [hs044 ...]`
 #![allow(clippy::duplicate_mod)]
 
 use solver::{Options, solve};
 
+// The family files of `hs_set` name `crate::common` (as in the test binary).
+#[path = "../tests/integration/common/mod.rs"]
+#[macro_use]
+mod common;
 #[allow(dead_code)]
-#[path = "../tests/common/hs_set.rs"]
+#[path = "../tests/integration/common/hs_set.rs"]
 mod hs_set;
 #[allow(dead_code)]
-#[path = "../tests/common/second_order.rs"]
+#[path = "../tests/integration/common/second_order.rs"]
 mod second_order;
 
 /// The problems that ended away from the literature optimum (2026-12-21).

@@ -1,8 +1,8 @@
 //! The planner-shaped stress problem at full size (40 variables, 2000
-//! inequalities, NaN beyond `p >= 1.5`): `cargo run --release -p solver --example stress`.
+//! inequalities, NaN beyond `p >= 1.5`): `cargo run --release -p solver --features tools --example stress`.
 
 #[allow(dead_code)]
-#[path = "../tests/common/semi_infinite.rs"]
+#[path = "../tests/integration/common/semi_infinite.rs"]
 mod semi_infinite;
 
 use solver::{AutoDiff, HessianApprox, MuStrategy, Options, solve};

@@ -21,6 +21,7 @@ pub fn read_text(path: &Path, what: &str, limit: u64) -> Result<String, CliError
         let why = match f {
             ReadFailure::Io(e) => e.to_string(),
             ReadFailure::Folder => "it is a folder".into(),
+            ReadFailure::NotRegular => "not a regular file (a FIFO, device or socket)".into(),
             ReadFailure::TooLarge => {
                 format!("larger than {} KiB (the limit for a {what})", limit / 1024)
             }

@@ -71,7 +71,7 @@ mod tests {
     #[test]
     fn a_verified_stage_gets_its_multipliers_and_the_others_nothing() {
         let gait = PlannedGait::from_json(include_str!(
-            "../../cycles/tests/fixtures/biped2_stage4.json"
+            "../../cycles/tests/integration/fixtures/biped2_stage4.json"
         ))
         .unwrap();
         let mut m = models::Biped2::default();

@@ -97,26 +97,50 @@ pub fn is_stage(arg: &Path) -> bool {
     arg.extension().is_some_and(|e| e == "json")
 }
 
-/// Read a planner stage result and the biped2 it was planned on.
+/// Read a planner stage result and the biped2 it was planned on. The file is
+/// checked as strictly as the config and `--set` that would have made it:
+/// its `settings` by [`planner::PlanSettings::validate`] (in
+/// [`PlannedGait::from_json`]: the same caps; a `fourier_terms` of a million
+/// is refused, not run) and its
+/// `model_parameters` by the model's own rules ([`Source::check`]: masses
+/// and inertias ≥ 0, a regular impact …).
 pub fn load_stage(path: &Path) -> Result<(PlannedGait, models::Biped2), CliError> {
+    let at = |e: &dyn std::fmt::Display| CliError::Failed(format!("{}: {e}", path.display()));
     let text = super::input::read_text(path, "stage result", super::input::MAX_STAGE_BYTES)?;
-    let gait = PlannedGait::from_json(&text)
-        .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+    let gait = PlannedGait::from_json(&text).map_err(|e| at(&e))?;
     // Model parameters are written beside the settings (`model_parameters`).
     let mut m = models::Biped2::default();
-    let doc: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
-    if let Some(p) = doc.get("model_parameters").and_then(|p| p.as_object()) {
+    let doc: serde_json::Value = serde_json::from_str(&text).map_err(|e| at(&e))?;
+    let mut params = Vec::new();
+    if let Some(p) = doc.get("model_parameters") {
+        let p = p
+            .as_object()
+            .ok_or_else(|| at(&"`model_parameters` is not an object"))?;
         for (k, v) in p {
-            let v = v.as_f64().ok_or_else(|| {
-                CliError::Failed(format!(
-                    "{}: model_parameters.{k} is not a number",
-                    path.display()
-                ))
-            })?;
-            m.set_parameter(k, v)
-                .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+            let v = v
+                .as_f64()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| at(&format!("model_parameters.{k} is not a finite number")))?;
+            params.push((k.clone(), v));
         }
+    }
+    let defaults = m.parameters();
+    for (k, _) in &params {
+        if !defaults.iter().any(|(d, _)| d == k) {
+            let known: Vec<&str> = defaults.iter().map(|(d, _)| d.as_str()).collect();
+            return Err(at(&format!(
+                "model_parameters.{k}: biped2 has no parameter `{k}` (parameters: {})",
+                known.join(", ")
+            )));
+        }
+    }
+    let changed = super::params::changed(&params, &defaults);
+    Source::embedded("biped2")
+        .ok_or_else(|| at(&"no source for biped2"))?
+        .check(&changed)
+        .map_err(|e| at(&format!("stage file `model_parameters`: {e}")))?;
+    for (k, v) in &params {
+        m.set_parameter(k, *v).map_err(|e| at(&e))?;
     }
     Ok((gait, m))
 }
@@ -185,9 +209,20 @@ pub fn parse_state<M: Model>(m: &M, what: &str, s: &str) -> Result<Vec<f64>, Cli
     } else {
         let x = parts
             .iter()
-            .map(|p| p.parse::<f64>().ok().filter(|v| v.is_finite()))
-            .collect::<Option<Vec<f64>>>()
-            .ok_or_else(|| bad("expected numbers or NAME=VALUE pairs".into()))?;
+            .enumerate()
+            .map(|(i, p)| match p.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(_) => Err(bad(format!(
+                    "value {} (`{p}`, for {}) must be finite",
+                    i + 1,
+                    names.get(i).map_or("no state", String::as_str)
+                ))),
+                Err(_) => Err(bad(format!(
+                    "value {} `{p}` is not a number (give numbers or NAME=VALUE pairs)",
+                    i + 1
+                ))),
+            })
+            .collect::<Result<Vec<f64>, CliError>>()?;
         if x.len() != names.len() {
             return Err(bad(format!(
                 "{} values for the {} states {}",

@@ -1,5 +1,5 @@
 //! How the sweep's warm starts fare along one chain:
-//! `cargo run --release -p sweep --example warm_probe -- NAME EPS V0 V1 …`,
+//! `cargo run --release -p sweep --features examples --example warm_probe -- NAME EPS V0 V1 …`,
 //! NAME `eps` or `q1` (`q1_minus_fixed`). Plans point V0 cold (model
 //! ε = EPS unless NAME is `eps`), then each next value from the seed the
 //! previous point hands on, exactly as a sweep chain does

@@ -147,6 +147,10 @@ pub enum ReadFailure {
     Io(std::io::Error),
     /// It is a directory.
     Folder,
+    /// It is neither a regular file nor a directory (a FIFO, a device, a
+    /// socket): refused before it is opened, since opening a FIFO blocks
+    /// until a writer comes and a device can be endless.
+    NotRegular,
     /// It has more bytes than the limit.
     TooLarge,
     /// It is not UTF-8; the first invalid byte is at `offset`.
@@ -160,9 +164,21 @@ pub enum ReadFailure {
 /// more than `limit + 1` bytes are read, so `/dev/zero` ends at once).
 pub fn read_capped(path: &std::path::Path, limit: u64) -> Result<String, ReadFailure> {
     use std::io::Read;
-    let file = std::fs::File::open(path).map_err(ReadFailure::Io)?;
-    if file.metadata().map_err(ReadFailure::Io)?.is_dir() {
+    // `metadata` follows symlinks and does not open: a FIFO is refused here,
+    // not waited on.
+    let kind = std::fs::metadata(path)
+        .map_err(ReadFailure::Io)?
+        .file_type();
+    if kind.is_dir() {
         return Err(ReadFailure::Folder);
+    }
+    if !kind.is_file() {
+        return Err(ReadFailure::NotRegular);
+    }
+    let file = std::fs::File::open(path).map_err(ReadFailure::Io)?;
+    if !file.metadata().map_err(ReadFailure::Io)?.is_file() {
+        // Replaced between the two looks.
+        return Err(ReadFailure::NotRegular);
     }
     let mut bytes = Vec::new();
     file.take(limit + 1)
@@ -181,6 +197,9 @@ pub fn read_model_file(path: &std::path::Path) -> Result<String, String> {
     read_capped(path, MAX_MODEL_FILE_BYTES).map_err(|f| match f {
         ReadFailure::Io(e) => format!("cannot read model file: {e}"),
         ReadFailure::Folder => "cannot read model file: it is a directory".into(),
+        ReadFailure::NotRegular => {
+            "cannot read model file: not a regular file (a FIFO, device or socket)".into()
+        }
         ReadFailure::TooLarge => format!(
             "model file is larger than {} KiB (the limit for a model file; real models are a few KiB)",
             MAX_MODEL_FILE_BYTES / 1024

@@ -25,7 +25,7 @@
 //! `factor(a) · Σ_j w_j term(y(s_j)) + extra(a)`, is chained the same way.
 //! The Hessian of the Lagrangian follows the same chain one order higher
 //! (`hessian.rs`). Results equal [`AutoDiff`]'s up to rounding
-//! (`tests/structured.rs`).
+//! (`tests/integration/structured.rs`).
 
 use crate::gait::{self, Gait, Trajectory};
 use crate::problem::{GaitProblem, Row};

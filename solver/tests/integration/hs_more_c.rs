@@ -15,8 +15,7 @@
 //! hs067–hs069 (inner iterations, the normal distribution function), hs082,
 //! hs094, hs115 (not in the collection as distributed), hs085, hs087–hs092
 //! (non-smooth or defined by inner solves).
-#[macro_use]
-mod common;
+use crate::common;
 use common::INF;
 
 hs!(Hs013, x0: [-2, -2], xl: [0, 0], xu: [INF, INF], gl: [0], gu: [INF],

@@ -1,8 +1,7 @@
 //! Hock–Schittkowski problems that exposed robustness defects (issue 8):
 //! hs054 (badly scaled, x ~ 1e8), hs099 (termination at the μ floor),
 //! hs109 (creeping line search). Formulas from Hock & Schittkowski (1981).
-#[macro_use]
-mod common;
+use crate::common;
 use common::INF;
 
 hs!(Hs054, x0: [6e3, 1.5, 4e6, 2, 3e-3, 5e7], xl: [0, -10, 0, 0, -1, 0],

@@ -1,8 +1,7 @@
 //! Hock–Schittkowski problems 93–119 added for issue 8 (see `hs_more_a.rs`).
 //! Formulas, bounds, starts and optima from Hock & Schittkowski (1981) as
 //! distributed in Schittkowski's test-problem collection; typed here.
-#[macro_use]
-mod common;
+use crate::common;
 use common::INF;
 
 /// Sum of `f(i)` over `0..n`, generic over the dual number type.

@@ -3,7 +3,7 @@
 //! forms: energy conservation, impact laws, flat round trip, compiled = interpreted,
 //! num-dual derivatives = finite differences.
 
-mod common;
+use crate::common;
 
 use common::*;
 use model_dsl::Interpreted;

@@ -1,7 +1,6 @@
 //! The second-order check (`common/second_order.rs`) used by
 //! `examples/second_order.rs` to classify the points the solver reaches.
-#[macro_use]
-mod common;
+use crate::common;
 use common::INF;
 use common::second_order::analyse;
 

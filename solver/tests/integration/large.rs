@@ -1,6 +1,5 @@
 //! A planner-shaped problem: 30 variables, 600 nonlinear inequalities, NaN
 //! outside part of the box. Checked by KKT conditions computed here.
-mod common;
 #[path = "common/semi_infinite.rs"]
 mod semi_infinite;
 

@@ -2,7 +2,6 @@
 //! with a number of sweeps that does not grow with the problem size.
 #[path = "common/chain.rs"]
 mod chain;
-mod common;
 
 use chain::Chain;
 use solver::{AutoDiff, Nlp, Options, Problem, solve};

@@ -1,7 +1,6 @@
 //! Infeasible, unbounded, degenerate and partly non-evaluable problems:
 //! each must end with the right status and never panic.
-#[macro_use]
-mod common;
+use crate::common;
 use common::{INF, run};
 use solver::{AutoDiff, EvalError, Nlp, Options, Problem, Status, solve};
 

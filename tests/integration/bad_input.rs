@@ -1,7 +1,7 @@
 //! Bad model files: each gives one clear error with `file:line:col`; a parser fuzz test
 //! finds no panic.
 
-mod common;
+use crate::common;
 
 use model_dsl::{Derivation, Interpreted};
 
@@ -165,8 +165,8 @@ fn parser_fuzz_finds_no_panic() {
     let bases = [
         model_dsl::BIPED2_SOURCE,
         model_dsl::COMPASS_SOURCE,
-        include_str!("../models/acrobot.model"),
-        include_str!("../models/torso_biped.model"),
+        include_str!("../../models/acrobot.model"),
+        include_str!("../../models/torso_biped.model"),
     ];
     // One to six edits: replace, remove, insert a character, or cut up to 40 characters.
     let edit = (

@@ -3,8 +3,7 @@
 //! optima from Hock & Schittkowski (1981) as distributed in Schittkowski's
 //! test-problem collection; typed here. `transcription` evaluates each at its
 //! published x*, `reach_literature_optimum` counts the solves that reach f*.
-#[macro_use]
-mod common;
+use crate::common;
 use common::INF;
 
 hs!(Hs044, x0: [0, 0, 0, 0], xl: [0, 0, 0, 0], xu: [INF, INF, INF, INF],

@@ -9,7 +9,7 @@ fn flatwalk() -> Command {
     c
 }
 
-const STAGE: &str = "cycles/tests/fixtures/biped2_stage4.json";
+const STAGE: &str = "cycles/tests/integration/fixtures/biped2_stage4.json";
 
 fn json(args: &[&str]) -> (Option<i32>, serde_json::Value) {
     let out = flatwalk().args(args).output().unwrap();

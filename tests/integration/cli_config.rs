@@ -144,7 +144,7 @@ fn endless_configs_and_stage_files_are_refused() {
     let (c, _, err) = run(&["plan"], Path::new("/dev/zero"), &dir.path().join("p"));
     assert_eq!(c, Some(1), "{err}");
     assert!(
-        err.contains("/dev/zero: cannot read config file: larger than 1024 KiB"),
+        err.contains("/dev/zero: cannot read config file: not a regular file"),
         "{err}"
     );
     let (c, _, err) = run(&["plan"], dir.path(), &dir.path().join("p"));
@@ -161,7 +161,7 @@ fn endless_configs_and_stage_files_are_refused() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("cannot read stage result: larger than"),
+        err.contains("cannot read stage result: not a regular file"),
         "{err}"
     );
 }

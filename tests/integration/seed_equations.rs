@@ -2,7 +2,7 @@
 //! corrected closed forms agree with the derived model at random states, and where the
 //! report's print differs, an invariant shows the print is wrong.
 
-mod common;
+use crate::common;
 
 use common::*;
 use model_dsl::runtime::Model;

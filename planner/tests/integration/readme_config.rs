@@ -6,7 +6,7 @@ use planner::PlanConfig;
 
 /// The first ```toml block after `## Settings` in the README.
 fn example() -> &'static str {
-    let readme = include_str!("../README.md");
+    let readme = include_str!("../../README.md");
     let section = &readme[readme.find("## Settings").expect("a Settings section")..];
     let start = section.find("```toml\n").expect("a toml block") + "```toml\n".len();
     let len = section[start..].find("```").expect("closed block");

@@ -1,6 +1,5 @@
 //! Hock–Schittkowski problems with bounds only.
-#[macro_use]
-mod common;
+use crate::common;
 use common::INF;
 
 hs!(Hs001, x0: [-2, 1], xl: [-INF, -1.5], xu: [INF, INF], gl: [], gu: [],

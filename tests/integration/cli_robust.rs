@@ -83,6 +83,13 @@ fn closed_stdout_is_a_clean_exit() {
 fn endless_or_huge_model_files_are_refused() {
     let (c, err) = outcome(flatwalk().args(["derive", "/dev/zero"]));
     assert_eq!(c, Some(1), "{err}");
+    assert!(err.contains("not a regular file"), "{err}");
+    // A regular file past the cap.
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.model");
+    std::fs::write(&big, vec![b'#'; 300 * 1024]).unwrap();
+    let (c, err) = outcome(flatwalk().arg("derive").arg(&big));
+    assert_eq!(c, Some(1), "{err}");
     assert!(err.contains("larger than"), "{err}");
     let (c, err) = outcome(flatwalk().args(["derive", "/"]));
     assert_eq!(c, Some(1), "{err}");
@@ -205,5 +212,6 @@ fn a_killed_runs_temporary_folders_are_removed_by_the_next_run() {
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .collect();
     left.sort();
-    assert_eq!(left, [".other.tmp-Xy", ".plan.lock", "c.toml"], "{err}");
+    // The lock file goes with the run (it stayed after every run before).
+    assert_eq!(left, [".other.tmp-Xy", "c.toml"], "{err}");
 }

@@ -1,6 +1,5 @@
 //! Hock–Schittkowski problems with inequality (and mixed) constraints.
-#[macro_use]
-mod common;
+use crate::common;
 use common::INF;
 
 const S3: f64 = 1.7320508075688772;

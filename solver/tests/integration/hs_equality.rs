@@ -1,6 +1,5 @@
 //! Hock–Schittkowski problems with equality constraints.
-#[macro_use]
-mod common;
+use crate::common;
 use common::INF;
 
 const S2: f64 = std::f64::consts::SQRT_2;

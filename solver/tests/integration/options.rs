@@ -1,6 +1,5 @@
 //! Options: L-BFGS, adaptive barrier, warm start, limits, user derivatives.
-#[macro_use]
-mod common;
+use crate::common;
 use common::INF;
 use solver::{
     AutoDiff, EvalError, HessianApprox, MuStrategy, Nlp, Options, Problem, Status, solve,

@@ -1,0 +1,5 @@
+//! Integration tests of viz, one test binary: each file of this folder is a
+//! module (one binary links once; a binary per file cost a link and a copy of
+//! the monomorphised code each). Add a test file here and name it below.
+
+mod outputs;
