@@ -13,6 +13,8 @@
 //!   post-impact surface.
 //! * [`control`]: the controllers (none, open-loop planned input, flat tracking).
 //! * [`gait`]: a planned gait read from a planner stage (`stageK.json`).
+//! * [`search`]: a passive cycle with no guess (a grid of post-impact starts built
+//!   from the model, walked passively, Newton from the best; continuation in the slope).
 //! * [`planned`]: a planned gait's multipliers open loop and under flat tracking, as a
 //!   plan or a sweep reports them.
 //!
@@ -24,6 +26,7 @@ pub mod floquet;
 pub mod gait;
 pub mod hybrid;
 pub mod planned;
+pub mod search;
 pub mod shooting;
 pub mod stride;
 
@@ -32,5 +35,6 @@ pub use floquet::multipliers;
 pub use gait::PlannedGait;
 pub use hybrid::{HybridError, HybridOptions, Simulation, simulate};
 pub use planned::{Complex, StageFloquet, StageStability, Summary};
+pub use search::{FoundBy, GridSummary, Search, SearchOptions, search_limit_cycle};
 pub use shooting::{LimitCycle, ShootingOptions, Status, find_limit_cycle};
 pub use stride::{Stride, StrideJacobian, stride, stride_jacobian};

@@ -1,12 +1,16 @@
 //! `flatwalk limit-cycle MODEL [--set NAME=VALUE]… [--guess STATE] [--format text|json]`:
 //! the periodic orbit of the passive walker (`u = 0`) by Newton shooting on the
-//! stride map with its exact Jacobian, and its Floquet multipliers
-//! (`cycles::find_limit_cycle`). Exit code 3 when Newton does not converge.
+//! stride map with its exact Jacobian, and its Floquet multipliers. From `--guess`:
+//! Newton from there (`cycles::find_limit_cycle`); without: the guess-free search
+//! (`cycles::search_limit_cycle`: a grid of post-impact starts walked passively, Newton
+//! from the best, continuation in the slope), and the report says how the cycle was
+//! found. Exit code 3 when no cycle is found.
 
 use super::walker::{self, Loaded};
 use super::{CliError, Outcome};
 use crate::{outln, with_model};
-use cycles::{Controllers, LimitCycle, ShootingOptions, Status};
+use cycles::search::Other;
+use cycles::{Controllers, FoundBy, LimitCycle, SearchOptions, ShootingOptions, Status};
 use model_dsl::runtime::Model;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -29,8 +33,11 @@ pub struct LimitCycleArgs {
     /// Set a model parameter (repeatable), e.g. `--set gamma=0.01`.
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = walker::name_value)]
     pub set: Vec<(String, f64)>,
-    /// Post-impact start state, `q1=…,q2=…,dq1=…,dq2=…` or `v1,v2,v3,v4` (default:
-    /// near the simplest walker's gait, `0.2, π−0.4, −0.2, 0.0158`).
+    /// Post-impact start state for Newton, `q1=…,q2=…,dq1=…,dq2=…` or `v1,v2,v3,v4`.
+    /// Without it the cycle is searched for: a grid of post-impact starts built from the
+    /// model, walked passively for 3 strides, Newton from the best; failing a stable
+    /// cycle, continuation in the slope parameter (`gamma`) from gentler slopes. The
+    /// stable cycle is reported if one is found, else the least unstable.
     #[arg(long, value_name = "STATE")]
     pub guess: Option<String>,
     /// RK4 step of the stride map (model time units).
@@ -73,12 +80,36 @@ pub struct Report {
     pub residual: f64,
     /// Newton iterations.
     pub iterations: usize,
+    /// How the cycle was found (`method`: `guess`, `grid`, `continuation`, `not-found`,
+    /// with the search's counts); absent for `stability` (Newton from the planned gait).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub found_by: Option<FoundBy>,
+    /// The same in words.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub found_by_text: Option<String>,
+    /// Other cycles the search converged to (`state`, `period`, `spectral_radius`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub other_cycles: Option<Vec<Other>>,
 }
 
 impl Report {
-    /// From a search result.
+    /// From a Newton result.
     pub fn new<M: Model>(m: &M, controller: &str, lc: LimitCycle) -> Self {
+        Self::found(m, controller, lc, None)
+    }
+
+    /// From a result with how it was found and the other cycles on the way.
+    pub fn found<M: Model>(
+        m: &M,
+        controller: &str,
+        lc: LimitCycle,
+        how: Option<(FoundBy, Vec<Other>)>,
+    ) -> Self {
+        let (found_by, other_cycles) = how.unzip();
         Self {
+            found_by_text: found_by.as_ref().map(|f| f.to_string()),
+            found_by,
+            other_cycles,
             model: m.name().to_string(),
             parameters: m.parameters().into_iter().collect(),
             controller: controller.to_string(),
@@ -115,6 +146,9 @@ impl Report {
                     self.controller
                 );
                 outln!("status: {:?} — {}", self.status, self.message);
+                if let Some(t) = &self.found_by_text {
+                    outln!("found by: {t}");
+                }
                 let fp: Vec<String> = self
                     .fixed_point
                     .iter()
@@ -151,6 +185,20 @@ impl Report {
                         if self.stable { "stable" } else { "unstable" }
                     );
                 }
+                for o in self.other_cycles.iter().flatten() {
+                    let x: Vec<String> = o.state.iter().map(|v| format!("{v:.6}")).collect();
+                    outln!(
+                        "also found: period {:.6}, |max multiplier| {:.4} ({}), post-impact ({})",
+                        o.period,
+                        o.spectral_radius,
+                        if o.spectral_radius < 1.0 {
+                            "stable"
+                        } else {
+                            "unstable"
+                        },
+                        x.join(", ")
+                    );
+                }
             }
         }
         Ok(if self.status == Status::Converged {
@@ -168,16 +216,26 @@ pub fn run(args: &LimitCycleArgs) -> Result<Outcome, CliError> {
     with_model!(&mut loaded, m => {
         walker::set_parameters(m, &args.set)?;
         src.check(&args.set)?;
-        let guess = match &args.guess {
-            Some(s) => walker::parse_state(m, "--guess", s)?,
-            None => walker::default_guess(m.dof()),
-        };
         let mut opts = ShootingOptions { tol: args.tol, ..Default::default() };
         opts.hybrid.dt = args.dt;
         if !((1e-4..=0.1).contains(&args.dt) && (1e-15..=1e-3).contains(&args.tol)) {
             return Err(CliError::Failed(format!("--dt {} must be in [1e-4, 0.1] and --tol {} in [1e-15, 1e-3]", args.dt, args.tol)));
         }
-        let lc = cycles::find_limit_cycle(m, &Controllers::none(), &guess, &opts);
-        Report::new(m, "none", lc).print(args.format)
+        match &args.guess {
+            Some(g) => {
+                let guess = walker::parse_state(m, "--guess", g)?;
+                let lc = cycles::find_limit_cycle(m, &Controllers::none(), &guess, &opts);
+                Report::found(m, "none", lc, Some((FoundBy::Guess, Vec::new())))
+                    .print(args.format)
+            }
+            None => {
+                let s = cycles::search_limit_cycle(
+                    m,
+                    &SearchOptions { shooting: opts, ..Default::default() },
+                );
+                Report::found(m, "none", s.cycle, Some((s.found_by, s.others)))
+                    .print(args.format)
+            }
+        }
     })
 }

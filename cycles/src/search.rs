@@ -1,0 +1,743 @@
+//! A passive limit cycle without a guess: a grid of post-impact starts built from the
+//! model itself, each walked passively for a few strides; Newton shooting
+//! ([`find_limit_cycle`]) from the starts that came closest to repeating themselves;
+//! failing that, continuation in the slope parameter from a slope where the grid finds
+//! a cycle.
+//!
+//! # Why this method
+//!
+//! A period-one gait is a fixed point of the stride map `P` on the post-impact surface
+//! `S⁺` (dimension `2n − 1`). Newton on `P(x) − x` converges from near the cycle but
+//! has a small basin (the simplest walker's is famously thin), and a start that does
+//! not even complete one step gives it nothing to work with. Every start here is
+//! therefore a state the model can really be in just after an impact:
+//!
+//! 1. **Pre-impact configurations on the switching surface.** The stance angle
+//!    `q1⁻ = −α` (hip ahead of the stance foot; every model here walks towards −x with
+//!    `q1` positive when the hip is behind the foot) for `α` in a range; `q2` solved so
+//!    that the swing foot (the model's `contact` point) is on the ground at least
+//!    `min_ahead` ahead; coordinates beyond the second at 0.
+//! 2. **Pre-impact velocities** `q̇⁻ = c · (1, r, 0, …)` for a few ratios `r`, with `c < 0`
+//!    (the stance leg rotating forward) scaled so that the post-impact stance velocity
+//!    is `q̇1⁺ = −s · ω₀` for `s` in a range. `ω₀` is the model's own time scale: the
+//!    swing leg's pendulum frequency `√(∂²V/∂q2² / D₂₂)` about its hanging equilibrium
+//!    (`q1 = 0`, `q2` minimising the potential energy `V`); for the simplest
+//!    walker it is `√(g/l)`, for Goswami's compass 4.43 rad/s. Walking gaits have
+//!    `α ≈ 0.2–0.3` and `|q̇1⁺|/ω₀ ≈ 0.2–0.25`.
+//! 3. **The model's impact map** (with its relabelling) turns each pre-impact state into
+//!    a post-impact start, so every start lies exactly on `S⁺`.
+//!
+//! Each start is walked passively (`u = 0`) for `walk_steps` strides with a coarser
+//! screening step `dt_screen = 0.01/ω₀` (the Newton step keeps the caller's `dt`) and a
+//! step time limit of two swing periods. Starts that complete every stride are kept;
+//! each contributes the state `x_j` of its walk with the smallest `|P(x_j) − x_j|∞`
+//! (a walker drawn towards a stable cycle repeats itself more and more closely). Newton
+//! runs from the best of these, then the next distinct ones, up to `newton_tries`.
+//!
+//! When the grid finds nothing and the model has a slope parameter (`gamma` or
+//! `slope`), the grid is tried at gentler slopes `γ·f` (`f` = 0.8, 0.6, 0.4, …) and a
+//! cycle found there is followed back to the requested slope by natural continuation
+//! (Newton at each slope, warm-started from the previous cycle extrapolated linearly;
+//! the slope step halves when Newton fails).
+//!
+//! The result says how the cycle was found ([`FoundBy`]); without one, the best
+//! attempt's [`LimitCycle`] with status `not-converged`/`no-step` and how many starts
+//! were tried.
+
+use crate::control::Controllers;
+use crate::hybrid::HybridOptions;
+use crate::shooting::{LimitCycle, ShootingOptions, Status, find_limit_cycle};
+use crate::stride::stride;
+use model_dsl::runtime::Model;
+use num_dual::Dual2_64;
+use serde::Serialize;
+use std::fmt;
+
+/// Settings of the guess-free search.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SearchOptions {
+    /// Newton settings (tolerance, iterations, the stride map's `dt`).
+    pub shooting: ShootingOptions,
+    /// Pre-impact stance angles `α` (`q1⁻ = −α`), radians.
+    pub angles: Vec<f64>,
+    /// Post-impact stance speeds `s` (`q̇1⁺ = −s · ω₀`).
+    pub speeds: Vec<f64>,
+    /// Pre-impact velocity ratios `r = q̇2⁻ / q̇1⁻`.
+    pub ratios: Vec<f64>,
+    /// Strides each start must walk without falling.
+    pub walk_steps: usize,
+    /// Newton runs from the best distinct candidates, at most this many.
+    pub newton_tries: usize,
+    /// Try continuation in the slope parameter when the grid finds nothing.
+    pub continuation: bool,
+}
+
+fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| a + (b - a) * i as f64 / (n.max(2) - 1) as f64)
+        .collect()
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        Self {
+            shooting: ShootingOptions::default(),
+            angles: linspace(0.05, 0.5, 10),
+            speeds: linspace(0.05, 0.6, 12),
+            ratios: vec![-1.0, 0.0, 1.0],
+            walk_steps: 3,
+            newton_tries: 4,
+            continuation: true,
+        }
+    }
+}
+
+/// What the grid did.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GridSummary {
+    /// Starts built (pre-impact states whose impact map worked).
+    pub starts: usize,
+    /// Of those, how many walked `steps` strides without falling.
+    pub walked: usize,
+    /// Strides required.
+    pub steps: usize,
+    /// Newton runs made.
+    pub newton_runs: usize,
+    /// Which candidate converged (1 = the one with the smallest `|P(x) − x|`), 0 if none.
+    pub converged_from: usize,
+    /// Distinct cycles the Newton runs converged to.
+    pub cycles_found: usize,
+    /// The time scale `ω₀` used.
+    pub omega0: f64,
+}
+
+/// How a cycle was found (or not).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "method", rename_all = "kebab-case")]
+pub enum FoundBy {
+    /// Newton from the user's guess.
+    Guess,
+    /// Newton from a candidate of the start grid at the requested parameters.
+    Grid(GridSummary),
+    /// A grid at another slope, then continuation to the requested one.
+    Continuation {
+        /// The slope parameter's name.
+        parameter: String,
+        /// Where the grid found the cycle.
+        from: f64,
+        /// The requested value.
+        to: f64,
+        /// Continuation steps (converged Newton runs after the first).
+        steps: usize,
+        /// The grid at `from`.
+        grid: GridSummary,
+    },
+    /// Nothing converged.
+    NotFound {
+        /// The grid at the requested parameters.
+        grid: GridSummary,
+        /// Other slopes whose grid was tried (continuation), if any.
+        slopes_tried: Vec<f64>,
+    },
+}
+
+impl fmt::Display for FoundBy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let grid = |f: &mut fmt::Formatter<'_>, g: &GridSummary| {
+            write!(
+                f,
+                "grid of {} starts, {} walked {} steps, Newton from the {} best: {} distinct cycle{}, this one from candidate {}",
+                g.starts,
+                g.walked,
+                g.steps,
+                g.newton_runs,
+                g.cycles_found,
+                if g.cycles_found == 1 { "" } else { "s" },
+                g.converged_from
+            )
+        };
+        match self {
+            FoundBy::Guess => write!(f, "Newton from the given guess"),
+            FoundBy::Grid(g) => grid(f, g),
+            FoundBy::Continuation {
+                parameter,
+                from,
+                to,
+                steps,
+                grid: g,
+            } => {
+                write!(
+                    f,
+                    "by continuation in {parameter} from {from} to {to} in {steps} steps, after a "
+                )?;
+                grid(f, g)?;
+                write!(f, " at {parameter} = {from}")
+            }
+            FoundBy::NotFound {
+                grid: g,
+                slopes_tried,
+            } => {
+                write!(
+                    f,
+                    "no passive cycle found from {} starts ({} walked {} steps, {} Newton runs from them)",
+                    g.starts, g.walked, g.steps, g.newton_runs
+                )?;
+                if !slopes_tried.is_empty() {
+                    let s: Vec<String> = slopes_tried.iter().map(|v| format!("{v:.5}")).collect();
+                    write!(
+                        f,
+                        "; nor on the gentler slopes {} for continuation",
+                        s.join(", ")
+                    )?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// Another cycle the search converged to (not the one reported).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Other {
+    /// Post-impact state `(q, q̇)`.
+    pub state: Vec<f64>,
+    /// Impact-to-impact time.
+    pub period: f64,
+    /// Largest `|multiplier|`.
+    pub spectral_radius: f64,
+}
+
+impl Other {
+    fn of(lc: &LimitCycle) -> Self {
+        Self {
+            state: lc.state.clone(),
+            period: lc.period,
+            spectral_radius: lc.spectral_radius,
+        }
+    }
+}
+
+/// The outcome of the guess-free search.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Search {
+    /// The cycle (or the best failed attempt).
+    pub cycle: LimitCycle,
+    /// How.
+    pub found_by: FoundBy,
+    /// Other cycles found on the way (the reported one is the stable one if any, else
+    /// the one Newton reached from the best candidate).
+    pub others: Vec<Other>,
+}
+
+/// The slope parameter's name and value, if the model has one (`gamma` or `slope`).
+pub fn slope_parameter<M: Model>(model: &M) -> Option<(String, f64)> {
+    model
+        .parameters()
+        .into_iter()
+        .find(|(n, _)| n == "gamma" || n == "slope")
+}
+
+fn inf_dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs()))
+}
+
+/// `q2` putting the swing foot on the ground, at least `min_ahead` ahead (`x < 0`),
+/// with `q1` and the rest of `q` given (`q[1]` is overwritten).
+fn solve_swing<M: Model>(model: &M, q: &mut [f64], min_ahead: f64) -> Option<()> {
+    let h = |q: &mut [f64], v: f64| {
+        q[1] = v;
+        model.swing_foot(&*q)
+    };
+    let n = 720;
+    let step = std::f64::consts::TAU / n as f64;
+    let mut best: Option<f64> = None;
+    let mut prev = h(q, 0.0)[1];
+    for k in 1..=n {
+        let b = k as f64 * step;
+        let hb = h(q, b)[1];
+        if prev.signum() != hb.signum() && prev.is_finite() && hb.is_finite() {
+            let (mut lo, mut hi, mut hlo) = (b - step, b, prev);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                let hm = h(q, mid)[1];
+                if hm.signum() == hlo.signum() {
+                    lo = mid;
+                    hlo = hm;
+                } else {
+                    hi = mid;
+                }
+            }
+            let root = 0.5 * (lo + hi);
+            let x = h(q, root)[0];
+            if x < -min_ahead && best.is_none_or(|b| x > h(q, b)[0]) {
+                // The nearest root ahead (the shortest step for this stance angle).
+                best = Some(root);
+            }
+        }
+        prev = hb;
+    }
+    q[1] = best?;
+    Some(())
+}
+
+/// The model's time scale: the swing leg's pendulum frequency `√(V'' / D₂₂)` about its
+/// hanging equilibrium (`q1 = 0`, `q2` minimising the potential energy `V`), else `1`.
+pub fn time_scale<M: Model>(model: &M) -> f64 {
+    let n = model.dof();
+    if n < 2 {
+        return 1.0;
+    }
+    let q = vec![0.0; n];
+    let v = |x: f64| {
+        let mut p = q.clone();
+        p[1] = x;
+        model.potential_energy(&p)
+    };
+    // Coarse scan, then golden section on the bracket around the smallest value.
+    let k = 360;
+    let step = std::f64::consts::TAU / k as f64;
+    let Some(i) = (0..k)
+        .filter(|&i| v(i as f64 * step).is_finite())
+        .min_by(|&a, &b| v(a as f64 * step).total_cmp(&v(b as f64 * step)))
+    else {
+        return 1.0;
+    };
+    let (mut lo, mut hi) = ((i as f64 - 1.0) * step, (i as f64 + 1.0) * step);
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..100 {
+        let (c, d) = (hi - r * (hi - lo), lo + r * (hi - lo));
+        if v(c) < v(d) { hi = d } else { lo = c }
+    }
+    let x = 0.5 * (lo + hi);
+    // V'' exactly (a second-order dual number): finite differences lose the swing leg's
+    // share when it is tiny (the simplest walker's foot mass, 1e-6 of the hip's).
+    let mut qd: Vec<Dual2_64> = q.iter().map(|&v| Dual2_64::from(v)).collect();
+    qd[1] = Dual2_64::new(x, 1.0, 0.0);
+    let k22 = model.potential_energy(&qd).v2;
+    let mut p = q.clone();
+    p[1] = x;
+    let d22 = model.mass_matrix(&p)[n + 1];
+    let w = (k22 / d22).sqrt();
+    if w.is_finite() && w > 0.0 { w } else { 1.0 }
+}
+
+/// One start of the grid: the post-impact state from pre-impact `(q⁻, q̇⁻)`.
+fn start<M: Model>(
+    model: &M,
+    alpha: f64,
+    speed: f64,
+    ratio: f64,
+    omega0: f64,
+    min_ahead: f64,
+) -> Option<Vec<f64>> {
+    let n = model.dof();
+    let mut q = vec![0.0; n];
+    q[0] = -alpha;
+    solve_swing(model, &mut q, min_ahead)?;
+    let mut dq = vec![0.0; n];
+    dq[0] = 1.0;
+    dq[1] = ratio;
+    let unit = model.impact(&q, &dq).ok()?;
+    let c = -speed * omega0 / unit.dq_plus[0];
+    if !(c < 0.0 && c.is_finite()) {
+        return None;
+    }
+    dq.iter_mut().for_each(|v| *v *= c);
+    let imp = model.impact(&q, &dq).ok()?;
+    let x: Vec<f64> = imp.q_plus.iter().chain(&imp.dq_plus).copied().collect();
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Walk up to `steps` strides from `x`: how many completed, and among the completed
+/// ones the state `x_j` with the smallest `|P(x_j) − x_j|∞` (with that residual).
+fn walk<M: Model>(
+    model: &M,
+    x: &[f64],
+    steps: usize,
+    h: &HybridOptions,
+) -> (usize, Option<(Vec<f64>, f64)>) {
+    let ctrls = Controllers::none();
+    let mut x = x.to_vec();
+    let mut best: Option<(Vec<f64>, f64)> = None;
+    for k in 0..steps {
+        let Ok(s) = stride(model, &ctrls, &x, h) else {
+            return (k, best);
+        };
+        let r = inf_dist(&s.post, &x);
+        if best.as_ref().is_none_or(|b| r < b.1) {
+            best = Some((x.clone(), r));
+        }
+        x = s.post;
+    }
+    (steps, best)
+}
+
+/// The grid search at the model's current parameters:
+/// Every distinct cycle found (with the rank of the candidate it came from), what the
+/// grid did, and the best failed Newton run (for the report when nothing converged).
+fn grid<M: Model>(
+    model: &M,
+    opts: &SearchOptions,
+) -> (Vec<(usize, LimitCycle)>, GridSummary, LimitCycle) {
+    let omega0 = time_scale(model);
+    let base = &opts.shooting.hybrid;
+    let screen = HybridOptions {
+        dt: base.dt.max(0.01 / omega0),
+        max_time: 4.0 * std::f64::consts::PI / omega0,
+        ..base.clone()
+    };
+    let mut summary = GridSummary {
+        starts: 0,
+        walked: 0,
+        steps: opts.walk_steps,
+        newton_runs: 0,
+        converged_from: 0,
+        cycles_found: 0,
+        omega0,
+    };
+    let mut cands: Vec<(Vec<f64>, f64)> = Vec::new();
+    let mut starts: Vec<Vec<f64>> = Vec::new();
+    let mut furthest: Option<(usize, Vec<f64>)> = None;
+    for &a in &opts.angles {
+        for &s in &opts.speeds {
+            for &r in &opts.ratios {
+                let Some(x0) = start(model, a, s, r, omega0, base.min_ahead) else {
+                    continue;
+                };
+                // Ratios can be degenerate (a massless swing leg forgets its velocity).
+                if starts.iter().any(|y| inf_dist(y, &x0) < 1e-6) {
+                    continue;
+                }
+                starts.push(x0.clone());
+                summary.starts += 1;
+                let (done, best) = walk(model, &x0, opts.walk_steps, &screen);
+                if let (true, Some(c)) = (done == opts.walk_steps, best) {
+                    summary.walked += 1;
+                    cands.push(c);
+                } else if furthest
+                    .as_ref()
+                    .is_none_or(|f: &(usize, Vec<f64>)| done > f.0)
+                {
+                    furthest = Some((done, x0.clone()));
+                }
+            }
+        }
+    }
+    cands.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut tried: Vec<Vec<f64>> = Vec::new();
+    let mut last: Option<LimitCycle> = None;
+    let mut found: Vec<(usize, LimitCycle)> = Vec::new();
+    for (x, _) in &cands {
+        if tried.len() >= opts.newton_tries {
+            break;
+        }
+        if tried.iter().any(|t| inf_dist(t, x) < 1e-2) {
+            continue;
+        }
+        tried.push(x.clone());
+        summary.newton_runs += 1;
+        let lc = find_limit_cycle(model, &Controllers::none(), x, &opts.shooting);
+        if lc.status == Status::Converged {
+            if !found
+                .iter()
+                .any(|(_, f)| inf_dist(&f.state, &lc.state) < 1e-6)
+            {
+                found.push((summary.newton_runs, lc));
+            }
+        } else if last.as_ref().is_none_or(|l| lc.residual < l.residual) {
+            last = Some(lc);
+        }
+    }
+    summary.cycles_found = found.len();
+    if !found.is_empty() {
+        let lc = found[0].1.clone();
+        return (found, summary, lc);
+    }
+    let fallback = last.unwrap_or_else(|| {
+        // Nothing walked far enough: Newton from the start that walked furthest, for an
+        // honest residual and message.
+        let x = furthest
+            .map(|f| f.1)
+            .unwrap_or_else(|| vec![0.0; 2 * model.dof()]);
+        find_limit_cycle(model, &Controllers::none(), &x, &opts.shooting)
+    });
+    (found, summary, fallback)
+}
+
+/// Follow a cycle at `param = from` (state `x`) to `param = to`; the cycle there and the
+/// number of continuation steps.
+pub fn continue_in<M: Model + Clone>(
+    model: &M,
+    param: &str,
+    from: f64,
+    to: f64,
+    x: &[f64],
+    opts: &ShootingOptions,
+) -> Option<(LimitCycle, usize)> {
+    let mut m = model.clone();
+    let (mut p0, mut x0) = (from, x.to_vec());
+    let mut prev: Option<(f64, Vec<f64>)> = None;
+    let mut h = (to - from) / 4.0;
+    let mut steps = 0;
+    while steps < 200 && h.abs() > 1e-6 * (to - from).abs() {
+        let p1 = if (to - p0) / h <= 1.0 + 1e-12 {
+            to
+        } else {
+            p0 + h
+        };
+        // Secant predictor from the last two cycles.
+        let guess: Vec<f64> = match &prev {
+            Some((pp, xp)) => x0
+                .iter()
+                .zip(xp)
+                .map(|(a, b)| a + (a - b) * (p1 - p0) / (p0 - pp))
+                .collect(),
+            None => x0.clone(),
+        };
+        m.set_parameter(param, p1).ok()?;
+        let lc = find_limit_cycle(&m, &Controllers::none(), &guess, opts);
+        if lc.status == Status::Converged {
+            steps += 1;
+            if p1 == to {
+                return Some((lc, steps));
+            }
+            prev = Some((p0, x0));
+            (p0, x0) = (p1, lc.state);
+            h *= 1.5;
+        } else {
+            h *= 0.5;
+        }
+    }
+    None
+}
+
+/// Find a passive (`u = 0`) period-one cycle of `model` at its current parameters, with
+/// no guess (see the module docs).
+pub fn search_limit_cycle<M: Model + Clone>(model: &M, opts: &SearchOptions) -> Search {
+    let (found, summary, fallback) = grid(model, opts);
+    // (cycle, how) for every distinct cycle at the requested parameters.
+    let mut all: Vec<(LimitCycle, FoundBy)> = found
+        .into_iter()
+        .map(|(rank, lc)| {
+            let mut g = summary.clone();
+            g.converged_from = rank;
+            (lc, FoundBy::Grid(g))
+        })
+        .collect();
+    let mut slopes_tried = Vec::new();
+    let stable_found = all.iter().any(|(c, _)| c.stable);
+    if let (true, false, Some((name, target))) =
+        (opts.continuation, stable_found, slope_parameter(model))
+    {
+        // No stable cycle here: follow the cycle of a gentler slope (where walkers walk
+        // most easily) to this one.
+        for f in [0.8, 0.6, 0.4, 0.25] {
+            let p = target * f;
+            let mut m = model.clone();
+            if target == 0.0 || m.set_parameter(&name, p).is_err() {
+                break;
+            }
+            slopes_tried.push(p);
+            let (mut there, mut g, _) = grid(&m, opts);
+            let Some(best) = (0..there.len()).min_by(|&a, &b| {
+                there[a]
+                    .1
+                    .spectral_radius
+                    .total_cmp(&there[b].1.spectral_radius)
+            }) else {
+                continue;
+            };
+            let (rank, start) = there.swap_remove(best);
+            g.converged_from = rank;
+            if let Some((cycle, steps)) =
+                continue_in(model, &name, p, target, &start.state, &opts.shooting)
+            {
+                if !all
+                    .iter()
+                    .any(|(c, _)| inf_dist(&c.state, &cycle.state) < 1e-6)
+                {
+                    all.push((
+                        cycle,
+                        FoundBy::Continuation {
+                            parameter: name.clone(),
+                            from: p,
+                            to: target,
+                            steps,
+                            grid: g,
+                        },
+                    ));
+                }
+                break;
+            }
+        }
+    }
+    // Report the cycle with the smallest spectral radius: the stable one if any (the
+    // gait a passive walker settles on), else the least unstable.
+    let Some(pick) = (0..all.len()).min_by(|&a, &b| {
+        all[a]
+            .0
+            .spectral_radius
+            .total_cmp(&all[b].0.spectral_radius)
+    }) else {
+        let found_by = FoundBy::NotFound {
+            grid: summary,
+            slopes_tried,
+        };
+        let mut cycle = fallback;
+        cycle.message = format!("{found_by}; the closest attempt: {}", cycle.message);
+        return Search {
+            cycle,
+            found_by,
+            others: Vec::new(),
+        };
+    };
+    let (cycle, found_by) = all.remove(pick);
+    Search {
+        cycle,
+        found_by,
+        others: all.iter().map(|(c, _)| Other::of(c)).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// The CLI's old default guess (near the simplest walker's gait).
+    fn old_default_guess() -> Vec<f64> {
+        let q1: f64 = 0.2;
+        vec![q1, PI - 2.0 * q1, -0.2, 0.2 * (1.0 - (2.0 * q1).cos())]
+    }
+
+    fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
+        inf_dist(a, b) < tol
+    }
+
+    #[test]
+    fn the_time_scale_is_the_swing_pendulum_frequency() {
+        // Goswami's compass: a point mass m at b below the hip, ω₀ = √(g/b).
+        let w = time_scale(&models::CompassSlope::default());
+        assert!((w - (9.81f64 / 0.5).sqrt()).abs() < 1e-6, "{w}");
+        // The simplest walker: foot mass 1e-6 at l = 1, g = 1.
+        let w = time_scale(&models::SimplestWalker::default());
+        assert!((w - 1.0).abs() < 1e-6, "{w}");
+    }
+
+    #[test]
+    fn compass_slope_default_without_a_guess_is_goswamis_gait() {
+        let m = models::CompassSlope::default();
+        let s = search_limit_cycle(&m, &SearchOptions::default());
+        assert_eq!(s.cycle.status, Status::Converged, "{}", s.cycle.message);
+        assert!(matches!(s.found_by, FoundBy::Grid(_)), "{}", s.found_by);
+        let reference = [0.27103, 2.59954, -1.09238, 0.71501];
+        assert!(
+            close(&s.cycle.state, &reference, 1e-4),
+            "{:?}",
+            s.cycle.state
+        );
+        assert!(
+            (s.cycle.period - 0.73435).abs() < 1e-4,
+            "{}",
+            s.cycle.period
+        );
+        assert!(s.cycle.stable);
+        // The short unstable gait (period 0.5819) is found too and listed, not reported.
+        assert!(
+            s.others
+                .iter()
+                .any(|o| (o.period - 0.5819).abs() < 1e-3 && o.spectral_radius > 1.0),
+            "{:?}",
+            s.others
+        );
+    }
+
+    #[test]
+    fn simplest_walker_without_a_guess_matches_newton_from_a_guess() {
+        let mut m = models::SimplestWalker::default();
+        let newton = |m: &models::SimplestWalker, x: &[f64]| {
+            let lc = find_limit_cycle(m, &Controllers::none(), x, &ShootingOptions::default());
+            assert_eq!(lc.status, Status::Converged);
+            lc
+        };
+        // γ = 0.009: Newton from the CLI's old default guess gives Garcia's gait.
+        m.set_parameter("gamma", 0.009).unwrap();
+        let s = search_limit_cycle(&m, &SearchOptions::default());
+        assert_eq!(s.cycle.status, Status::Converged, "{}", s.cycle.message);
+        let by_guess = newton(&m, &old_default_guess());
+        assert!(
+            close(&s.cycle.state, &by_guess.state, 1e-8),
+            "{:?}",
+            s.cycle.state
+        );
+        assert!((s.cycle.state[0] - 0.20031).abs() < 1e-5);
+        assert!(
+            (s.cycle.period - 3.8824632).abs() < 1e-6,
+            "{}",
+            s.cycle.period
+        );
+        assert!(s.cycle.stable);
+        // γ = 0.015: the stable long-period gait, as Newton finds it from the γ = 0.009
+        // cycle. (From the old default guess Newton lands on the short-period, unstable
+        // gait instead: the search reports the stable one.)
+        let at_009 = by_guess.state;
+        m.set_parameter("gamma", 0.015).unwrap();
+        let s = search_limit_cycle(&m, &SearchOptions::default());
+        assert_eq!(s.cycle.status, Status::Converged, "{}", s.cycle.message);
+        let by_guess = newton(&m, &at_009);
+        assert!(
+            close(&s.cycle.state, &by_guess.state, 1e-8),
+            "{:?} vs {:?} ({})",
+            s.cycle.state,
+            by_guess.state,
+            s.found_by
+        );
+        assert!(
+            (s.cycle.period - 3.9120034).abs() < 1e-6,
+            "{}",
+            s.cycle.period
+        );
+        assert!(s.cycle.stable, "{}", s.cycle.spectral_radius);
+        let short = newton(&m, &old_default_guess());
+        assert!((short.period - 3.0747).abs() < 1e-3 && !short.stable);
+    }
+
+    #[test]
+    fn an_interpreted_model_file_gives_the_compiled_cycle() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_slope.model");
+        let mut file = model_dsl::Interpreted::from_file(std::path::Path::new(path)).unwrap();
+        let mut compiled = models::CompassSlope::default();
+        file.set_parameter("gamma", 0.07).unwrap();
+        compiled.set_parameter("gamma", 0.07).unwrap();
+        let a = search_limit_cycle(&file, &SearchOptions::default());
+        assert_eq!(a.cycle.status, Status::Converged, "{}", a.cycle.message);
+        // A fixed point of the compiled model's stride map too.
+        let b = find_limit_cycle(
+            &compiled,
+            &Controllers::none(),
+            &a.cycle.state,
+            &ShootingOptions::default(),
+        );
+        assert_eq!((b.status, b.iterations), (Status::Converged, 0));
+        assert!(
+            a.cycle.stable && (a.cycle.period - 0.7488).abs() < 1e-3,
+            "{}",
+            a.cycle.period
+        );
+    }
+
+    #[test]
+    fn level_ground_has_no_passive_cycle_and_says_so() {
+        let mut m = models::SimplestWalker::default();
+        m.set_parameter("gamma", 0.0).unwrap();
+        let s = search_limit_cycle(&m, &SearchOptions::default());
+        assert_ne!(s.cycle.status, Status::Converged);
+        assert!(matches!(s.found_by, FoundBy::NotFound { .. }));
+        assert!(
+            s.cycle.message.starts_with("no passive cycle found from"),
+            "{}",
+            s.cycle.message
+        );
+        assert!(s.cycle.multipliers.is_empty() && !s.cycle.stable);
+    }
+}
