@@ -34,15 +34,20 @@
 //! (a walker drawn towards a stable cycle repeats itself more and more closely). Newton
 //! runs from the best of these, then the next distinct ones, up to `newton_tries`.
 //!
-//! When the grid finds nothing and the model has a slope parameter (`gamma` or
-//! `slope`), the grid is tried at gentler slopes `γ·f` (`f` = 0.8, 0.6, 0.4, …) and a
-//! cycle found there is followed back to the requested slope by natural continuation
-//! (Newton at each slope, warm-started from the previous cycle extrapolated linearly;
-//! the slope step halves when Newton fails).
+//! When the grid finds no *stable* cycle and the model has a slope parameter (`gamma`
+//! or `slope`), the grid is tried at gentler slopes `γ·f` (`f` = 0.8, 0.6, 0.4, 0.25)
+//! and the first stable cycle found there is followed to the requested slope by
+//! natural continuation (Newton at each slope, warm-started from the last cycle
+//! extrapolated linearly; the slope step grows by 1.5 after a success and halves after a
+//! failure). This reaches the walking gait's branch where it has lost stability (the
+//! simplest walker beyond its period doubling at γ ≈ 0.0151) or where the grid's
+//! starts miss it.
 //!
-//! The result says how the cycle was found ([`FoundBy`]); without one, the best
-//! attempt's [`LimitCycle`] with status `not-converged`/`no-step` and how many starts
-//! were tried.
+//! Of all distinct cycles found at the requested parameters the one reported is the one
+//! with the smallest spectral radius: the stable one if any (the gait a passive walker
+//! settles on), else the least unstable; the others are listed ([`Search::others`]).
+//! The result says how the cycle was found ([`FoundBy`]); without one, Newton's best
+//! failed attempt (status `not-converged`/`no-step`) and how many starts were tried.
 
 use crate::control::Controllers;
 use crate::hybrid::HybridOptions;
@@ -529,8 +534,8 @@ pub fn search_limit_cycle<M: Model + Clone>(model: &M, opts: &SearchOptions) -> 
     if let (true, false, Some((name, target))) =
         (opts.continuation, stable_found, slope_parameter(model))
     {
-        // No stable cycle here: follow the cycle of a gentler slope (where walkers walk
-        // most easily) to this one.
+        // No stable cycle here: follow the stable cycle of a gentler slope (where
+        // walkers walk most easily) to this one.
         for f in [0.8, 0.6, 0.4, 0.25] {
             let p = target * f;
             let mut m = model.clone();
@@ -539,12 +544,16 @@ pub fn search_limit_cycle<M: Model + Clone>(model: &M, opts: &SearchOptions) -> 
             }
             slopes_tried.push(p);
             let (mut there, mut g, _) = grid(&m, opts);
-            let Some(best) = (0..there.len()).min_by(|&a, &b| {
-                there[a]
-                    .1
-                    .spectral_radius
-                    .total_cmp(&there[b].1.spectral_radius)
-            }) else {
+            // Only a stable cycle there is worth following (the walking gait's branch).
+            let Some(best) = (0..there.len())
+                .filter(|&i| there[i].1.stable)
+                .min_by(|&a, &b| {
+                    there[a]
+                        .1
+                        .spectral_radius
+                        .total_cmp(&there[b].1.spectral_radius)
+                })
+            else {
                 continue;
             };
             let (rank, start) = there.swap_remove(best);
