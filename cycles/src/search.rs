@@ -29,8 +29,8 @@
 //!
 //! Each start is walked passively (`u = 0`) for `walk_steps` strides with a coarser
 //! screening step `dt_screen = 0.01/ω₀` (the Newton step keeps the caller's `dt`) and a
-//! step time limit of two swing periods. Starts that complete every stride are kept;
-//! each contributes the state `x_j` of its walk with the smallest `|P(x_j) − x_j|∞`
+//! step time limit of two swing periods. Starts that complete every stride are kept (if
+//! none does, those that walked furthest, at least one stride); each contributes the state `x_j` of its walk with the smallest `|P(x_j) − x_j|∞`
 //! (a walker drawn towards a stable cycle repeats itself more and more closely). Newton
 //! runs from the best of these, then the next distinct ones, up to `newton_tries`.
 //!
@@ -102,9 +102,10 @@ impl Default for SearchOptions {
 pub struct GridSummary {
     /// Starts built (pre-impact states whose impact map worked).
     pub starts: usize,
-    /// Of those, how many walked `steps` strides without falling.
+    /// Of those, how many walked `steps` strides without falling (the candidates).
     pub walked: usize,
-    /// Strides required.
+    /// Strides the candidates walked: `walk_steps`, or fewer when no start walked that
+    /// far (then the starts that walked furthest are the candidates).
     pub steps: usize,
     /// Newton runs made.
     pub newton_runs: usize,
@@ -146,18 +147,35 @@ pub enum FoundBy {
     },
 }
 
+/// `n` and the noun, plural unless `n == 1`.
+fn count(n: usize, noun: &str) -> String {
+    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
+}
+
+/// A parameter value as written, without the binary's tail (0.0136, not 0.013600000000000001).
+fn short(v: f64) -> f64 {
+    (v * 1e9).round() / 1e9
+}
+
+/// `"3 walked 3 steps"`, or that none completed a stride.
+fn walked(g: &GridSummary) -> String {
+    if g.steps == 0 {
+        "none completed a step".into()
+    } else {
+        format!("{} walked {}", g.walked, count(g.steps, "step"))
+    }
+}
+
 impl fmt::Display for FoundBy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let grid = |f: &mut fmt::Formatter<'_>, g: &GridSummary| {
             write!(
                 f,
-                "grid of {} starts, {} walked {} steps, Newton from the {} best: {} distinct cycle{}, this one from candidate {}",
+                "grid of {} starts, {}, Newton from the {} best: {}, this one from candidate {}",
                 g.starts,
-                g.walked,
-                g.steps,
+                walked(g),
                 g.newton_runs,
-                g.cycles_found,
-                if g.cycles_found == 1 { "" } else { "s" },
+                count(g.cycles_found, "distinct cycle"),
                 g.converged_from
             )
         };
@@ -173,10 +191,13 @@ impl fmt::Display for FoundBy {
             } => {
                 write!(
                     f,
-                    "by continuation in {parameter} from {from} to {to} in {steps} steps, after a "
+                    "by continuation in {parameter} from {} to {} in {}, after a ",
+                    short(*from),
+                    short(*to),
+                    count(*steps, "step")
                 )?;
                 grid(f, g)?;
-                write!(f, " at {parameter} = {from}")
+                write!(f, " at {parameter} = {}", short(*from))
             }
             FoundBy::NotFound {
                 grid: g,
@@ -184,8 +205,10 @@ impl fmt::Display for FoundBy {
             } => {
                 write!(
                     f,
-                    "no passive cycle found from {} starts ({} walked {} steps, {} Newton runs from them)",
-                    g.starts, g.walked, g.steps, g.newton_runs
+                    "no passive cycle found from {} starts ({}, {} from them)",
+                    g.starts,
+                    walked(g),
+                    count(g.newton_runs, "Newton run")
                 )?;
                 if !slopes_tried.is_empty() {
                     let s: Vec<String> = slopes_tried.iter().map(|v| format!("{v:.5}")).collect();
@@ -353,14 +376,12 @@ fn start<M: Model>(
     x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
-/// Walk up to `steps` strides from `x`: how many completed, and among the completed
-/// ones the state `x_j` with the smallest `|P(x_j) − x_j|∞` (with that residual).
-fn walk<M: Model>(
-    model: &M,
-    x: &[f64],
-    steps: usize,
-    h: &HybridOptions,
-) -> (usize, Option<(Vec<f64>, f64)>) {
+/// A passive walk: strides completed, and among them the state `x_j` with the smallest
+/// `|P(x_j) − x_j|∞` (with that residual).
+type Walk = (usize, Option<(Vec<f64>, f64)>);
+
+/// Walk up to `steps` strides from `x`.
+fn walk<M: Model>(model: &M, x: &[f64], steps: usize, h: &HybridOptions) -> Walk {
     let ctrls = Controllers::none();
     let mut x = x.to_vec();
     let mut best: Option<(Vec<f64>, f64)> = None;
@@ -400,9 +421,10 @@ fn grid<M: Model>(
         cycles_found: 0,
         omega0,
     };
-    let mut cands: Vec<(Vec<f64>, f64)> = Vec::new();
+    // Per start: strides completed, and its best state with that state's residual.
+    let mut walks: Vec<Walk> = Vec::new();
     let mut starts: Vec<Vec<f64>> = Vec::new();
-    let mut furthest: Option<(usize, Vec<f64>)> = None;
+    let mut first: Option<Vec<f64>> = None;
     for &a in &opts.angles {
         for &s in &opts.speeds {
             for &r in &opts.ratios {
@@ -414,20 +436,22 @@ fn grid<M: Model>(
                     continue;
                 }
                 starts.push(x0.clone());
+                first.get_or_insert_with(|| x0.clone());
                 summary.starts += 1;
-                let (done, best) = walk(model, &x0, opts.walk_steps, &screen);
-                if let (true, Some(c)) = (done == opts.walk_steps, best) {
-                    summary.walked += 1;
-                    cands.push(c);
-                } else if furthest
-                    .as_ref()
-                    .is_none_or(|f: &(usize, Vec<f64>)| done > f.0)
-                {
-                    furthest = Some((done, x0.clone()));
-                }
+                walks.push(walk(model, &x0, opts.walk_steps, &screen));
             }
         }
     }
+    // The candidates: the starts that walked `walk_steps` strides; if none did, those
+    // that walked furthest (at least one stride).
+    let furthest = walks.iter().map(|w| w.0).max().unwrap_or(0);
+    summary.steps = furthest;
+    let mut cands: Vec<(Vec<f64>, f64)> = walks
+        .into_iter()
+        .filter(|w| w.0 == furthest)
+        .filter_map(|w| w.1)
+        .collect();
+    summary.walked = cands.len();
     cands.sort_by(|a, b| a.1.total_cmp(&b.1));
     let mut tried: Vec<Vec<f64>> = Vec::new();
     let mut last: Option<LimitCycle> = None;
@@ -459,11 +483,8 @@ fn grid<M: Model>(
         return (found, summary, lc);
     }
     let fallback = last.unwrap_or_else(|| {
-        // Nothing walked far enough: Newton from the start that walked furthest, for an
-        // honest residual and message.
-        let x = furthest
-            .map(|f| f.1)
-            .unwrap_or_else(|| vec![0.0; 2 * model.dof()]);
+        // Not one stride from any start: Newton's own report from the first.
+        let x = first.unwrap_or_else(|| vec![0.0; 2 * model.dof()]);
         find_limit_cycle(model, &Controllers::none(), &x, &opts.shooting)
     });
     (found, summary, fallback)
