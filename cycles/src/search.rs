@@ -733,6 +733,33 @@ mod tests {
     }
 
     #[test]
+    fn continuation_follows_the_stable_gait_past_its_period_doubling() {
+        // From Garcia's gait at γ = 0.009 to γ = 0.018, beyond the period doubling at
+        // ≈ 0.0151: the same cycle as Newton from the γ = 0.017 cycle, now unstable
+        // through a multiplier below −1.
+        let mut m = models::SimplestWalker::default();
+        let opts = ShootingOptions::default();
+        let x009 = find_limit_cycle(&m, &Controllers::none(), &old_default_guess(), &opts).state;
+        let (lc, steps) = continue_in(&m, "gamma", 0.009, 0.018, &x009, &opts).unwrap();
+        assert!(steps >= 2, "{steps}");
+        assert_eq!(lc.status, Status::Converged);
+        m.set_parameter("gamma", 0.017).unwrap();
+        let x017 = continue_in(&m, "gamma", 0.009, 0.017, &x009, &opts)
+            .unwrap()
+            .0
+            .state;
+        m.set_parameter("gamma", 0.018).unwrap();
+        let by_newton = find_limit_cycle(&m, &Controllers::none(), &x017, &opts);
+        assert!(close(&lc.state, &by_newton.state, 1e-8));
+        assert!((lc.period - 3.9253879).abs() < 1e-6, "{}", lc.period);
+        assert!(
+            !lc.stable && lc.multipliers[0][0] < -1.0,
+            "{:?}",
+            lc.multipliers
+        );
+    }
+
+    #[test]
     fn an_interpreted_model_file_gives_the_compiled_cycle() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_slope.model");
         let mut file = model_dsl::Interpreted::from_file(std::path::Path::new(path)).unwrap();
