@@ -35,7 +35,8 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Hybrid simulation over many steps (impacts, relabelling), with a controller.
     Simulate(simulate::SimulateArgs),
-    /// Find the passive periodic gait of a model by Newton shooting; Floquet multipliers.
+    /// Find the passive periodic gait of a model by Newton shooting (from `--guess`, or
+    /// searched: a grid of post-impact starts, continuation in the slope); Floquet multipliers.
     LimitCycle(limit_cycle::LimitCycleArgs),
     /// Floquet multipliers of a planned gait, open loop or under flat tracking.
     Stability(stability::StabilityArgs),
