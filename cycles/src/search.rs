@@ -1,8 +1,8 @@
 //! A passive limit cycle without a guess: a grid of post-impact starts built from the
 //! model itself, each walked passively for a few strides; Newton shooting
 //! ([`find_limit_cycle`]) from the starts that came closest to repeating themselves;
-//! failing that, continuation in the slope parameter from a slope where the grid finds
-//! a cycle.
+//! failing a stable cycle, continuation in the slope parameter from a gentler slope where
+//! the grid finds one.
 //!
 //! # Why this method
 //!
@@ -30,9 +30,10 @@
 //! Each start is walked passively (`u = 0`) for `walk_steps` strides with a coarser
 //! screening step `dt_screen = 0.01/ω₀` (the Newton step keeps the caller's `dt`) and a
 //! step time limit of two swing periods. Starts that complete every stride are kept (if
-//! none does, those that walked furthest, at least one stride); each contributes the state `x_j` of its walk with the smallest `|P(x_j) − x_j|∞`
-//! (a walker drawn towards a stable cycle repeats itself more and more closely). Newton
-//! runs from the best of these, then the next distinct ones, up to `newton_tries`.
+//! none does, those that walked furthest, at least one stride); each contributes the
+//! state `x_j` of its walk with the smallest `|P(x_j) − x_j|∞` (a walker drawn towards a
+//! stable cycle repeats itself more and more closely). Newton runs from the best of
+//! these, then the next distinct ones (more than 1e-2 apart), up to `newton_tries`.
 //!
 //! When the grid finds no *stable* cycle and the model has a slope parameter (`gamma`
 //! or `slope`), the grid is tried at gentler slopes `γ·f` (`f` = 0.8, 0.6, 0.4, 0.25)
@@ -398,8 +399,7 @@ fn walk<M: Model>(model: &M, x: &[f64], steps: usize, h: &HybridOptions) -> Walk
     (steps, best)
 }
 
-/// The grid search at the model's current parameters:
-/// Every distinct cycle found (with the rank of the candidate it came from), what the
+/// The grid search at the model's current parameters: every distinct cycle found (with the rank of the candidate it came from), what the
 /// grid did, and the best failed Newton run (for the report when nothing converged).
 fn grid<M: Model>(
     model: &M,
