@@ -51,11 +51,11 @@ pub enum HybridError {
     #[error("no impact within t = {0} after the last one")]
     NoImpact(f64),
     /// The stance leg fell past `fall_angle`.
-    #[error("fell: |q1| = {angle:.3} > fall angle at t = {t:.4} after the last impact")]
+    #[error("fell: q1 = {angle:.3} (|q1| = {:.3}) is past the fall angle at t = {t:.4} after the last impact", angle.abs())]
     Fell {
         /// Time since the last impact.
         t: f64,
-        /// `q1` then.
+        /// `q1` then (signed).
         angle: f64,
     },
     /// The state or the input became NaN/infinite: the flat inverse's domain

@@ -324,6 +324,12 @@ pub enum SettingsError {
         /// Why.
         reason: String,
     },
+    /// Two settings that contradict each other (`period_min ≤ period_max`):
+    /// shown as the error of the pair's `name`, which
+    /// [`settings::source::locate`] swaps for `other` when the config sets
+    /// `other` and not `name` (so the error points at a line the user wrote).
+    #[error("bad setting `{}`: {}", .0.name, .0.reason)]
+    Conflict(Box<Conflict>),
     /// A key of the old flat layout.
     #[error(
         "bad config: `{old}` is now `{new}` (settings are nested tables by concern: write `{}` \
@@ -337,6 +343,17 @@ pub enum SettingsError {
         /// Its full dotted path now.
         new: &'static str,
     },
+}
+
+/// The two settings of a [`SettingsError::Conflict`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Conflict {
+    /// The setting blamed (full dotted path).
+    pub name: &'static str,
+    /// The other setting of the pair.
+    pub other: &'static str,
+    /// Why.
+    pub reason: String,
 }
 
 /// The last segment of a dotted path.

@@ -218,8 +218,11 @@ pub fn run(args: &LimitCycleArgs) -> Result<Outcome, CliError> {
         src.check(&args.set)?;
         let mut opts = ShootingOptions { tol: args.tol, ..Default::default() };
         opts.hybrid.dt = args.dt;
-        if !((1e-4..=0.1).contains(&args.dt) && (1e-15..=1e-3).contains(&args.tol)) {
-            return Err(CliError::Failed(format!("--dt {} must be in [1e-4, 0.1] and --tol {} in [1e-15, 1e-3]", args.dt, args.tol)));
+        if !(1e-4..=0.1).contains(&args.dt) {
+            return Err(CliError::Failed(format!("--dt {}: must be in [1e-4, 0.1]", args.dt)));
+        }
+        if !(1e-15..=1e-3).contains(&args.tol) {
+            return Err(CliError::Failed(format!("--tol {}: must be in [1e-15, 1e-3]", args.tol)));
         }
         match &args.guess {
             Some(g) => {

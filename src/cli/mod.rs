@@ -19,7 +19,17 @@ use std::process::ExitCode;
 
 /// Gait planning for underactuated walking robots by differential flatness.
 #[derive(Debug, Parser)]
-#[command(name = "flatwalk", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "flatwalk",
+    version,
+    about,
+    long_about = None,
+    propagate_version = true,
+    after_help = "Exit codes: 0 done (plan: the final stage verified; sweep: every point \
+verified or locally infeasible; limit-cycle: a cycle found); 1 error (bad input, I/O); \
+2 usage; 3 ran to the end but not verified (plan), a sweep point that ended otherwise \
+(iteration or time limit, numerical failure), or no limit cycle found."
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -40,7 +50,8 @@ pub enum Command {
     LimitCycle(limit_cycle::LimitCycleArgs),
     /// Floquet multipliers of a planned gait, open loop or under flat tracking.
     Stability(stability::StabilityArgs),
-    /// Plan over a grid of model parameters and plan settings (parallel, resumable, sharded).
+    /// Plan over a grid of model parameters and plan settings (parallel, resumable, sharded);
+    /// exit 0 when every point verified or ended locally infeasible, 3 otherwise.
     Sweep(sweep::SweepArgs),
 }
 
@@ -72,7 +83,10 @@ pub fn main() -> ExitCode {
     init_logging();
     // clap reads `args_os`, so arguments that are not UTF-8 reach the
     // commands as paths instead of panicking; usage errors exit with 2.
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_or_help(e),
+    };
     let result = match &cli.command {
         Command::Derive(a) => derive::run(a),
         Command::Plan(a) => plan::run(a),
@@ -96,6 +110,33 @@ pub fn main() -> ExitCode {
             ExitCode::from(1)
         }
         _ => ExitCode::from(code),
+    }
+}
+
+/// `--help`/`--version` (exit 0) and usage errors (exit 2) as clap words
+/// them, but a help text that cannot be written (`--help > /dev/full`) is an
+/// error (exit 1), not a silent success.
+fn usage_or_help(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    use std::io::Write;
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            let text = e.render().to_string();
+            let mut out = std::io::stdout().lock();
+            match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+                Ok(()) => ExitCode::SUCCESS,
+                // A closed pipe (`flatwalk --help | head -1`) is the reader's choice.
+                Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(err) => {
+                    term::note(&format!("flatwalk: writing the help text: {err}"));
+                    ExitCode::from(1)
+                }
+            }
+        }
+        _ => {
+            let _ = e.print();
+            ExitCode::from(2)
+        }
     }
 }
 

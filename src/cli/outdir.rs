@@ -171,6 +171,16 @@ impl Lock {
             .parent()
             .ok_or_else(|| failed(format!("--out {}: has no parent folder", out.display())))?
             .to_path_buf();
+        // The nearest existing ancestor must be a folder (`--out /dev/full/x`).
+        if let Some(file) = parent.ancestors().find(|a| a.exists())
+            && !file.is_dir()
+        {
+            return Err(failed(format!(
+                "--out {}: {} is not a folder, so nothing can be created in it",
+                out.display(),
+                file.display()
+            )));
+        }
         std::fs::create_dir_all(&parent).map_err(|e| {
             failed(format!(
                 "--out {}: creating {}: {e}",

@@ -26,8 +26,9 @@ pub enum TranscriptionArg {
 /// Arguments of `flatwalk plan`.
 #[derive(Debug, clap::Args)]
 pub struct PlanArgs {
-    /// A `.model` file (default: the embedded, compiled biped2).
-    #[arg(long, value_name = "FILE.model")]
+    /// A `.model` file, or a built-in model (biped2, biped2_dim, compass,
+    /// simplest_walker, compass_slope: compiled); default: the compiled biped2.
+    #[arg(long, value_name = "FILE.model|NAME")]
     pub model: Option<PathBuf>,
     /// Override a model parameter (repeatable; after the config's `[model]` table).
     #[arg(long = "set", value_name = "NAME=VALUE")]
@@ -92,6 +93,17 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
             }
             run_model(&m, "embedded, compiled", asked, &config, &args.out)
         }
+        // A built-in name (and no file of that name): the compiled model,
+        // as `derive`, `simulate` and `limit-cycle` take it.
+        Some(path) if !path.exists() && super::walker::is_builtin(path) => {
+            let mut loaded = super::walker::load(path)?;
+            let src = super::walker::source(path, &loaded)?;
+            crate::with_model!(&mut loaded, m => {
+                set_params(m, &params)?;
+                src.check(&params)?;
+                run_model(&*m, "built-in, compiled", asked, &config, &args.out)
+            })
+        }
         Some(path) => {
             let mut m = model_dsl::Interpreted::from_file(path)
                 .map_err(|e| CliError::Failed(e.to_string()))?;
@@ -110,11 +122,23 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
     }
 }
 
+/// Set `params` (a config's `[model]` and `--set`), then check the mass
+/// matrix with them: a value the file's own checks allow can still make it
+/// singular (biped2's `eps = 0`: no inertia on q2). The error names the values.
 fn set_params<M: Model>(m: &mut M, params: &[(String, f64)]) -> Result<(), CliError> {
     for (k, v) in params {
         m.set_parameter(k, *v).map_err(|e| {
             let known: Vec<String> = m.parameters().into_iter().map(|p| p.0).collect();
             CliError::Failed(format!("{e} (free parameters: {})", known.join(", ")))
+        })?;
+    }
+    if !params.is_empty() {
+        model_dsl::derive::regular::check_model(m).map_err(|e| {
+            let shown: Vec<String> = params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            CliError::Failed(format!(
+                "model parameters {} (from [model] or --set): {e}",
+                shown.join(", ")
+            ))
         })?;
     }
     Ok(())
@@ -152,6 +176,13 @@ fn run_model<M: Model>(
             params.join(", ")
         }
     );
+    if !model.has_contact() {
+        return Err(CliError::Failed(format!(
+            "model `{}` cannot be planned: it has no contact point (`contact POINT` and \
+             `relabel …`), so it has no impacts and cannot walk",
+            model.name()
+        )));
+    }
     if model.inputs().is_empty() {
         return Err(CliError::Failed(format!(
             "model `{}` cannot be planned: it has no input (declare one with `input NAME on COORD`)",

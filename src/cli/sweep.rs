@@ -108,7 +108,14 @@ pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
             )));
         }
         let staged = Staged::begin(out)?;
-        let m = sweep::merge(dirs, staged.path()).map_err(failed)?;
+        // Errors name the folder the user gave, not the temporary set.
+        let m = sweep::merge(dirs, staged.path()).map_err(|e| {
+            let tmp = staged.path().display().to_string();
+            failed(
+                e.to_string()
+                    .replace(&tmp, &staged.target().display().to_string()),
+            )
+        })?;
         staged.commit("sweep merge")?;
         outln!(
             "flatwalk sweep merge: {} folders → {}: {} points, {} verified ({:.0} %)",
@@ -159,6 +166,8 @@ fn check_parameters<M: Model + Clone>(
         if !seen.contains(&at) {
             src.check(&at)
                 .map_err(|e| failed(format!("{}: {e}", spec.describe(k))))?;
+            model_dsl::derive::regular::check_model(&m)
+                .map_err(|e| failed(format!("{}: {e}", spec.describe(k))))?;
             seen.push(at);
         }
     }
@@ -193,7 +202,20 @@ fn go<M: Model + Clone + Send>(
         None => spec,
     };
     check_parameters(&spec, &defaults, &model, src)?;
-    let jobs = args.jobs.unwrap_or_else(rayon::current_num_threads);
+    // More workers than the machine has threads only cost memory (each holds
+    // a plan's state): clamp, and say so.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = match args.jobs {
+        Some(j) if j > threads => {
+            log::warn!("--jobs {j}: this machine has {threads} thread(s); using {threads}");
+            eprintln!(
+                "flatwalk: warning: --jobs {j} is more than this machine's {threads} thread(s); using {threads}"
+            );
+            threads
+        }
+        Some(j) => j,
+        None => rayon::current_num_threads().min(threads),
+    };
     outln!(
         "flatwalk sweep: model {}, {} point(s) ({}), chains along {}{}, {jobs} thread(s) → {}",
         spec.model,
@@ -247,5 +269,31 @@ fn go<M: Model + Clone + Send>(
             s.owned
         )));
     }
-    Ok(Outcome::Done)
+    Ok(exit_of(&s.rows))
+}
+
+/// The exit code's rule for a finished sweep: 0 when every point verified
+/// or ended with the solver's evidence that no gait was found there
+/// (`LocallyInfeasible`: a stationary point of the violation); 3 when a
+/// point ended otherwise (an iteration or time limit, a numerical failure,
+/// converged but not verified) — as `plan` exits 3 when its gait is not
+/// verified.
+fn exit_of(rows: &[sweep::Row]) -> Outcome {
+    let unsettled: Vec<&sweep::Row> = rows
+        .iter()
+        .filter(|r| !r.verified && !r.status.contains("LocallyInfeasible"))
+        .collect();
+    match unsettled.as_slice() {
+        [] => Outcome::Done,
+        [first, ..] => {
+            crate::cli::term::note(&format!(
+                "flatwalk sweep: {} point(s) ended neither verified nor locally infeasible \
+                 (the first: point {}, {}); exit code 3",
+                unsettled.len(),
+                first.index,
+                first.status
+            ));
+            Outcome::NotVerified
+        }
+    }
 }

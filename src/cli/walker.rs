@@ -45,6 +45,12 @@ macro_rules! with_model {
 /// The names `load` knows without a file.
 pub const EMBEDDED: &str = "biped2, biped2_dim, compass, simplest_walker, compass_slope";
 
+/// Whether `arg` is one of the built-in names ([`EMBEDDED`]).
+pub fn is_builtin(arg: &Path) -> bool {
+    arg.to_str()
+        .is_some_and(|n| EMBEDDED.split(", ").any(|b| b == n))
+}
+
 /// A compiled model by name, else a `.model` file (interpreted).
 pub fn load(arg: &Path) -> Result<Loaded, CliError> {
     let by_name = match arg.to_str() {
@@ -142,6 +148,8 @@ pub fn load_stage(path: &Path) -> Result<(PlannedGait, models::Biped2), CliError
     for (k, v) in &params {
         m.set_parameter(k, *v).map_err(|e| at(&e))?;
     }
+    model_dsl::derive::regular::check_model(&m)
+        .map_err(|e| at(&format!("stage file `model_parameters`: {e}")))?;
     Ok((gait, m))
 }
 

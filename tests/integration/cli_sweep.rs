@@ -55,12 +55,26 @@ fn rows(dir: &Path) -> Vec<String> {
         .collect()
 }
 
+/// The sweep ran to its end: exit 0 (every point verified or locally
+/// infeasible) or 3 (a point ended otherwise; the tiny sweeps here stop
+/// their points at a few iterations on purpose).
+fn ran(status: &std::process::ExitStatus) -> bool {
+    matches!(status.code(), Some(0) | Some(3))
+}
+
 #[test]
 fn tiny_sweep_writes_rows_points_and_maps_and_resumes() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("s");
     let o = sweep(&out, &[]);
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    // Every point stops at the tiny iteration limit: neither verified nor
+    // locally infeasible, so the sweep exits 3 (as `plan` does), naming one.
+    assert_eq!(o.status.code(), Some(3), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("ended neither verified nor locally infeasible"),
+        "{}",
+        text(&o.stderr)
+    );
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     let head = csv.lines().next().unwrap();
     assert!(head.starts_with("eps,status,verified,converged,objective,T,step_length,min_h,back_swing,required_friction,"), "{head}");
@@ -97,7 +111,7 @@ fn tiny_sweep_writes_rows_points_and_maps_and_resumes() {
 
     // Rerun: everything is complete, nothing is planned.
     let o = sweep(&out, &[]);
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(ran(&o.status), "{}", text(&o.stderr));
     assert!(
         text(&o.stdout).contains("(0 planned now, 3 complete before)"),
         "{}",
@@ -133,7 +147,7 @@ fn two_shards_as_processes_merge_to_the_unsharded_sweep() {
         tmp.path().join("merged"),
     );
     let o = sweep(&all, &[]);
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(ran(&o.status), "{}", text(&o.stderr));
     // The two shards run at the same time, as two jobs of an array would.
     let spawn = |dir: &Path, k: &str| {
         let mut args = vec!["sweep", "--vary", "eps=0.06:0.08:3", "--jobs", "1"];
@@ -146,7 +160,7 @@ fn two_shards_as_processes_merge_to_the_unsharded_sweep() {
             .unwrap()
     };
     let (mut pa, mut pb) = (spawn(&a, "1/2"), spawn(&b, "2/2"));
-    assert!(pa.wait().unwrap().success() && pb.wait().unwrap().success());
+    assert!(ran(&pa.wait().unwrap()) && ran(&pb.wait().unwrap()));
     let (ra, rb) = (rows(&a), rows(&b));
     assert!(
         !ra.is_empty() && !rb.is_empty() && ra.len() + rb.len() == 3,
@@ -162,7 +176,7 @@ fn two_shards_as_processes_merge_to_the_unsharded_sweep() {
     ])
     .output()
     .unwrap();
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(ran(&o.status), "{}", text(&o.stderr));
     assert_eq!(rows(&merged), rows(&all));
     for k in 0..3 {
         let p = format!("points/{k:04}/stage4.csv");
@@ -206,7 +220,7 @@ fn merge_and_sweep_take_the_output_folders_lock() {
     args.extend(FAST);
     args.extend(["--set", "max_iter=1", "--out", a.to_str().unwrap()]);
     let o = flatwalk(&args).output().unwrap();
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(ran(&o.status), "{}", text(&o.stderr));
     let merge = || {
         flatwalk(&[
             "sweep",
@@ -234,7 +248,7 @@ fn merge_and_sweep_take_the_output_folders_lock() {
     drop(lock);
     // Unlocked: the merge is written as one set (with the run manifest).
     let o = merge();
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(ran(&o.status), "{}", text(&o.stderr));
     assert_eq!(rows(&merged), rows(&a));
     assert!(merged.join("flatwalk-run.json").is_file());
     // Merging again replaces it; merging into one of its inputs is refused.
@@ -319,7 +333,7 @@ fn bad_inputs_are_one_clear_error_each() {
         let mut a = vec!["sweep", "--vary", vary];
         a.extend(FAST);
         a.extend(["--set", "max_iter=1", "--out", dir.to_str().unwrap()]);
-        assert!(flatwalk(&a).output().unwrap().status.success());
+        assert!(ran(&flatwalk(&a).output().unwrap().status));
     }
     let m = flatwalk(&[
         "sweep",
@@ -383,7 +397,7 @@ fn ctrl_c_stops_cleanly_and_a_rerun_resumes() {
         assert!(p.join("point.json").is_file(), "{}", p.display());
     }
     let o = run().output().unwrap();
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(ran(&o.status), "{}", text(&o.stderr));
     assert!(
         text(&o.stdout).contains(&format!(
             "({} planned now, {done} complete before)",
@@ -407,7 +421,7 @@ fn a_model_file_works_like_the_embedded_model() {
         args.extend(extra);
         args.extend(["--out", dir.to_str().unwrap()]);
         let o = flatwalk(&args).output().unwrap();
-        assert!(o.status.success(), "{}", text(&o.stderr));
+        assert!(ran(&o.status), "{}", text(&o.stderr));
     }
     let m: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(a.join("sweep.json")).unwrap()).unwrap();
@@ -449,7 +463,7 @@ fn a_verified_point_has_the_stability_of_flatwalk_stability() {
     ])
     .output()
     .unwrap();
-    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(ran(&o.status), "{}", text(&o.stderr));
     assert_eq!(column(&out, "verified"), ["true"]);
     assert_eq!(column(&out, "stability_note"), [""]);
     let stage = out.join("points/0000/stage4.json");
@@ -478,7 +492,7 @@ fn a_verified_point_has_the_stability_of_flatwalk_stability() {
         ])
         .output()
         .unwrap();
-        assert!(o.status.success(), "{}", text(&o.stderr));
+        assert!(ran(&o.status), "{}", text(&o.stderr));
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         let expected = v["spectral_radius"].as_f64().unwrap();
         assert!((rho - expected).abs() < 1e-8, "{col}: {rho} vs {expected}");

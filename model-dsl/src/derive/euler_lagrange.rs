@@ -132,28 +132,44 @@ pub fn euler_lagrange(arena: &mut Arena, m: &Mechanism) -> Result<Dynamics, Diag
     })
 }
 
-/// The mass matrix must be invertible: check at a few coordinate values.
+/// The mass matrix must be invertible: a scaled pivoted Cholesky
+/// ([`super::regular::check_spd`]) at a few coordinate values; regular if it
+/// is positive definite at one of them.
 fn check_regular(arena: &mut Arena, m: &Mechanism, mass: &[Id]) -> Result<(), Diagnostic> {
+    use super::regular::{Regularity, check_spd};
     let n = m.coords.len();
+    let mut dependent: Option<(Vec<usize>, f64)> = None;
     for k in 0..5 {
         let q = super::probe_configuration(n, k);
-        let Some(mut a) = super::eval_matrix(arena, m, mass, &q) else {
+        let Some(a) = super::eval_matrix(arena, m, mass, &q) else {
             return Ok(());
         };
-        let diag: f64 = (0..n).map(|i| a[i * n + i].abs()).product();
-        let d = crate::numeric::det_f64(&mut a, n);
-        if d.abs() > 1e-10 * diag && d.is_finite() {
-            return Ok(());
+        match check_spd(&a, n) {
+            Regularity::Regular { .. } | Regularity::NotFinite => return Ok(()),
+            Regularity::Singular { coords, pivot } => dependent = Some((coords, pivot)),
         }
     }
-    let shown = if n <= super::impact::MAX_SYMBOLIC_DET {
+    let (coords, pivot) = dependent.unwrap_or_default();
+    let names: Vec<&str> = coords.iter().map(|&i| m.coords[i].as_str()).collect();
+    let which = match names.as_slice() {
+        [one] => format!("coordinate {one} moves no mass or inertia of its own"),
+        many => format!(
+            "coordinates {} move no mass or inertia of their own (some combination of them \
+             moves nothing)",
+            many.join(", ")
+        ),
+    };
+    let det = if n <= super::impact::MAX_SYMBOLIC_DET {
         let det = super::calc::det(arena, mass, n);
-        arena.display(det, Default::default()).to_string()
+        format!("; det D = {}", arena.display(det, Default::default()))
     } else {
-        "0 at every configuration tried".to_string()
+        String::new()
     };
     Err(m.diag(
         m.coords_span,
-        format!("singular mass matrix: det D = {shown} (some coordinate moves no mass or inertia)"),
+        format!(
+            "singular mass matrix: {which} (D is not positive definite at any of 5 \
+             configurations tried: scaled pivot {pivot:.1e}){det}"
+        ),
     ))
 }

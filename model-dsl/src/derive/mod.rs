@@ -15,6 +15,7 @@ mod feature_tests;
 pub mod flat;
 pub mod impact;
 mod impact_checks;
+pub mod regular;
 pub mod report;
 #[cfg(test)]
 mod slope_tests;

@@ -5,7 +5,7 @@
 //! ```text
 //! expr  := term (("+" | "-") term)*
 //! term  := unary (("*" | "/") unary)*
-//! unary := ("-" | "+") unary | power
+//! unary := "-" unary | power
 //! power := atom ("^" unary)?
 //! atom  := NUMBER | IDENT | FUNC "(" expr ")" | "(" expr ")"
 //! ```
@@ -328,10 +328,15 @@ impl Parser<'_> {
                 let x = self.unary(a)?;
                 Ok(a.neg(x))
             }
-            (Tok::Op(b'+'), off, _) => {
-                self.pos = off + 1;
-                self.unary(a)
-            }
+            // The grammar has unary minus only; a leading `+` is more often a
+            // slip (a lost operand: `a * + b`) than meant.
+            (Tok::Op(b'+'), off, _) => Err(err(
+                off,
+                1,
+                "unary `+` is not part of the grammar (only unary `-`): remove it, or \
+                 check for a missing operand before it"
+                    .into(),
+            )),
             _ => self.power(a),
         }
     }

@@ -22,6 +22,17 @@ fn parse_errors_name_what_was_expected() {
         e.message
     );
     assert_eq!((e.offset, e.len), (0, 3));
+    // Only unary minus is in the grammar; exponents keep their sign.
+    let e = parse_expr("2 * +x", &mut a).unwrap_err();
+    assert_eq!(e.offset, 4);
+    assert!(
+        e.message
+            .starts_with("unary `+` is not part of the grammar"),
+        "{}",
+        e.message
+    );
+    assert!(parse_expr("+1", &mut a).is_err());
+    assert!(parse_expr("1e+3 - -x", &mut a).is_ok());
     let e = parse_expr("sin(x, y)", &mut a).unwrap_err();
     assert_eq!(e.message, "`sin` takes 1 argument, found 2");
     let e = parse_expr("(x + 1", &mut a).unwrap_err();

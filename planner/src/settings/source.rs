@@ -175,11 +175,26 @@ pub fn key_span(table: &DeTable<'_>, key: &str) -> Option<Range<usize>> {
 }
 
 /// `error` located in `text`: an [`SettingsError::Invalid`] at its path's
-/// value in `root`, a moved key at the key.
+/// value in `root`, a [`SettingsError::Conflict`] at the value of the key of
+/// its pair that the file sets.
 pub fn locate(error: SettingsError, text: &str, root: &DeTable<'_>) -> ConfigError {
-    let span = match &error {
-        SettingsError::Invalid { name, .. } => span_of(root, name),
-        _ => None,
+    let (error, span) = match error {
+        SettingsError::Invalid { name, .. } => {
+            let span = span_of(root, name);
+            (error, span)
+        }
+        // Blame the key of the pair that the file sets (the second when both).
+        SettingsError::Conflict(mut c) => {
+            let span = match (span_of(root, c.name), span_of(root, c.other)) {
+                (None, Some(span)) => {
+                    std::mem::swap(&mut c.name, &mut c.other);
+                    Some(span)
+                }
+                (span, _) => span,
+            };
+            (SettingsError::Conflict(c), span)
+        }
+        e => (e, None),
     };
     ConfigError::at(error, text, span)
 }

@@ -150,6 +150,22 @@ fn constraint_errors_name_the_field() {
         &format!("{c}q1_minus_min = -0.3\nq1_minus_max = -0.4"),
         "constraints.q1_minus_max",
     );
+    // A cross-key check blames the key the file set, at its line and column.
+    let e = err(&format!("{c}period_min = 1e308"));
+    assert!(
+        e.starts_with("config:2:14: bad setting `constraints.period_min`"),
+        "{e}"
+    );
+    let e = err(&format!("{c}q1_minus_min = 0.0"));
+    assert!(
+        e.starts_with("config:2:16: bad setting `constraints.q1_minus_min`"),
+        "{e}"
+    );
+    let e = err(&format!("{c}q1_minus_max = -2.0"));
+    assert!(
+        e.starts_with("config:2:16: bad setting `constraints.q1_minus_max`"),
+        "{e}"
+    );
     names(
         &format!("{c}q1_minus_fixed = 0.0"),
         "constraints.q1_minus_fixed",

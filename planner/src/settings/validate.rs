@@ -78,6 +78,24 @@ pub(crate) fn need(
     }
 }
 
+/// `Err` blaming the second of `names` (or the first, if only it is set in
+/// the config: [`super::source::locate`]) unless `ok`.
+pub(crate) fn need_pair(
+    ok: bool,
+    names: [&'static str; 2],
+    reason: impl FnOnce() -> String,
+) -> Result<(), SettingsError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(SettingsError::Conflict(Box::new(super::Conflict {
+            name: names[1],
+            other: names[0],
+            reason: reason(),
+        })))
+    }
+}
+
 impl PlanSettings {
     /// Every floating-point setting must be a finite number.
     fn check_finite(&self) -> Result<(), SettingsError> {
@@ -161,9 +179,9 @@ impl PlanSettings {
         need(c.period_min > 0.0, "constraints.period_min", || {
             format!("must be > 0, got {}", Num(c.period_min))
         })?;
-        need(
+        need_pair(
             c.period_max >= c.period_min,
-            "constraints.period_max",
+            ["constraints.period_min", "constraints.period_max"],
             || {
                 format!(
                     "need period_min ≤ period_max, got {} and {}",
@@ -197,11 +215,16 @@ impl PlanSettings {
             || format!("need -π/2 ≤ q1_minus_min, got {}", Num(c.q1_minus_min)),
         )?;
         need(
-            c.q1_minus_max > c.q1_minus_min && c.q1_minus_max <= PI / 2.0,
+            c.q1_minus_max <= PI / 2.0,
             "constraints.q1_minus_max",
+            || format!("need q1_minus_max ≤ π/2, got {}", Num(c.q1_minus_max)),
+        )?;
+        need_pair(
+            c.q1_minus_max > c.q1_minus_min,
+            ["constraints.q1_minus_min", "constraints.q1_minus_max"],
             || {
                 format!(
-                    "need q1_minus_min < q1_minus_max ≤ π/2, got {} and {}",
+                    "need q1_minus_min < q1_minus_max, got {} and {}",
                     Num(c.q1_minus_min),
                     Num(c.q1_minus_max)
                 )
