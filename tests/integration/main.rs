@@ -11,6 +11,7 @@ mod cli_derive;
 mod cli_no_contact;
 mod cli_robust;
 mod cli_sweep;
+mod fuzz;
 mod layout;
 mod many_links;
 mod model_invariants;

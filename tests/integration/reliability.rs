@@ -231,3 +231,145 @@ fn a_non_finite_guess_is_named_as_such() {
     assert!(err.contains("must be finite"), "{err}");
     assert!(err.contains("q2"), "{err}");
 }
+
+fn config(dir: &Path, text: &str) -> PathBuf {
+    let p = dir.join("c.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn errors_name_the_file_the_key_and_the_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p");
+    // A model that cannot walk says so (not a step-length setting).
+    let (c, err) = run(flatwalk()
+        .args(["plan", "--model", "models/acrobot.model", "--out"])
+        .arg(&out));
+    assert_eq!(c, Some(1), "{err}");
+    assert!(
+        err.contains("no contact point") && err.contains("cannot walk"),
+        "{err}"
+    );
+    // A parameter the file's checks allow but that makes D singular names itself.
+    let cfg = config(dir.path(), "[model]\neps = 0\n");
+    let (c, err) = run(flatwalk()
+        .args(["plan", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out));
+    assert_eq!(c, Some(1), "{err}");
+    assert!(err.contains("eps = 0"), "{err}");
+    assert!(
+        err.contains("singular mass matrix") && err.contains("q2"),
+        "{err}"
+    );
+    // Cross-key checks blame the key the file set, at its line and column.
+    let cfg = config(dir.path(), "[constraints]\nperiod_min = 1e308\n");
+    let (c, err) = run(flatwalk()
+        .args(["plan", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out));
+    assert_eq!(c, Some(1), "{err}");
+    assert!(
+        err.contains("c.toml:2:14: bad setting `constraints.period_min`"),
+        "{err}"
+    );
+    // An absurd friction coefficient is refused at validation, in both tables.
+    for (text, key, col) in [
+        (
+            "[constraints]\nfriction = 1e308\n",
+            "constraints.friction",
+            12,
+        ),
+        (
+            "[collocation.constraints]\nfriction = 1e308\n",
+            "collocation.constraints.friction",
+            12,
+        ),
+    ] {
+        let cfg = config(dir.path(), text);
+        let (c, err) = run(flatwalk()
+            .args(["plan", "--config"])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(&out));
+        assert_eq!(c, Some(1), "{err}");
+        assert!(
+            err.contains(&format!("c.toml:2:{col}: bad setting `{key}`")),
+            "{err}"
+        );
+    }
+    assert!(!out.exists());
+    // An --out below a file names the file.
+    let (c, err) = run(flatwalk().args(["plan", "--out", "/dev/full/x"]));
+    assert_eq!(c, Some(1), "{err}");
+    assert!(err.contains("/dev/full is not a folder"), "{err}");
+    // Each option's error names that option only.
+    let (c, err) = run(flatwalk().args(["limit-cycle", "simplest_walker", "--dt", "5"]));
+    assert_eq!(c, Some(1), "{err}");
+    assert!(err.contains("--dt 5") && !err.contains("--tol"), "{err}");
+}
+
+#[cfg(unix)]
+#[test]
+fn help_that_cannot_be_written_is_an_error() {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = flatwalk().arg("--help").stdout(full).output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let o = flatwalk().arg("--help").output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("Exit codes"));
+}
+
+#[test]
+fn sweep_merge_errors_name_the_folder_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let not_a_sweep = dir.path().join("s1");
+    std::fs::create_dir(&not_a_sweep).unwrap();
+    let (c, err) = run(flatwalk()
+        .args(["sweep", "merge"])
+        .arg(&not_a_sweep)
+        .arg("--out")
+        .arg(dir.path().join("bad")));
+    assert_eq!(c, Some(1), "{err}");
+    assert!(!err.contains(".tmp-"), "{err}");
+    assert!(!dir.path().join("bad").exists());
+}
+
+#[test]
+fn too_many_jobs_are_clamped_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let (c, err) = bounded(
+        flatwalk()
+            .args(["sweep", "--vary", "eps=0.06:0.07:2", "--jobs", "100000"])
+            .args(["--set", "max_iter=12", "--set", "polish_iter=0"])
+            .args(["--set", "grid=16", "--set", "verify.factor=10", "--out"])
+            .arg(dir.path().join("s")),
+        Duration::from_secs(60),
+    );
+    assert!(matches!(c, Some(0) | Some(3)), "{err}");
+    assert!(err.contains("warning: --jobs 100000"), "{err}");
+}
+
+#[test]
+fn the_fall_message_shows_the_signed_angle_and_its_size() {
+    let e = cycles::hybrid::HybridError::Fell {
+        t: 0.5,
+        angle: -1.572,
+    };
+    let m = e.to_string();
+    assert!(
+        m.contains("q1 = -1.572") && m.contains("|q1| = 1.572"),
+        "{m}"
+    );
+}

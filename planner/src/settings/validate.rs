@@ -36,6 +36,21 @@ pub(crate) fn time_limit(t: f64, name: &'static str) -> Result<(), SettingsError
         )
     })
 }
+/// Largest friction coefficient accepted: the row is `|F_T| ≤ μ N`, and a
+/// μ this large is no constraint (rubber on concrete is about 1) while its
+/// products overflow (`1e308 · N` is not finite).
+pub const MAX_FRICTION: f64 = 100.0;
+
+/// `Err` naming `name` unless `μ ≤ MAX_FRICTION`.
+pub(crate) fn friction_cap(mu: f64, name: &'static str) -> Result<(), SettingsError> {
+    need(mu <= MAX_FRICTION, name, || {
+        format!(
+            "need friction ≤ {MAX_FRICTION} (a coefficient; leave it unset for no friction \
+             row), got {}",
+            Num(mu)
+        )
+    })
+}
 /// Most relaxed solves before a stage (`stages.swing_homotopy`,
 /// `stages.contact_homotopy`): each is a whole solve, so the count bounds
 /// the run's cost with `solver.max_time`.
@@ -259,6 +274,7 @@ impl PlanSettings {
             need(mu > 0.0, "constraints.friction", || {
                 format!("must be > 0, got {}", Num(mu))
             })?;
+            friction_cap(mu, "constraints.friction")?;
         }
         need(c.pass_margin >= 0.0, "constraints.pass_margin", || {
             format!("must be ≥ 0, got {}", Num(c.pass_margin))

@@ -91,6 +91,7 @@ impl CollocationSettings {
         }
         if let Some(mu) = c.friction {
             positive(mu, "collocation.constraints.friction")?;
+            crate::settings::validate::friction_cap(mu, "collocation.constraints.friction")?;
         }
         if let Some(m) = c.ydd_margin {
             need(
