@@ -169,7 +169,7 @@ impl Manifest {
 /// A folder being (re)used for `spec` must hold no sweep or the same one.
 pub fn check_folder(out: &Path, spec: &Spec) -> Result<(), SweepError> {
     if !out.join("sweep.json").exists() {
-        return Ok(());
+        return check_fresh(out);
     }
     let m = Manifest::read(out)?;
     match spec.difference(&m.spec) {
@@ -177,6 +177,37 @@ pub fn check_folder(out: &Path, spec: &Spec) -> Result<(), SweepError> {
         Some(d) => Err(SweepError::Mismatch {
             dir: out.to_path_buf(),
             reason: format!("holds another sweep ({d}); choose another --out"),
+        }),
+    }
+}
+
+/// A folder without `sweep.json` is a new sweep's only if it is empty (or
+/// holds what a run killed before writing `sweep.json` leaves: `points/` and
+/// the lock): a sweep writes `sweep.csv` and its maps in place, and a
+/// user's files of those names would be overwritten.
+fn check_fresh(out: &Path) -> Result<(), SweepError> {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(());
+    };
+    let mut foreign: Vec<String> = entries
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != ".sweep.lock" && n != "points")
+        .collect();
+    foreign.sort();
+    match foreign.first() {
+        None => Ok(()),
+        Some(first) => Err(SweepError::Mismatch {
+            dir: out.to_path_buf(),
+            reason: format!(
+                "is not a sweep folder (no sweep.json) and holds `{first}`{}; a sweep writes \
+                 sweep.csv, sweep.json and maps in place: choose an empty or new --out",
+                if foreign.len() > 1 {
+                    format!(" and {} more", foreign.len() - 1)
+                } else {
+                    String::new()
+                }
+            ),
         }),
     }
 }

@@ -373,3 +373,30 @@ fn the_fall_message_shows_the_signed_angle_and_its_size() {
         "{m}"
     );
 }
+
+#[test]
+fn a_sweep_into_a_folder_of_a_users_files_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("sweep.csv"), "my own table").unwrap();
+    let (c, err) = run(flatwalk()
+        .args([
+            "sweep",
+            "--vary",
+            "eps=0.06:0.07:2",
+            "--set",
+            "max_iter=12",
+            "--out",
+        ])
+        .arg(&out));
+    assert_eq!(c, Some(1), "{err}");
+    assert!(
+        err.contains("is not a sweep folder") && err.contains("sweep.csv"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("sweep.csv")).unwrap(),
+        "my own table"
+    );
+}
