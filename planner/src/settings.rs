@@ -326,7 +326,7 @@ pub enum SettingsError {
     },
     /// Two settings that contradict each other (`period_min ≤ period_max`):
     /// shown as the error of the pair's `name`, which
-    /// [`settings::source::locate`] swaps for `other` when the config sets
+    /// [`source::locate`] swaps for `other` when the config sets
     /// `other` and not `name` (so the error points at a line the user wrote).
     #[error("bad setting `{}`: {}", .0.name, .0.reason)]
     Conflict(Box<Conflict>),
