@@ -104,6 +104,7 @@ pub struct Interpreted {
     ground_reaction: Compiled,
     impact: Option<Compiled>,
     flat: Result<FlatTapes, String>,
+    pose: Option<Compiled>,
 }
 
 impl Interpreted {
@@ -139,7 +140,13 @@ impl Interpreted {
                 inverse: Compiled::new(&d, &inv),
             }
         });
+        let pose = d
+            .mechanism
+            .pose
+            .as_ref()
+            .map(|(ids, _)| Compiled::new(&d, ids));
         Interpreted {
+            pose,
             params: d.mechanism.params.clone(),
             mass: Compiled::new(&d, &dy.mass),
             bias: Compiled::new(&d, &dy.bias),
@@ -203,6 +210,10 @@ impl Model for Interpreted {
                 name: name.to_string(),
             }),
         }
+    }
+    fn nominal_pose(&self) -> Option<Vec<f64>> {
+        let p = self.pose.as_ref()?;
+        Some(p.eval::<f64>(&self.params, &[], &[], &[], &[]))
     }
     fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D> {
         assert_len("q", q, self.n());

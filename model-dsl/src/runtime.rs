@@ -73,6 +73,14 @@ pub trait Model: Sync {
         self.coordinates().len()
     }
 
+    /// The declared nominal pose (`pose q1 = …` in the model file; coordinates not
+    /// named are 0), the reference the planner's pre-impact configuration is chosen
+    /// closest to; `None` when the model declares none (the planner then scans the
+    /// first two coordinates with the others at 0).
+    fn nominal_pose(&self) -> Option<Vec<f64>> {
+        None
+    }
+
     /// Mass matrix `D(q)`, row-major `n × n`.
     fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D>;
     /// Velocity and gravity terms `h(q, q̇)` with `D q̈ + h = B u`.

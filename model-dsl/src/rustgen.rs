@@ -211,6 +211,15 @@ fn identity_fns(w: &mut String, d: &Derivation) {
         m.name
     );
     let _ = writeln!(w, "fn dof(&self) -> usize {{ {} }}", m.coords.len());
+    // Only a model with a `pose` overrides the default (`None`).
+    if let Some((ids, _)) = &m.pose {
+        let _ = writeln!(
+            w,
+            "fn nominal_pose(&self) -> Option<Vec<f64>> {{ type D = f64; let v: [D; {}] = {}; Some(v.to_vec()) }}",
+            ids.len(),
+            block(d, ids)
+        );
+    }
 }
 
 /// `mass_matrix`, `bias`, `input_map`, `kinetic_energy`, `potential_energy`.

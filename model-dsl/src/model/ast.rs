@@ -142,6 +142,16 @@ pub struct Relabel {
     pub span: Span,
 }
 
+/// `pose q1 = -0.15, q4 = pi + 0.3`: a nominal configuration (coordinates not named
+/// are 0), the planner's reference for the pre-impact pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pose {
+    /// `(coordinate, value)` pairs (values: parameters, constant lets, numbers, `pi`).
+    pub values: Vec<(Name, Expr)>,
+    /// The whole statement.
+    pub span: Span,
+}
+
 /// `flat y = q1 + eps*q2`: the declared flat output.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Flat {
@@ -186,4 +196,6 @@ pub struct ModelFile {
     pub relabel: Option<Relabel>,
     /// Declared flat output.
     pub flat: Option<Flat>,
+    /// Nominal pose (optional).
+    pub pose: Option<Pose>,
 }

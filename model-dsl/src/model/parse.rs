@@ -88,6 +88,7 @@ const STATEMENTS: &[&str] = &[
     "contact",
     "relabel",
     "flat",
+    "pose",
 ];
 
 struct Parser<'a> {
@@ -403,6 +404,22 @@ impl Parser<'_> {
                     span: Span::new(kw.span.start, self.pos),
                 });
             }
+            "pose" => {
+                once(self, m.pose.is_some())?;
+                let mut values = Vec::new();
+                loop {
+                    let c = self.ident("a coordinate name (`pose q1 = 0.1, q2 = pi`)")?;
+                    self.expect('=')?;
+                    values.push((c, self.expr()?));
+                    if !self.eat(',') {
+                        break;
+                    }
+                }
+                m.pose = Some(Pose {
+                    values,
+                    span: Span::new(kw.span.start, self.pos),
+                });
+            }
             "flat" => {
                 once(self, m.flat.is_some())?;
                 let name = self.ident("the flat output's name")?;
@@ -418,7 +435,7 @@ impl Parser<'_> {
                     kw.span,
                     format!(
                         "unknown statement `{other}`; expected one of model, coordinates, param, \
-                         let, gravity, point, body, input, spring, potential, damping, contact, relabel, flat"
+                         let, gravity, point, body, input, spring, potential, damping, contact, relabel, flat, pose"
                     ),
                 );
             }

@@ -69,6 +69,9 @@ pub struct Mechanism {
     pub flat: Option<(String, Id, Span)>,
     /// The `let`s, in declaration order (the compact report prints them as written).
     pub lets: Vec<LetDef>,
+    /// Declared nominal pose, one value per coordinate (0 where not named;
+    /// parameters only), and where; `None` if the file has no `pose`.
+    pub pose: Option<(Vec<Id>, Span)>,
 }
 
 /// A `let` as declared: what the user wrote and what it stands for.
@@ -467,6 +470,51 @@ impl Validator<'_> {
             }
             None => None,
         };
+        let pose = match &m.pose {
+            Some(p) => {
+                let mut vals: Vec<Option<Id>> = vec![None; m.coordinates.len()];
+                for (q, e) in &p.values {
+                    let idx = m
+                        .coordinates
+                        .iter()
+                        .position(|k| k.text == q.text)
+                        .ok_or_else(|| {
+                            self.err(
+                                q.span,
+                                format!(
+                                    "unknown coordinate `{}` in `pose` (the coordinates are {})",
+                                    q.text,
+                                    m.coordinates
+                                        .iter()
+                                        .map(|c| c.text.as_str())
+                                        .collect::<Vec<_>>()
+                                        .join(", ")
+                                ),
+                            )
+                        })?;
+                    if vals[idx].is_some() {
+                        return Err(self.err(q.span, format!("`{}` given twice in `pose`", q.text)));
+                    }
+                    let id = expand(
+                        arena,
+                        e,
+                        &consts,
+                        "a pose value (numbers, `pi`, parameters)",
+                        &names,
+                    )?;
+                    self.check_at_defaults(arena, id, &params, e.span, |x| {
+                        format!("`pose {}` = {x}", q.text)
+                    })?;
+                    vals[idx] = Some(id);
+                }
+                let vals = vals
+                    .into_iter()
+                    .map(|v| v.unwrap_or_else(|| arena.int(0)))
+                    .collect();
+                Some((vals, p.span))
+            }
+            None => None,
+        };
         Ok(Mechanism {
             file: self.file.to_string(),
             src: self.src.to_string(),
@@ -487,6 +535,7 @@ impl Validator<'_> {
             relabel_span,
             flat,
             lets: let_defs,
+            pose,
         })
     }
 

@@ -276,3 +276,83 @@ mod design_messages {
         assert!(e.contains("not allowed in a mass"), "{e}");
     }
 }
+
+/// biped2 with a `pose` line appended.
+fn biped2_posed(pose: &str) -> String {
+    format!("{}\n{pose}\n", crate::BIPED2_SOURCE)
+}
+
+/// The line (1-based) of the appended `pose` in [`biped2_posed`].
+fn pose_line() -> usize {
+    crate::BIPED2_SOURCE.matches('\n').count() + 2
+}
+
+#[test]
+fn pose_parses_validates_and_reaches_the_runtime() {
+    use crate::runtime::Model;
+    let m = crate::model::parse(
+        "t.model",
+        &biped2_posed("pose q1 = -0.1, q2 = pi + 2*eps"),
+        &mut Arena::new(),
+    )
+    .unwrap();
+    let p = m.pose.unwrap();
+    assert_eq!(
+        p.values
+            .iter()
+            .map(|(n, _)| n.text.as_str())
+            .collect::<Vec<_>>(),
+        ["q1", "q2"]
+    );
+    // Values are constants of the parameters; unnamed coordinates are 0.
+    let mut i =
+        crate::Interpreted::from_source("t.model", &biped2_posed("pose q2 = pi + 2*eps")).unwrap();
+    assert_eq!(
+        i.nominal_pose(),
+        Some(vec![0.0, std::f64::consts::PI + 0.14])
+    );
+    i.set_parameter("eps", 0.1).unwrap();
+    let p = i.nominal_pose().unwrap();
+    assert!((p[1] - (std::f64::consts::PI + 0.2)).abs() < 1e-15, "{p:?}");
+    // Without a `pose`, none.
+    let plain = crate::Interpreted::from_source("t.model", crate::BIPED2_SOURCE).unwrap();
+    assert_eq!(plain.nominal_pose(), None);
+}
+
+#[test]
+fn pose_errors_are_at_their_line_and_column() {
+    let l = pose_line();
+    let e = |pose: &str| {
+        crate::model::load("t.model", &biped2_posed(pose), &mut Arena::new())
+            .unwrap_err()
+            .to_string()
+    };
+    assert_eq!(
+        e("pose q1 = -0.1, q4 = 3.4"),
+        format!("t.model:{l}:17: unknown coordinate `q4` in `pose` (the coordinates are q1, q2)")
+    );
+    assert_eq!(
+        e("pose q1 = 0.1, q1 = 0.2"),
+        format!("t.model:{l}:16: `q1` given twice in `pose`")
+    );
+    assert!(
+        e("pose q1 = q2").starts_with(&format!(
+            "t.model:{l}:11: `q2` is a coordinate, not allowed in a pose value"
+        )),
+        "{}",
+        e("pose q1 = q2")
+    );
+    assert!(
+        e("pose q1 = sqrt(-1)").starts_with(&format!("t.model:{l}:11: `pose q1` = NaN")),
+        "{}",
+        e("pose q1 = sqrt(-1)")
+    );
+    assert_eq!(
+        e("pose q1 = 0.1\npose q2 = 3"),
+        format!("t.model:{}:1: `pose` may appear only once", l + 1)
+    );
+    assert_eq!(
+        e("pose q1 0.1"),
+        format!("t.model:{l}:9: expected `=`, found `0`")
+    );
+}

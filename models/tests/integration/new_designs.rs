@@ -29,6 +29,7 @@ fn agree(c: &impl Model, i: &Interpreted) {
     assert_eq!(c.input_map(), i.input_map());
     assert!(close(&[c.potential_energy(&q)], &[i.potential_energy(&q)]));
     assert_eq!(c.has_contact(), i.has_contact());
+    assert_eq!(c.nominal_pose(), i.nominal_pose());
     match (c.impact(&q, &dq), i.impact(&q, &dq)) {
         (Ok(a), Ok(b)) => {
             assert!(close(&a.q_plus, &b.q_plus));

@@ -170,7 +170,7 @@ pub fn start<M: Model>(
         .constraints
         .step_length
         .unwrap_or_else(|| 0.15 * guess::reach(model));
-    let q_minus = guess::pre_impact_configuration(model, step, &vec![0.0; n - 2])?;
+    let q_minus = guess::pre_impact_configuration(model, step)?;
     let imp = model
         .impact(&q_minus, &vec![0.0; n])
         .map_err(|e| GuessError::SingularImpact {
