@@ -400,3 +400,41 @@ fn a_sweep_into_a_folder_of_a_users_files_is_refused() {
         "my own table"
     );
 }
+
+/// Unmounts on drop (also when an assertion fails).
+struct Mounted(PathBuf);
+
+impl Drop for Mounted {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_mount_point_is_refused_before_the_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = dir.path().join("m");
+    std::fs::create_dir(&m).unwrap();
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "flatwalk-test"])
+        .arg(&m)
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !mounted {
+        // Needs the right to mount (root, as on the project's machines and CI).
+        eprintln!("a_mount_point_is_refused_before_the_work: cannot mount here; not checked");
+        return;
+    }
+    let _guard = Mounted(m.clone());
+    let (c, err) = simulate_into(&m);
+    assert_eq!(c, Some(1), "{err}");
+    assert!(err.contains("is a mount point"), "{err}");
+    // Nothing left beside it: no temporary set, no lock.
+    let left: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .collect();
+    assert_eq!(left, ["m"]);
+}
