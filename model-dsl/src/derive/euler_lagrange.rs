@@ -150,15 +150,7 @@ fn check_regular(arena: &mut Arena, m: &Mechanism, mass: &[Id]) -> Result<(), Di
         }
     }
     let (coords, pivot) = dependent.unwrap_or_default();
-    let names: Vec<&str> = coords.iter().map(|&i| m.coords[i].as_str()).collect();
-    let which = match names.as_slice() {
-        [one] => format!("coordinate {one} moves no mass or inertia of its own"),
-        many => format!(
-            "coordinates {} move no mass or inertia of their own (some combination of them \
-             moves nothing)",
-            many.join(", ")
-        ),
-    };
+    let which = super::regular::dependent(&m.coords, &coords);
     let det = if n <= super::impact::MAX_SYMBOLIC_DET {
         let det = super::calc::det(arena, mass, n);
         format!("; det D = {}", arena.display(det, Default::default()))

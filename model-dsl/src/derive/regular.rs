@@ -82,6 +82,25 @@ pub fn check_spd(a: &[f64], n: usize) -> Regularity {
     Regularity::Regular { min_pivot }
 }
 
+/// What a [`Regularity::Singular`] means in the model's terms, for both the
+/// derivation's and the run-time check's message.
+pub fn dependent(names: &[String], coords: &[usize]) -> String {
+    match coords {
+        [one] => format!(
+            "coordinate {} moves no mass or inertia of its own",
+            names[*one]
+        ),
+        many => format!(
+            "coordinates {} move no mass or inertia of their own (some combination of them \
+             moves nothing)",
+            many.iter()
+                .map(|&i| names[i].as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
 /// The run-time form of the check, on a model whose parameters may have been
 /// changed since its file was checked (`--set`, a config's `[model]`, a
 /// stage file): `D(q)` at five scattered configurations must be positive
@@ -96,16 +115,7 @@ pub fn check_model<M: crate::runtime::Model>(m: &M) -> Result<(), String> {
         match check_spd(&m.mass_matrix::<f64>(&q), n) {
             Regularity::Regular { .. } => return Ok(()),
             Regularity::NotFinite => last = Some("it is not finite".to_string()),
-            Regularity::Singular { coords, .. } => {
-                let c: Vec<&str> = coords.iter().map(|&i| names[i].as_str()).collect();
-                last = Some(match c.as_slice() {
-                    [one] => format!("coordinate {one} moves no mass or inertia of its own"),
-                    many => format!(
-                        "coordinates {} move no mass or inertia of their own",
-                        many.join(", ")
-                    ),
-                });
-            }
+            Regularity::Singular { coords, .. } => last = Some(dependent(&names, &coords)),
         }
     }
     Err(format!(

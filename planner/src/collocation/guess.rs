@@ -351,22 +351,10 @@ mod tests {
     /// from a scan, the others at 0, the most upright solution.
     fn legacy<M: Model>(model: &M, step: f64) -> Option<Vec<f64>> {
         let n = model.dof();
+        // The old method's Newton used the first two columns of the Jacobian.
         let res = |q: &[f64]| {
-            let mut jac = [[0.0; 2]; 2];
-            let mut val = [0.0; 2];
-            #[allow(clippy::needless_range_loop)]
-            for c in 0..2 {
-                let qd: Vec<Dual64> = q
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &v)| Dual64::new(v, if i == c { 1.0 } else { 0.0 }))
-                    .collect();
-                let p = model.swing_foot(&qd);
-                val = [p[0].re + step, p[1].re];
-                jac[0][c] = p[0].eps;
-                jac[1][c] = p[1].eps;
-            }
-            (val, jac)
+            let (val, jac) = residual(model, q, step);
+            (val, [[jac[0][0], jac[0][1]], [jac[1][0], jac[1][1]]])
         };
         let mut best: Option<(f64, Vec<f64>)> = None;
         let m = 24;
