@@ -1,27 +1,36 @@
 //! Controllers of the continuous phase, all generic over the scalar type so that
-//! the stride map's Jacobian differentiates through them.
+//! the stride map's Jacobian differentiates through them. Every planned
+//! controller takes its reference from a [`GaitRecord`] of any transcription
+//! (flat or collocation), through [`GaitTrajectory`].
 //!
 //! * `none`: `u = 0` (passive walkers).
-//! * `open-loop`: the planned `u_d(t)` from the flat inverse of the planned flat
-//!   output, `t` the time since the last impact.
-//! * `flat-tracking`: exact feedback linearisation through the flat output. With
-//!   `(y, ẏ, ÿ, y⁽³⁾)` of the current state (the model's `flat_derivatives`) the
-//!   input is the one the model's flat inverse gives for
+//! * `open-loop`: the planned `u_d(t)`, `t` the time since the last impact.
+//! * `flat-tracking` (flat gaits): exact feedback linearisation through the flat
+//!   output. With `(y, ẏ, ÿ, y⁽³⁾)` of the current state (the model's
+//!   `flat_derivatives`) the input is the one the model's flat inverse gives for
 //!   `y⁽⁴⁾ = v = y_d⁽⁴⁾ + Σᵢ kᵢ (y_d⁽ⁱ⁾ − y⁽ⁱ⁾)`, so the tracking error obeys
 //!   `e⁽⁴⁾ + k₃ e⁽³⁾ + k₂ ë + k₁ ė + k₀ e = 0` exactly (while `|ÿ| < 1`, the flat
 //!   inverse's domain for biped2).
+//! * `joint-tracking` (any actuated model): collocated partial feedback
+//!   linearisation of the actuated joints `y = Bᵀq` (`B` the input map, so
+//!   `Bᵀq` are the joint angles the inputs do work on). From `D q̈ + h = B u`,
+//!   `ÿ = Bᵀ D⁻¹ (B u − h)`; the input
+//!   `u = (Bᵀ D⁻¹ B)⁻¹ (v + Bᵀ D⁻¹ h)` with
+//!   `v = ÿ_d + k_d (ẏ_d − ẏ) + k_p (y_d − y)` gives `ë + k_d ė + k_p e = 0`
+//!   (`Bᵀ D⁻¹ B` is positive definite when `B` has full column rank). The
+//!   unactuated coordinates follow from the dynamics.
 //!
 //! The reference is indexed by **time since the last impact** and reset at every
 //! impact. Why time and not a phase variable: with time the closed loop is exactly
 //! the linear error dynamics above (a state-dependent phase would put the phase's
 //! own dynamics into the loop). The cost is that a late or early impact leaves a
 //! timing error for the next step; the multipliers measure it. Beyond the planned
-//! period `T` (a late impact) the
-//! reference is continued by its Taylor polynomial at `T` (constant `y_d⁽⁴⁾`).
+//! period `T` (a late impact) the reference continues ([`GaitTrajectory`]).
 
 use model_dsl::runtime::{Model, ModelError, Scalar};
 use num_dual::Dual64;
-use planner::gait::Trajectory;
+use planner::linalg;
+use planner::record::{GaitTrajectory, TrajectoryData, TrajectoryError};
 use serde::{Deserialize, Serialize};
 
 /// Which controller.
@@ -34,6 +43,8 @@ pub enum ControllerKind {
     OpenLoop,
     /// Exact linearisation through the flat output, tracking the planned `y_d`.
     FlatTracking,
+    /// Partial feedback linearisation of the actuated joints `Bᵀq`, tracking the plan.
+    JointTracking,
 }
 
 impl std::str::FromStr for ControllerKind {
@@ -43,8 +54,9 @@ impl std::str::FromStr for ControllerKind {
             "none" => Ok(Self::None),
             "open-loop" => Ok(Self::OpenLoop),
             "flat-tracking" => Ok(Self::FlatTracking),
+            "joint-tracking" => Ok(Self::JointTracking),
             other => Err(format!(
-                "unknown controller `{other}`; expected none, open-loop or flat-tracking"
+                "unknown controller `{other}`; expected none, open-loop, flat-tracking or joint-tracking"
             )),
         }
     }
@@ -74,50 +86,34 @@ impl Default for Gains {
     }
 }
 
-/// The planned flat-output reference over one step, with its Taylor continuation.
-#[derive(Clone, Debug)]
-pub struct Reference<D> {
-    trajectory: Trajectory<D>,
-    period: f64,
-    end: [D; 5],
+/// Gains `k_p, k_d` of the joint-tracking error dynamics `ë + k_d ė + k_p e = 0`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointGains {
+    /// Position gain `k_p`.
+    pub kp: f64,
+    /// Rate gain `k_d`.
+    pub kd: f64,
 }
 
-impl<D: Scalar> Reference<D> {
-    /// Wrap a planned trajectory.
-    pub fn new(trajectory: Trajectory<D>) -> Self {
-        let period = trajectory.period().re();
-        let end = trajectory.eval(D::from(1.0));
+impl JointGains {
+    /// The default for a gait of period `T`: both poles at `−8/T` (the
+    /// error shrinks by `e^{−8} ≈ 3e−4` over one step, whatever the model's
+    /// time unit).
+    pub fn default_for(period: f64) -> Self {
+        Self::from_pole(8.0 / period)
+    }
+
+    /// Both poles at `−p`: `(s + p)² = s² + 2p s + p²`.
+    pub fn from_pole(p: f64) -> Self {
         Self {
-            trajectory,
-            period,
-            end,
+            kp: p * p,
+            kd: 2.0 * p,
         }
-    }
-
-    /// `[y_d, ẏ_d, ÿ_d, y_d⁽³⁾, y_d⁽⁴⁾]` at time `t` since the impact.
-    pub fn at(&self, t: D) -> [D; 5] {
-        if t.re() <= self.period {
-            return self.trajectory.eval(t / self.period);
-        }
-        let d = t - self.period;
-        std::array::from_fn(|k| {
-            let mut acc = D::from(0.0);
-            let mut fac = D::from(1.0);
-            for j in 0..(5 - k) {
-                if j > 0 {
-                    fac = fac * d / (j as f64);
-                }
-                acc += self.end[k + j] * fac;
-            }
-            acc
-        })
-    }
-
-    /// Planned period `T`.
-    pub fn period(&self) -> f64 {
-        self.period
     }
 }
+
+/// The planned trajectory's reference for a controller in scalar `D`.
+pub type Reference<D> = GaitTrajectory<D>;
 
 /// A controller in scalar type `D`.
 #[derive(Clone, Debug)]
@@ -128,6 +124,8 @@ pub enum Controller<D> {
     OpenLoop(Reference<D>),
     /// Flat tracking of the reference with gains.
     FlatTracking(Reference<D>, Gains),
+    /// Joint tracking of the reference with gains.
+    JointTracking(Reference<D>, JointGains),
 }
 
 impl<D: Scalar> Controller<D> {
@@ -141,9 +139,12 @@ impl<D: Scalar> Controller<D> {
     ) -> Result<Vec<D>, ModelError> {
         match self {
             Controller::None => Ok(vec![D::from(0.0); model.inputs().len()]),
-            Controller::OpenLoop(r) => Ok(model.flat_inverse(&r.at(t))?.u),
+            Controller::OpenLoop(r) => r.input(model, t),
             Controller::FlatTracking(r, g) => {
-                let yd = r.at(t);
+                let yd = r.flat(t).ok_or_else(|| ModelError::NotFlat {
+                    model: model.name().to_string(),
+                    reason: "flat tracking needs a gait planned by the flat transcription".into(),
+                })?;
                 let y = model.flat_derivatives(q, dq)?;
                 let mut v = yd[4];
                 for i in 0..4 {
@@ -151,8 +152,67 @@ impl<D: Scalar> Controller<D> {
                 }
                 Ok(model.flat_inverse(&[y[0], y[1], y[2], y[3], v])?.u)
             }
+            Controller::JointTracking(r, g) => {
+                let d = r.jet(model, t)?;
+                joint_tracking(model, q, dq, &d.q, &d.dq, &d.ddq, g)
+            }
         }
     }
+}
+
+/// The joint-tracking input (module docs) at `(q, q̇)` for the desired
+/// `q_d, q̇_d, q̈_d`.
+fn joint_tracking<M: Model, D: Scalar>(
+    model: &M,
+    q: &[D],
+    dq: &[D],
+    qd: &[D],
+    dqd: &[D],
+    ddqd: &[D],
+    g: &JointGains,
+) -> Result<Vec<D>, ModelError> {
+    let n = q.len();
+    let b = model.input_map();
+    let nu = b.len() / n.max(1);
+    let singular = || ModelError::Singular {
+        what: format!("mass matrix of `{}` (joint tracking)", model.name()),
+    };
+    let dm = model.mass_matrix(q);
+    let h = model.bias(q, dq);
+    let bt = |v: &[D], j: usize| -> D {
+        let mut acc = D::from(0.0);
+        for i in 0..n {
+            let bij = b[i * nu + j];
+            if bij != 0.0 {
+                acc += v[i] * bij;
+            }
+        }
+        acc
+    };
+    // W = D⁻¹ B (columns), w = D⁻¹ h.
+    let mut cols = Vec::with_capacity(nu);
+    for j in 0..nu {
+        let col: Vec<D> = (0..n).map(|i| D::from(b[i * nu + j])).collect();
+        cols.push(linalg::solve(n, dm.clone(), col).ok_or_else(singular)?);
+    }
+    let w = linalg::solve(n, dm, h).ok_or_else(singular)?;
+    // A = Bᵀ W, r = v + Bᵀ w.
+    let mut a = vec![D::from(0.0); nu * nu];
+    let mut rhs = Vec::with_capacity(nu);
+    for i in 0..nu {
+        for (j, col) in cols.iter().enumerate() {
+            a[i * nu + j] = bt(col, i);
+        }
+        let e = bt(qd, i) - bt(q, i);
+        let de = bt(dqd, i) - bt(dq, i);
+        rhs.push(bt(ddqd, i) + de * g.kd + e * g.kp + bt(&w, i));
+    }
+    linalg::solve(nu, a, rhs).ok_or_else(|| ModelError::Singular {
+        what: format!(
+            "joint-space inertia Bᵀ D⁻¹ B of `{}` (its input map lacks full column rank)",
+            model.name()
+        ),
+    })
 }
 
 /// The same controller in `f64` (values) and `Dual64` (Jacobian passes).
@@ -173,15 +233,31 @@ impl Controllers {
         }
     }
 
-    /// Open-loop or flat-tracking controller from a planned gait on `model`.
+    /// A controller that uses the planned trajectory `data` on `model` (the
+    /// model its gait names, with its parameters): open loop, flat tracking
+    /// (flat gaits only) with `gains`, or joint tracking with `joint`.
     pub fn planned<M: Model>(
         model: &M,
         kind: ControllerKind,
-        gait: &crate::gait::PlannedGait,
+        data: &TrajectoryData,
         gains: Gains,
-    ) -> Result<Self, ModelError> {
-        let rf = Reference::new(gait.trajectory::<M, f64>(model)?);
-        let rd = Reference::new(gait.trajectory::<M, Dual64>(model)?);
+        joint: JointGains,
+    ) -> Result<Self, TrajectoryError> {
+        if kind == ControllerKind::None {
+            return Ok(Self::none());
+        }
+        let rf = GaitTrajectory::<f64>::new(model, data)?;
+        let rd = GaitTrajectory::<Dual64>::new(model, data)?;
+        if kind == ControllerKind::FlatTracking && rf.flat(0.0).is_none() {
+            return Err(TrajectoryError::Model(ModelError::NotFlat {
+                model: model.name().to_string(),
+                reason: format!(
+                    "flat tracking follows a flat output's plan; this gait was planned by {} \
+                     (use --controller joint-tracking or open-loop)",
+                    data.kind()
+                ),
+            }));
+        }
         Ok(match kind {
             ControllerKind::None => Self::none(),
             ControllerKind::OpenLoop => Self {
@@ -191,6 +267,10 @@ impl Controllers {
             ControllerKind::FlatTracking => Self {
                 f: Controller::FlatTracking(rf, gains),
                 d: Controller::FlatTracking(rd, gains),
+            },
+            ControllerKind::JointTracking => Self {
+                f: Controller::JointTracking(rf, joint),
+                d: Controller::JointTracking(rd, joint),
             },
         })
     }

@@ -88,6 +88,14 @@ impl PlannedGait {
         Ok(Self { stage, settings, x })
     }
 
+    /// The trajectory as a gait record holds it.
+    pub fn data(&self) -> planner::TrajectoryData {
+        planner::TrajectoryData::Flat {
+            settings: Box::new(self.settings.clone()),
+            x: self.x.clone(),
+        }
+    }
+
     /// The gait's basis.
     pub fn basis(&self) -> Basis {
         Basis::from_settings(&self.settings)

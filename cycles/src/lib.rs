@@ -30,7 +30,7 @@ pub mod search;
 pub mod shooting;
 pub mod stride;
 
-pub use control::{Controller, ControllerKind, Controllers, Gains};
+pub use control::{Controller, ControllerKind, Controllers, Gains, JointGains};
 pub use floquet::multipliers;
 pub use gait::PlannedGait;
 pub use hybrid::{HybridError, HybridOptions, Simulation, simulate};

@@ -1,14 +1,16 @@
 //! The stability of a planned gait as a planner reports it: the Floquet
 //! multipliers of the gait open loop (the planned `u(t)`, `t` since the last
-//! impact) and under flat tracking (default gains: the four error poles at −4),
-//! each found by Newton shooting from the planned post-impact state. The same
+//! impact), under flat tracking (flat gaits; default gains: the four error
+//! poles at −4) and under joint tracking (any gait; both poles at
+//! [`JointGains::default_for`] the period), each found by Newton shooting from
+//! the planned post-impact state. The same
 //! computation as `flatwalk stability STAGE.json` with its default options, so a
 //! plan's `stability.json`, its `stageK.json` and a sweep's rows agree with it.
 
-use crate::control::{ControllerKind, Controllers, Gains};
-use crate::gait::PlannedGait;
+use crate::control::{ControllerKind, Controllers, Gains, JointGains};
 use crate::shooting::{LimitCycle, ShootingOptions, Status, find_limit_cycle};
-use model_dsl::runtime::{Model, ModelError};
+use model_dsl::runtime::Model;
+use planner::record::{GaitTrajectory, TrajectoryData, TrajectoryError};
 use serde::Serialize;
 
 /// One multiplier as `{re, im}`.
@@ -79,48 +81,76 @@ impl Summary {
     }
 }
 
-/// One stage's multipliers under both controllers.
+/// One stage's multipliers under every controller that applies.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StageStability {
     /// Stage index.
     pub stage: usize,
     /// Open loop.
     pub open_loop: Summary,
-    /// Flat tracking with the default gains.
-    pub flat_tracking: Summary,
+    /// Flat tracking with the default gains (flat gaits only).
+    pub flat_tracking: Option<Summary>,
+    /// Joint tracking with the default gains.
+    pub joint_tracking: Summary,
 }
 
 impl StageStability {
-    /// Both searches for `gait` on `model`, with the default shooting options.
-    pub fn of<M: Model>(model: &M, gait: &PlannedGait) -> Result<Self, ModelError> {
+    /// Every search for the trajectory `data` (stage `stage`) on `model`,
+    /// with the default shooting options.
+    pub fn of<M: Model>(
+        model: &M,
+        stage: usize,
+        data: &TrajectoryData,
+    ) -> Result<Self, TrajectoryError> {
+        let flat = matches!(data, TrajectoryData::Flat { .. });
         Ok(Self {
-            stage: gait.stage,
-            open_loop: summary(model, gait, ControllerKind::OpenLoop)?,
-            flat_tracking: summary(model, gait, ControllerKind::FlatTracking)?,
+            stage,
+            open_loop: summary(model, data, ControllerKind::OpenLoop)?,
+            flat_tracking: if flat {
+                Some(summary(model, data, ControllerKind::FlatTracking)?)
+            } else {
+                None
+            },
+            joint_tracking: summary(model, data, ControllerKind::JointTracking)?,
         })
     }
 
-    /// Why one of the two radii is missing (`None` when both are there).
+    /// The feedback controller's search: flat tracking when the gait is
+    /// flat, else joint tracking.
+    pub fn tracking(&self) -> &Summary {
+        self.flat_tracking.as_ref().unwrap_or(&self.joint_tracking)
+    }
+
+    /// Why one of the radii is missing (`None` when all are there).
     pub fn note(&self) -> Option<String> {
-        let parts: Vec<String> = [
-            ("open loop", &self.open_loop),
-            ("flat tracking", &self.flat_tracking),
-        ]
-        .iter()
-        .filter_map(|(name, s)| Some(format!("{name}: no cycle ({})", s.why_not()?)))
-        .collect();
+        let mut all = vec![("open loop", &self.open_loop)];
+        if let Some(f) = &self.flat_tracking {
+            all.push(("flat tracking", f));
+        }
+        all.push(("joint tracking", &self.joint_tracking));
+        let parts: Vec<String> = all
+            .iter()
+            .filter_map(|(name, s)| Some(format!("{name}: no cycle ({})", s.why_not()?)))
+            .collect();
         (!parts.is_empty()).then(|| parts.join("; "))
     }
 }
 
-/// The search under one controller (default gains for flat tracking).
+/// The search under one controller (default gains).
 pub fn summary<M: Model>(
     model: &M,
-    gait: &PlannedGait,
+    data: &TrajectoryData,
     kind: ControllerKind,
-) -> Result<Summary, ModelError> {
-    let c = Controllers::planned(model, kind, gait, Gains::default())?;
-    let x0 = gait.post_impact(model)?;
+) -> Result<Summary, TrajectoryError> {
+    let r = GaitTrajectory::<f64>::new(model, data)?;
+    let c = Controllers::planned(
+        model,
+        kind,
+        data,
+        Gains::default(),
+        JointGains::default_for(r.period()),
+    )?;
+    let x0 = r.start();
     Ok(find_limit_cycle(model, &c, &x0, &ShootingOptions::default()).into())
 }
 
@@ -131,8 +161,10 @@ pub fn summary<M: Model>(
 pub struct StageFloquet {
     /// Open loop.
     pub floquet_open_loop: Option<Vec<Complex>>,
-    /// Flat tracking, poles at −4.
+    /// Flat tracking, poles at −4 (`null` for a gait that is not flat).
     pub floquet_tracking: Option<Vec<Complex>>,
+    /// Joint tracking, default gains.
+    pub floquet_joint_tracking: Option<Vec<Complex>>,
     /// Why one of them is missing.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub floquet_note: Option<String>,
@@ -143,7 +175,8 @@ impl StageFloquet {
     pub fn of(s: &StageStability) -> Self {
         Self {
             floquet_open_loop: s.open_loop.complex(),
-            floquet_tracking: s.flat_tracking.complex(),
+            floquet_tracking: s.flat_tracking.as_ref().and_then(Summary::complex),
+            floquet_joint_tracking: s.joint_tracking.complex(),
             floquet_note: s.note(),
         }
     }
@@ -153,6 +186,7 @@ impl StageFloquet {
         Self {
             floquet_open_loop: None,
             floquet_tracking: None,
+            floquet_joint_tracking: None,
             floquet_note: Some(why.to_string()),
         }
     }

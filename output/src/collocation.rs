@@ -1,8 +1,9 @@
-//! One collocation stage's files: `collocationK.csv` (the dense samples,
-//! columns named after the model's coordinates and inputs, numbers as
-//! `{:.10e}`, through the csv crate), `collocationK.json`
-//! ([`CollocationReport`] through serde, plus `figures`, the files drawn)
-//! and the figures `collocationK_{q,u,contact}`.
+//! One collocation stage's files, named as the flat transcription's are:
+//! `stageK.csv` (the dense samples, columns named after the model's
+//! coordinates and inputs, numbers as `{:.10e}`, through the csv crate),
+//! `stageK.json` ([`CollocationReport`] through serde, plus `figures`, the
+//! files drawn, and the caller's [`Extra`] keys: the gait record, the
+//! multipliers) and the figures `stageK_{q,u,contact}`.
 
 use crate::stage::{Extra, stage_json};
 use crate::{OutputError, atomic};
@@ -29,22 +30,23 @@ pub fn stage_csv(
     w.into_inner().map_err(|e| enc(&e.error().to_string()))
 }
 
-/// Write `collocationK.csv`, the figures and `collocationK.json` of stage
+/// Write `stageK.csv`, the figures and `stageK.json` (with `extra`) of stage
 /// `r` into `dir`; returns the file names written.
 pub fn write_stage(
     dir: &Path,
     plan: &CollocationPlan,
     r: &CollocationStageResult,
+    extra: &Extra,
 ) -> Result<Vec<String>, OutputError> {
     let k = r.stage;
-    let csv_name = format!("collocation{k}.csv");
+    let csv_name = format!("stage{k}.csv");
     atomic::write(&dir.join(&csv_name), &stage_csv(plan, r)?)?;
     let mut figs = Vec::new();
     for (stem, fig) in report::figures(plan, r) {
         figs.extend(atomic::write_figure(dir, &stem, &fig)?);
     }
-    let json_name = format!("collocation{k}.json");
-    let doc = stage_json(&CollocationReport::new(plan, r), &figs, &Extra::new())?;
+    let json_name = format!("stage{k}.json");
+    let doc = stage_json(&CollocationReport::new(plan, r), &figs, extra)?;
     atomic::write(&dir.join(&json_name), doc.as_bytes())?;
     let mut files = vec![csv_name, json_name];
     files.extend(figs);
@@ -83,8 +85,8 @@ mod tests {
             .collect();
         assert_eq!(lines[6], want.join(","));
         let dir = tempfile::tempdir().unwrap();
-        let files = write_stage(dir.path(), &plan, r).unwrap();
-        assert_eq!(files[..2], ["collocation1.csv", "collocation1.json"]);
+        let files = write_stage(dir.path(), &plan, r, &Extra::new()).unwrap();
+        assert_eq!(files[..2], ["stage1.csv", "stage1.json"]);
         assert_eq!(files.len(), 2 + 6);
         for f in &files {
             assert!(dir.path().join(f).is_file(), "{f}");

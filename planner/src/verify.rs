@@ -2,6 +2,7 @@
 //! `verify_factor ×` finer than the optimiser's, plus a forward simulation.
 //! A stage counts as feasible only if this passes.
 
+use crate::record::RowVerdict;
 use crate::gait;
 use crate::problem::step_length;
 use crate::samples::{self, Sample};
@@ -82,8 +83,40 @@ pub struct Verification {
     pub passed: bool,
     /// The failed checks, one line each.
     pub failures: Vec<String>,
+    /// Every check of the stage as a row (name, equation, worst, tolerance, verdict).
+    pub rows: Vec<RowVerdict>,
     /// Measured numbers.
     pub metrics: Metrics,
+}
+
+/// The rows checked so far and the failed ones' messages.
+#[derive(Default)]
+struct Checks {
+    rows: Vec<RowVerdict>,
+    failures: Vec<String>,
+}
+
+impl Checks {
+    /// Record `row`; if it failed, `what` says how.
+    fn check(&mut self, row: RowVerdict, what: String) {
+        if !row.passed {
+            self.failures.push(what);
+        }
+        self.rows.push(row);
+    }
+}
+
+fn dense_row(name: &str, eq: Option<&str>, worst: f64, tol: f64) -> RowVerdict {
+    RowVerdict::new(name, eq, "dense", worst, tol)
+}
+
+fn solution_row(name: &str, eq: Option<&str>, worst: f64, tol: f64) -> RowVerdict {
+    RowVerdict::new(name, eq, "solution", worst, tol)
+}
+
+/// A yes/no check as a row (worst `0` if it holds, `∞` if not).
+fn yes_no(name: &str, eq: Option<&str>, check: &str, ok: bool) -> RowVerdict {
+    RowVerdict::new(name, eq, check, if ok { 0.0 } else { f64::INFINITY }, 0.0)
 }
 
 /// Dense samples, simulation and verification of `x` as a `stage` gait:
@@ -100,25 +133,21 @@ pub fn verify<M: Model>(
     let (g, dense) = samples::dense(model, &basis, x, n)?;
     let sim = simulate::simulate(model, &g, &SimOptions::default())?;
     let m = metrics(model, stage, x, n, &g, &dense, &sim);
-    let mut failures = Vec::new();
-    let mut check = |ok: bool, what: String| {
-        if !ok {
-            failures.push(what);
-        }
-    };
-    check_every_stage(settings, stage, x, &m, &dense, &sim, &mut check);
+    let mut checks = Checks::default();
+    check_every_stage(settings, stage, x, &m, &dense, &sim, &mut checks);
     if stage.swing() {
-        check_swing(settings, &m, &mut check);
+        check_swing(settings, &m, &mut checks);
     }
     if stage.contact() {
-        check_contact(settings, &m, &sim, &mut check);
+        check_contact(settings, &m, &sim, &mut checks);
     }
     Ok((
         dense,
         sim,
         Verification {
-            passed: failures.is_empty(),
-            failures,
+            passed: checks.failures.is_empty(),
+            failures: checks.failures,
+            rows: checks.rows,
             metrics: m,
         },
     ))
@@ -227,19 +256,27 @@ fn check_every_stage(
     m: &Metrics,
     dense: &[Sample],
     sim: &SimResult,
-    check: &mut impl FnMut(bool, String),
+    checks: &mut Checks,
 ) {
     let (c, tol) = (&settings.constraints, settings.verify.tol);
     let finite = dense
         .iter()
         .all(|s| s.q.iter().chain(&s.dq).chain([&s.u]).all(|v| v.is_finite()));
-    check(finite, "states are not real (|ÿ| ≥ 1 somewhere)".into());
-    check(
-        m.max_ydd <= 1.0 - c.ydd_margin + tol,
+    checks.check(
+        yes_no("real_states", Some("40"), "dense", finite),
+        "states are not real (|ÿ| ≥ 1 somewhere)".into(),
+    );
+    checks.check(
+        dense_row(
+            "ydd_bound",
+            Some("40"),
+            m.max_ydd - (1.0 - c.ydd_margin),
+            tol,
+        ),
         format!("(40) max|ÿ| = {:.6} > {:.6}", m.max_ydd, 1.0 - c.ydd_margin),
     );
-    check(
-        m.node_residual <= tol,
+    checks.check(
+        solution_row("node_conditions", None, m.node_residual, tol),
         format!(
             "node conditions: max |y⁽ᵏ⁾ − node data| = {:.3e} > {tol:.0e}",
             m.node_residual
@@ -247,22 +284,28 @@ fn check_every_stage(
     );
     if let Some(q) = c.q1_minus_fixed {
         let got = x[gait::Q1_MINUS];
-        check(
-            (got - q).abs() <= tol,
+        checks.check(
+            solution_row("step_length", None, (got - q).abs(), tol),
             format!("step length: q1⁻ = {got:.6} ≠ {q}"),
         );
     }
     if let Some(v) = c.speed {
-        check(
-            (m.speed - v).abs() <= tol,
+        checks.check(
+            solution_row("speed", None, (m.speed - v).abs(), tol),
             format!("speed: L/T = {:.6} ≠ {v}", m.speed),
         );
     }
     if stage.has_objective() {
-        check(
-            m.sim_max_deviation <= SIM_TOL
-                && m.sim_period_error <= SIM_TOL
-                && m.sim_periodicity_error <= SIM_TOL,
+        let worst = m
+            .sim_max_deviation
+            .max(m.sim_period_error)
+            .max(m.sim_periodicity_error);
+        checks.check(
+            RowVerdict::new("simulation", None, "simulation", worst, SIM_TOL).passing(
+                m.sim_max_deviation <= SIM_TOL
+                    && m.sim_period_error <= SIM_TOL
+                    && m.sim_periodicity_error <= SIM_TOL,
+            ),
             format!(
                 "simulation: deviation {:.2e}, |t_impact − T| {:.2e}, periodicity {:.2e} (limit {SIM_TOL:.0e})",
                 m.sim_max_deviation, m.sim_period_error, m.sim_periodicity_error
@@ -270,25 +313,28 @@ fn check_every_stage(
         );
     }
     if stage.forward_stance() {
-        check(
-            m.max_dq1 <= tol,
+        checks.check(
+            dense_row("stance_rate", Some("38"), m.max_dq1, tol),
             format!("(38) max q̇1 = {:.3e} > 0", m.max_dq1),
         );
     }
     if let Some((t, why)) = &sim.stopped {
-        check(false, format!("re-simulation stopped at t = {t:.4}: {why}"));
+        checks.check(
+            yes_no("simulation_complete", None, "simulation", false),
+            format!("re-simulation stopped at t = {t:.4}: {why}"),
+        );
     }
 }
 
 /// (41) as meant: the swing leg moves back until `t_r`, then forward.
-fn check_swing(settings: &PlanSettings, m: &Metrics, check: &mut impl FnMut(bool, String)) {
+fn check_swing(settings: &PlanSettings, m: &Metrics, checks: &mut Checks) {
     let tol = settings.verify.tol;
-    check(
-        m.min_swing_rate >= -tol,
+    checks.check(
+        dense_row("swing_ahead", Some("41"), -m.min_swing_rate, tol),
         format!("(41) min φ̇ on [t_r, T] = {:.3e} < 0", m.min_swing_rate),
     );
-    check(
-        m.max_back_rate <= tol,
+    checks.check(
+        dense_row("swing_back", Some("41"), m.max_back_rate, tol),
         format!("(41) max φ̇ on [0, t_r] = {:.3e} > 0", m.max_back_rate),
     );
 }
@@ -299,42 +345,57 @@ fn check_contact(
     settings: &PlanSettings,
     m: &Metrics,
     sim: &SimResult,
-    check: &mut impl FnMut(bool, String),
+    checks: &mut Checks,
 ) {
     let (c, tol) = (&settings.constraints, settings.verify.tol);
-    check(
-        sim.early_contacts.is_empty(),
+    checks.check(
+        yes_no(
+            "no_early_contact",
+            None,
+            "simulation",
+            sim.early_contacts.is_empty(),
+        ),
         format!(
             "simulated swing foot touches down early at t = {:?}",
             sim.early_contacts
         ),
     );
-    check(
-        m.min_normal >= -tol,
+    checks.check(
+        dense_row("normal_force", Some("36"), -m.min_normal, tol),
         format!("(36) min N = {:.3e} < 0", m.min_normal),
     );
-    check(
-        m.min_h >= -tol,
+    checks.check(
+        dense_row("clearance", Some("37"), -m.min_h, tol),
         format!("(37) min h = {:.3e} < 0 (tolerance {tol:.0e})", m.min_h),
     );
-    check(
-        m.q_at_mid[0].abs() <= c.q1_mid_max,
+    checks.check(
+        solution_row(
+            "mid_stance",
+            Some("39"),
+            m.q_at_mid[0].abs() - c.q1_mid_max,
+            0.0,
+        ),
         format!("(39) |q_m1| = {:.3e}", m.q_at_mid[0]),
     );
-    check(
-        m.impulse[1] > 0.0,
+    checks.check(
+        solution_row("impact_impulse", None, -m.impulse[1], 0.0).passing(m.impulse[1] > 0.0),
         format!("impact normal impulse {:.3e} ≤ 0", m.impulse[1]),
     );
-    check(
-        m.lift_off_velocity >= -tol,
+    checks.check(
+        solution_row("lift_off", None, -m.lift_off_velocity, tol),
         format!(
             "trailing foot does not lift off (ż = {:.3e})",
             m.lift_off_velocity
         ),
     );
     if let Some(mu) = c.friction {
-        check(
-            m.required_friction <= mu + tol && m.impact_friction <= mu + tol,
+        checks.check(
+            solution_row(
+                "friction",
+                None,
+                m.required_friction.max(m.impact_friction) - mu,
+                tol,
+            ),
             format!(
                 "friction needs {:.3}/{:.3} > μ = {mu}",
                 m.required_friction, m.impact_friction

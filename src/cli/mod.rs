@@ -1,6 +1,7 @@
 //! Subcommands (clap derive) and the exit-code policy (see `main.rs`).
 
 pub mod derive;
+pub mod gaitfile;
 pub mod input;
 pub mod limit_cycle;
 pub mod outdir;

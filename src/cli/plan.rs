@@ -6,12 +6,13 @@
 //! stage table, and write CSV, JSON, figures (and, for the flat
 //! transcription, an animation) as one output set ([`super::outdir`]).
 
+use super::gaitfile;
 use super::outdir::Staged;
 use super::params::Source;
 use super::{CliError, Outcome};
 use crate::{out, outln};
 use model_dsl::runtime::Model;
-use planner::{PlanConfig, PlanSettings, Stage, Transcription};
+use planner::{GaitRecord, ModelRef, ModelSource, PlanConfig, PlanSettings, Stage, Transcription};
 use std::path::{Path, PathBuf};
 
 /// Transcription on the command line.
@@ -91,28 +92,39 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
             if let Some(src) = Source::embedded("biped2") {
                 src.check(&params)?;
             }
-            run_model(&m, "embedded, compiled", asked, &config, &args.out)
+            let src = Source::embedded("biped2")
+                .ok_or_else(|| CliError::Failed("no source for biped2".into()))?;
+            let r = gaitfile::model_ref(&m, ModelSource::Builtin { name: "biped2".into() }, &src);
+            run_model(&m, r, "embedded, compiled", asked, &config, &args.out)
         }
         // A built-in name (and no file of that name): the compiled model,
         // as `derive`, `simulate` and `limit-cycle` take it.
         Some(path) if !path.exists() && super::walker::is_builtin(path) => {
             let mut loaded = super::walker::load(path)?;
             let src = super::walker::source(path, &loaded)?;
+            let name = path.display().to_string();
             crate::with_model!(&mut loaded, m => {
                 set_params(m, &params)?;
                 src.check(&params)?;
-                run_model(&*m, "built-in, compiled", asked, &config, &args.out)
+                let r = gaitfile::model_ref(&*m, ModelSource::Builtin { name }, &src);
+                run_model(&*m, r, "built-in, compiled", asked, &config, &args.out)
             })
         }
         Some(path) => {
             let mut m = model_dsl::Interpreted::from_file(path)
                 .map_err(|e| CliError::Failed(e.to_string()))?;
             set_params(&mut m, &params)?;
+            let src = Source::file(path)?;
             if !params.is_empty() {
-                Source::file(path)?.check(&params)?;
+                src.check(&params)?;
             }
+            let source = ModelSource::File {
+                path: path.display().to_string(),
+            };
+            let r = gaitfile::model_ref(&m, source, &src);
             run_model(
                 &m,
+                r,
                 &format!("{}, interpreted", path.display()),
                 asked,
                 &config,
@@ -157,6 +169,7 @@ fn flat_reason<M: Model>(m: &M) -> Option<String> {
 
 fn run_model<M: Model>(
     model: &M,
+    model_ref: ModelRef,
     origin: &str,
     asked: Option<Transcription>,
     config: &PlanConfig,
@@ -220,8 +233,8 @@ fn run_model<M: Model>(
         }
     };
     match transcription {
-        Transcription::Flat => run_flat(model, &config.flat, out_dir),
-        Transcription::Collocation => run_collocation(model, config, out_dir),
+        Transcription::Flat => run_flat(model, model_ref, &config.flat, out_dir),
+        Transcription::Collocation => run_collocation(model, model_ref, config, out_dir),
     }
 }
 
@@ -234,6 +247,7 @@ fn name(t: Transcription) -> &'static str {
 
 fn run_collocation<M: Model>(
     model: &M,
+    model_ref: ModelRef,
     config: &PlanConfig,
     out_dir: &Path,
 ) -> Result<Outcome, CliError> {
@@ -259,8 +273,12 @@ fn run_collocation<M: Model>(
     let plan = collocation::plan(model, &s).map_err(|e| CliError::Failed(e.to_string()))?;
     out!("{}", output::collocation_table(&plan));
     outln!("total plan time {:.2}s", t0.elapsed().as_secs_f64());
+    let stab = super::plan_stability::collocation(model, &plan.stages)?;
     for r in &plan.stages {
-        output::collocation::write_stage(&out, &plan, r)
+        let rec = GaitRecord::from_collocation(model_ref.clone(), r);
+        let mut extra = super::plan_stability::stage_fields(&stab, r.stage);
+        gait_fields(&mut extra, &rec)?;
+        output::collocation::write_stage(&out, &plan, r, &extra)
             .map_err(|e| CliError::Failed(e.to_string()))?;
         for f in &r.verification.failures {
             outln!("  stage c{}: {f}", r.stage);
@@ -273,8 +291,11 @@ fn run_collocation<M: Model>(
             );
         }
     }
+    out!("{}", super::plan_stability::table(&stab));
+    let text = serde_json::to_string_pretty(&stab).map_err(|e| e.to_string())?;
+    output::write(&out.join("stability.json"), text.as_bytes()).map_err(|e| e.to_string())?;
     outln!(
-        "wrote {}/collocation*.{{csv,json,svg,png}}",
+        "wrote {}/stage*.{{csv,json,svg,png}}",
         staged.target().display()
     );
     staged.commit("plan")?;
@@ -288,6 +309,7 @@ fn run_collocation<M: Model>(
 /// The flat transcription's staged plan.
 fn run_flat<M: Model>(
     model: &M,
+    model_ref: ModelRef,
     settings: &PlanSettings,
     out_dir: &Path,
 ) -> Result<Outcome, CliError> {
@@ -327,7 +349,9 @@ fn run_flat<M: Model>(
     // (also written into that stage's `stageK.json`).
     let stab = super::plan_stability::stabilities(model, &results, settings)?;
     for r in &results {
-        let extra = super::plan_stability::stage_fields(&stab, r.stage.index());
+        let mut extra = super::plan_stability::stage_fields(&stab, r.stage.index());
+        let rec = GaitRecord::from_flat(model_ref.clone(), settings, r);
+        gait_fields(&mut extra, &rec)?;
         output::write_stage(&out, r, settings, &model.parameters(), &extra, true)
             .map_err(|e| e.to_string())?;
         for f in &r.verification.failures {
@@ -377,6 +401,14 @@ fn run_flat<M: Model>(
     } else {
         Outcome::NotVerified
     })
+}
+
+/// The `schema` and `gait` keys of a `stageK.json` ([`GaitRecord`]).
+fn gait_fields(extra: &mut output::Extra, rec: &GaitRecord) -> Result<(), CliError> {
+    let v = serde_json::to_value(rec).map_err(|e| CliError::Failed(e.to_string()))?;
+    extra.insert("schema".into(), serde_json::Value::from(planner::record::SCHEMA));
+    extra.insert("gait".into(), v);
+    Ok(())
 }
 
 /// What a stage stopped by its wall-clock limit prints.

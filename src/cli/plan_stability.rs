@@ -3,7 +3,7 @@
 //! (default gains, poles at −4), printed as a table and written as `stability.json`
 //! (computed by [`cycles::planned`]).
 
-use cycles::{PlannedGait, StageStability, Summary};
+use cycles::{StageStability, Summary};
 use model_dsl::runtime::Model;
 use planner::{PlanSettings, StageResult};
 
@@ -17,12 +17,31 @@ pub fn stabilities<M: Model>(
         .iter()
         .filter(|r| r.verification.passed)
         .map(|r| {
-            let g = PlannedGait {
-                stage: r.stage.index(),
-                settings: settings.clone(),
+            let data = planner::TrajectoryData::Flat {
+                settings: Box::new(settings.clone()),
                 x: r.x.clone(),
             };
-            StageStability::of(m, &g).map_err(|e| e.to_string())
+            StageStability::of(m, r.stage.index(), &data).map_err(|e| e.to_string())
+        })
+        .collect()
+}
+
+/// Multipliers of every verified collocation stage (open loop and joint tracking).
+pub fn collocation<M: Model>(
+    m: &M,
+    results: &[planner::collocation::CollocationStageResult],
+) -> Result<Vec<StageStability>, String> {
+    results
+        .iter()
+        .filter(|r| r.feasible())
+        .map(|r| {
+            let data = planner::TrajectoryData::Collocation {
+                scheme: r.layout.scheme,
+                intervals: r.layout.intervals,
+                reversal: r.layout.reversal,
+                x: r.x.clone(),
+            };
+            StageStability::of(m, r.stage, &data).map_err(|e| e.to_string())
         })
         .collect()
 }
@@ -51,14 +70,20 @@ fn radius(s: &Summary) -> String {
 /// The printed table.
 pub fn table(rows: &[StageStability]) -> String {
     let mut t = String::from(
-        "stability (largest |Floquet multiplier|; flat tracking: poles at -4, `flatwalk stability`):\n",
+        "stability (largest |Floquet multiplier|; flat tracking: poles at -4; joint tracking: poles at -8/T; `flatwalk stability`):\n",
     );
     for r in rows {
+        let flat = r
+            .flat_tracking
+            .as_ref()
+            .map(|f| format!(", flat tracking {}", radius(f)))
+            .unwrap_or_default();
         t.push_str(&format!(
-            "  stage {}: open loop {}, flat tracking {}\n",
+            "  stage {}{}: open loop {}{flat}, joint tracking {}\n",
+            if r.flat_tracking.is_some() { "" } else { "c" },
             r.stage,
             radius(&r.open_loop),
-            radius(&r.flat_tracking)
+            radius(&r.joint_tracking)
         ));
     }
     t
@@ -67,6 +92,7 @@ pub fn table(rows: &[StageStability]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cycles::PlannedGait;
 
     #[test]
     fn a_verified_stage_gets_its_multipliers_and_the_others_nothing() {
@@ -76,7 +102,7 @@ mod tests {
         .unwrap();
         let mut m = models::Biped2::default();
         m.set_parameter("eps", 0.07).unwrap();
-        let rows = [StageStability::of(&m, &gait).unwrap()];
+        let rows = [StageStability::of(&m, gait.stage, &gait.data()).unwrap()];
         let f = stage_fields(&rows, 4);
         let ol = f["floquet_open_loop"].as_array().unwrap();
         assert_eq!(ol.len(), 3);

@@ -1,4 +1,4 @@
-//! `flatwalk simulate MODEL|STAGE.json --steps N [--controller none|open-loop|flat-tracking]
+//! `flatwalk simulate MODEL|STAGE.json --steps N [--controller none|open-loop|flat-tracking|joint-tracking]
 //! [--perturb NAME=VALUE]… [--out DIR]`: hybrid simulation over many steps (continuous
 //! phase, impact event, impact map and relabelling; `cycles::simulate`). Prints one line
 //! per step with the step-to-step change of the post-impact state (→ 0 when the walker
@@ -11,7 +11,8 @@ use super::stability::GainArgs;
 use super::walker::{self, Loaded};
 use super::{CliError, Outcome};
 use crate::{outln, with_model};
-use cycles::{ControllerKind, Controllers, HybridOptions, PlannedGait, Simulation};
+use cycles::{ControllerKind, Controllers, HybridOptions, Simulation};
+use planner::{GaitTrajectory, TrajectoryData};
 use model_dsl::runtime::Model;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -24,8 +25,10 @@ pub enum ControllerArg {
     None,
     /// The planned `u(t)` (needs a STAGE.json).
     OpenLoop,
-    /// Flat tracking of the plan (needs a STAGE.json).
+    /// Flat tracking of the plan (needs a flat STAGE.json).
     FlatTracking,
+    /// Joint tracking of the plan (needs a STAGE.json).
+    JointTracking,
 }
 
 /// Arguments of `flatwalk simulate`.
@@ -39,7 +42,7 @@ pub struct SimulateArgs {
     /// Controller (default: none for a model, open-loop for a stage).
     #[arg(long, value_enum)]
     pub controller: Option<ControllerArg>,
-    /// Gains of flat tracking.
+    /// Gains of flat or joint tracking.
     #[command(flatten)]
     pub gains: GainArgs,
     /// Set a model parameter (repeatable; models only).
@@ -103,20 +106,17 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
                 "--set applies to models; a stage fixes its biped2".into(),
             ));
         }
-        let (gait, mut m) = walker::load_stage(&args.target)?;
+        let mut g = super::gaitfile::load(&args.target)?;
+        super::term::note(&g.describe());
         let kind = args.controller.unwrap_or(ControllerArg::OpenLoop);
-        go(
-            &mut m,
-            Some(&gait),
-            kind,
-            args,
-            staged.as_ref().map(Staged::path),
-        )?
+        with_model!(&mut g.model, m => {
+            go(m, Some(&g.data), kind, args, staged.as_ref().map(Staged::path))?
+        })
     } else {
         let kind = args.controller.unwrap_or(ControllerArg::None);
         if kind != ControllerArg::None {
             return Err(CliError::Failed(
-                "--controller open-loop and flat-tracking follow a planned gait: give a STAGE.json"
+                "--controller open-loop, flat-tracking and joint-tracking follow a planned gait: give a STAGE.json"
                     .into(),
             ));
         }
@@ -140,7 +140,7 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
 
 fn go<M: Model>(
     m: &mut M,
-    gait: Option<&PlannedGait>,
+    gait: Option<&TrajectoryData>,
     kind: ControllerArg,
     args: &SimulateArgs,
     out: Option<&Path>,
@@ -152,14 +152,13 @@ fn go<M: Model>(
                 ControllerArg::None => ControllerKind::None,
                 ControllerArg::OpenLoop => ControllerKind::OpenLoop,
                 ControllerArg::FlatTracking => ControllerKind::FlatTracking,
+                ControllerArg::JointTracking => ControllerKind::JointTracking,
             };
-            let c = Controllers::planned(m, kind, g, args.gains.gains()?)
-                .map_err(|e| fail(e.to_string()))?;
-            (
-                c,
-                kind,
-                Some(g.post_impact(m).map_err(|e| fail(e.to_string()))?),
-            )
+            let (c, _) = args.gains.controller(&*m, kind, g)?;
+            let start = GaitTrajectory::<f64>::new(&*m, g)
+                .map_err(|e| fail(e.to_string()))?
+                .start();
+            (c, kind, Some(start))
         }
         (None, _) => (Controllers::none(), ControllerKind::None, None),
     };

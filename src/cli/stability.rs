@@ -1,12 +1,16 @@
-//! `flatwalk stability STAGE.json --controller open-loop|flat-tracking [--pole P |
-//! --gains K0,K1,K2,K3] [--format text|json]`: the Floquet multipliers of a planned
-//! gait under its planned input (open loop, time since the last impact) or under
-//! flat tracking of its flat output (same JSON keys as `limit-cycle`).
+//! `flatwalk stability STAGE.json --controller open-loop|flat-tracking|joint-tracking
+//! [--pole P | --gains K…] [--format text|json]`: the Floquet multipliers of a
+//! planned gait of any model and transcription under its planned input (open
+//! loop, time since the last impact), under flat tracking of its flat output
+//! (flat gaits), or under joint tracking of its actuated joints (same JSON
+//! keys as `limit-cycle`).
 
+use super::gaitfile;
 use super::limit_cycle::{FormatArg, Report};
-use super::walker;
 use super::{CliError, Outcome};
-use cycles::{ControllerKind, Controllers, Gains, ShootingOptions};
+use crate::with_model;
+use cycles::{ControllerKind, Controllers, Gains, JointGains, ShootingOptions};
+use planner::{GaitTrajectory, TrajectoryData};
 use std::path::PathBuf;
 
 /// Controllers that use a planned gait.
@@ -14,8 +18,10 @@ use std::path::PathBuf;
 pub enum PlannedController {
     /// The planned `u(t)`, `t` since the last impact.
     OpenLoop,
-    /// Exact linearisation through the flat output, tracking the plan.
+    /// Exact linearisation through the flat output, tracking the plan (flat gaits).
     FlatTracking,
+    /// Partial feedback linearisation of the actuated joints `Bᵀq`, tracking the plan.
+    JointTracking,
 }
 
 impl From<PlannedController> for ControllerKind {
@@ -23,6 +29,7 @@ impl From<PlannedController> for ControllerKind {
         match c {
             PlannedController::OpenLoop => ControllerKind::OpenLoop,
             PlannedController::FlatTracking => ControllerKind::FlatTracking,
+            PlannedController::JointTracking => ControllerKind::JointTracking,
         }
     }
 }
@@ -30,53 +37,94 @@ impl From<PlannedController> for ControllerKind {
 /// Gain arguments shared with `simulate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct GainArgs {
-    /// Flat tracking: all four error poles at −P (gains of `(s + P)⁴`).
-    #[arg(
-        long,
-        value_name = "P",
-        default_value_t = 4.0,
-        conflicts_with = "gains"
-    )]
-    pub pole: f64,
-    /// Flat tracking: gains `k0,k1,k2,k3` on `e, ė, ë, e⁽³⁾` (instead of `--pole`).
-    #[arg(long, value_name = "K0,K1,K2,K3")]
+    /// Every error pole at −P: flat tracking `(s + P)⁴` (default P = 4),
+    /// joint tracking `(s + P)²` (default P = 8/T, T the planned period).
+    #[arg(long, value_name = "P", conflicts_with = "gains")]
+    pub pole: Option<f64>,
+    /// Gains instead of `--pole`: flat tracking `k0,k1,k2,k3` on `e, ė, ë, e⁽³⁾`;
+    /// joint tracking `kp,kd`.
+    #[arg(long, value_name = "K0,K1,K2,K3|KP,KD")]
     pub gains: Option<String>,
 }
 
 impl GainArgs {
-    /// The gains asked for.
+    fn pole(&self) -> Result<Option<f64>, CliError> {
+        match self.pole {
+            Some(p) if !(p > 0.0 && p.is_finite()) => Err(CliError::Failed(format!(
+                "--pole {p}: must be positive"
+            ))),
+            p => Ok(p),
+        }
+    }
+
+    fn numbers<const N: usize>(s: &str, what: &str) -> Result<[f64; N], CliError> {
+        let k: Vec<f64> = s
+            .split(',')
+            .map(|p| p.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+            .collect::<Option<_>>()
+            .ok_or_else(|| CliError::Failed(format!("--gains `{s}`: expected {what}")))?;
+        k.try_into()
+            .map_err(|_| CliError::Failed(format!("--gains `{s}`: expected {what}")))
+    }
+
+    /// The flat-tracking gains asked for.
     pub fn gains(&self) -> Result<Gains, CliError> {
         match &self.gains {
-            None => {
-                if !(self.pole > 0.0 && self.pole.is_finite()) {
-                    return Err(CliError::Failed(format!(
-                        "--pole {}: must be positive",
-                        self.pole
-                    )));
-                }
-                Ok(Gains::from_pole(self.pole))
-            }
+            None => Ok(Gains::from_pole(self.pole()?.unwrap_or(4.0))),
+            Some(s) => Ok(Gains {
+                k: Self::numbers::<4>(s, "four numbers k0,k1,k2,k3 (flat tracking)")?,
+            }),
+        }
+    }
+
+    /// The joint-tracking gains asked for, for a gait of period `period`.
+    pub fn joint(&self, period: f64) -> Result<JointGains, CliError> {
+        match &self.gains {
+            None => Ok(match self.pole()? {
+                Some(p) => JointGains::from_pole(p),
+                None => JointGains::default_for(period),
+            }),
             Some(s) => {
-                let k: Vec<f64> = s
-                    .split(',')
-                    .map(|p| p.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
-                    .collect::<Option<_>>()
-                    .ok_or_else(|| {
-                        CliError::Failed(format!("--gains `{s}`: expected four numbers"))
-                    })?;
-                let k: [f64; 4] = k.try_into().map_err(|_| {
-                    CliError::Failed(format!("--gains `{s}`: expected four numbers k0,k1,k2,k3"))
-                })?;
-                Ok(Gains { k })
+                let [kp, kd] = Self::numbers::<2>(s, "two numbers kp,kd (joint tracking)")?;
+                Ok(JointGains { kp, kd })
             }
         }
+    }
+
+    /// The controller of `kind` for the trajectory `data` on `m`, and its name
+    /// with the gains as printed.
+    pub fn controller<M: model_dsl::runtime::Model>(
+        &self,
+        m: &M,
+        kind: ControllerKind,
+        data: &TrajectoryData,
+    ) -> Result<(Controllers, String), CliError> {
+        let fail = |e: &dyn std::fmt::Display| CliError::Failed(e.to_string());
+        let period = GaitTrajectory::<f64>::new(m, data)
+            .map_err(|e| fail(&e))?
+            .period();
+        let (g, j) = match kind {
+            ControllerKind::FlatTracking => (self.gains()?, JointGains::default_for(period)),
+            ControllerKind::JointTracking => (Gains::default(), self.joint(period)?),
+            _ => (Gains::default(), JointGains::default_for(period)),
+        };
+        let c = Controllers::planned(m, kind, data, g, j).map_err(|e| fail(&e))?;
+        let name = match kind {
+            ControllerKind::FlatTracking => format!("flat-tracking (k = {:?})", g.k),
+            ControllerKind::JointTracking => {
+                format!("joint-tracking (kp = {:.4}, kd = {:.4})", j.kp, j.kd)
+            }
+            ControllerKind::OpenLoop => "open-loop".into(),
+            ControllerKind::None => "none".into(),
+        };
+        Ok((c, name))
     }
 }
 
 /// Arguments of `flatwalk stability`.
 #[derive(Debug, clap::Args)]
 pub struct StabilityArgs {
-    /// A planner stage result (`stageK.json` of `flatwalk plan`).
+    /// A planned gait (`stageK.json` of `flatwalk plan`, any model and transcription).
     pub stage: PathBuf,
     /// Which controller closes the loop.
     #[arg(long, value_enum)]
@@ -94,28 +142,26 @@ pub struct StabilityArgs {
 
 /// Run the subcommand.
 pub fn run(args: &StabilityArgs) -> Result<Outcome, CliError> {
-    let (gait, m) = walker::load_stage(&args.stage)?;
-    let kind: ControllerKind = args.controller.into();
-    let ctrl = Controllers::planned(&m, kind, &gait, args.gains.gains()?)
-        .map_err(|e| CliError::Failed(format!("{}: {e}", args.stage.display())))?;
-    let guess = gait
-        .post_impact(&m)
-        .map_err(|e| CliError::Failed(format!("{}: {e}", args.stage.display())))?;
     if !(1e-4..=0.1).contains(&args.dt) {
         return Err(CliError::Failed(format!(
             "--dt {} must be in [1e-4, 0.1]",
             args.dt
         )));
     }
-    let mut opts = ShootingOptions::default();
-    opts.hybrid.dt = args.dt;
-    let lc = cycles::find_limit_cycle(&m, &ctrl, &guess, &opts);
-    let name = match kind {
-        ControllerKind::OpenLoop => "open-loop".to_string(),
-        _ => {
-            let g = args.gains.gains()?;
-            format!("flat-tracking (k = {:?})", g.k)
-        }
+    let mut g = gaitfile::load(&args.stage)?;
+    super::term::note(&g.describe());
+    let at = |e: &dyn std::fmt::Display| {
+        CliError::Failed(format!("{}: {e}", args.stage.display()))
     };
-    Report::new(&m, &name, lc).print(args.format)
+    let kind: ControllerKind = args.controller.into();
+    with_model!(&mut g.model, m => {
+        let (ctrl, name) = args.gains.controller(&*m, kind, &g.data).map_err(|e| at(&e))?;
+        let guess = GaitTrajectory::<f64>::new(&*m, &g.data)
+            .map_err(|e| at(&e))?
+            .start();
+        let mut opts = ShootingOptions::default();
+        opts.hybrid.dt = args.dt;
+        let lc = cycles::find_limit_cycle(&*m, &ctrl, &guess, &opts);
+        Report::new(&*m, &name, lc).print(args.format)
+    })
 }

@@ -51,16 +51,21 @@ pub fn is_builtin(arg: &Path) -> bool {
         .is_some_and(|n| EMBEDDED.split(", ").any(|b| b == n))
 }
 
+/// The compiled model of a built-in name.
+pub fn builtin(name: &str) -> Option<Loaded> {
+    match name {
+        "biped2" => Some(Loaded::Biped2(Default::default())),
+        "biped2_dim" => Some(Loaded::Biped2Dim(Default::default())),
+        "compass" => Some(Loaded::Compass(Default::default())),
+        "simplest_walker" => Some(Loaded::SimplestWalker(Default::default())),
+        "compass_slope" => Some(Loaded::CompassSlope(Default::default())),
+        _ => None,
+    }
+}
+
 /// A compiled model by name, else a `.model` file (interpreted).
 pub fn load(arg: &Path) -> Result<Loaded, CliError> {
-    let by_name = match arg.to_str() {
-        Some("biped2") => Some(Loaded::Biped2(Default::default())),
-        Some("biped2_dim") => Some(Loaded::Biped2Dim(Default::default())),
-        Some("compass") => Some(Loaded::Compass(Default::default())),
-        Some("simplest_walker") => Some(Loaded::SimplestWalker(Default::default())),
-        Some("compass_slope") => Some(Loaded::CompassSlope(Default::default())),
-        _ => None,
-    };
+    let by_name = arg.to_str().and_then(builtin);
     match by_name {
         Some(m) if !arg.exists() => Ok(m),
         _ => {

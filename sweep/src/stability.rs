@@ -9,7 +9,7 @@
 //! `flatwalk stability points/NNNN/stageK.json` computes them on demand).
 
 use crate::point::PointResult;
-use cycles::{PlannedGait, StageFloquet, StageStability};
+use cycles::{StageFloquet, StageStability};
 use model_dsl::runtime::Model;
 use planner::{PlanSettings, Stage};
 
@@ -29,14 +29,13 @@ pub fn of_point<M: Model>(model: &M, settings: &PlanSettings, r: &PointResult) -
         .iter()
         .filter(|s| s.stage == Stage::Final && s.verification.passed)
         .map(|s| {
-            let g = PlannedGait {
-                stage: s.stage.index(),
-                settings: settings.clone(),
+            let data = planner::TrajectoryData::Flat {
+                settings: Box::new(settings.clone()),
                 x: s.x.clone(),
             };
             (
-                g.stage,
-                StageStability::of(model, &g).map_err(|e| e.to_string()),
+                s.stage.index(),
+                StageStability::of(model, s.stage.index(), &data).map_err(|e| e.to_string()),
             )
         })
         .collect();
@@ -74,7 +73,7 @@ impl PointStability {
             Some((_, Err(e))) => RowFigures::none(&format!("cycle computation failed: {e}")),
             Some((_, Ok(s))) => RowFigures {
                 open_loop_rho: s.open_loop.radius().unwrap_or(f64::NAN),
-                tracking_rho: s.flat_tracking.radius().unwrap_or(f64::NAN),
+                tracking_rho: s.tracking().radius().unwrap_or(f64::NAN),
                 note: s.note().unwrap_or_default(),
             },
         }

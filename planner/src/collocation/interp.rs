@@ -11,6 +11,19 @@ use super::dynamics;
 use super::layout::{Layout, PointVars, Scheme};
 use model_dsl::runtime::Model;
 
+/// Coordinates, their rates and accelerations, and inputs at one time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Jet<D> {
+    /// Coordinates `q`.
+    pub q: Vec<D>,
+    /// `q̇ = dq/dt`.
+    pub dq: Vec<D>,
+    /// `q̈ = d²q/dt²`.
+    pub ddq: Vec<D>,
+    /// Inputs `u`.
+    pub u: Vec<D>,
+}
+
 /// A solution's points with their dynamics, ready to interpolate.
 #[derive(Clone, Debug)]
 pub struct Interpolant {
@@ -123,6 +136,66 @@ impl Interpolant {
                 (z, u)
             }
         }
+    }
+
+    /// The coordinates' trajectory and its first two derivatives, and the
+    /// input, at `t` in any scalar type (a dual `t` differentiates through
+    /// the time): `q(t)` is the state interpolant's coordinate part, `q̇` and
+    /// `q̈` are its exact derivatives (one interpolant, not the velocity
+    /// part's own). Outside `[0, T]` the first or last interval's
+    /// polynomials continue.
+    pub fn jet<D: model_dsl::runtime::Scalar>(&self, t: D) -> Jet<D> {
+        let n = self.layout.dof;
+        let (k, _) = self.locate(t.re().clamp(0.0, self.period));
+        let (t0, h) = self.interval(k);
+        let tau = t - t0;
+        let s = tau / h;
+        let a = self.layout.node(k);
+        let mut j = Jet {
+            q: Vec::with_capacity(n),
+            dq: Vec::with_capacity(n),
+            ddq: Vec::with_capacity(n),
+            u: Vec::new(),
+        };
+        match self.layout.scheme {
+            Scheme::HermiteSimpson => {
+                let (za, fa, ua) = &self.pts[a];
+                let (_, fm, um) = &self.pts[a + 1];
+                let (_, fb, ub) = &self.pts[a + 2];
+                for i in 0..n {
+                    let c2 = 0.5 * (-3.0 * fa[i] + 4.0 * fm[i] - fb[i]) / h;
+                    let c3 = (2.0 * fa[i] - 4.0 * fm[i] + 2.0 * fb[i]) / (3.0 * h * h);
+                    j.q.push(tau * (tau * (tau * c3 + c2) + fa[i]) + za[i]);
+                    j.dq.push(tau * (tau * (3.0 * c3) + 2.0 * c2) + fa[i]);
+                    j.ddq.push(tau * (6.0 * c3) + 2.0 * c2);
+                }
+                let la = (s - 0.5) * (s - 1.0) * 2.0;
+                let lm = s * (s - 1.0) * (-4.0);
+                let lb = s * (s - 0.5) * 2.0;
+                j.u = (0..ua.len())
+                    .map(|i| la * ua[i] + lm * um[i] + lb * ub[i])
+                    .collect();
+            }
+            Scheme::Trapezoid => {
+                let (za, fa, ua) = &self.pts[a];
+                let (_, fb, ub) = &self.pts[a + 1];
+                for i in 0..n {
+                    let c2 = 0.5 * (fb[i] - fa[i]) / h;
+                    j.q.push(tau * (tau * c2 + fa[i]) + za[i]);
+                    j.dq.push(tau * (2.0 * c2) + fa[i]);
+                    j.ddq.push(D::from(2.0 * c2));
+                }
+                j.u = (0..ua.len())
+                    .map(|i| (-s + 1.0) * ua[i] + s * ub[i])
+                    .collect();
+            }
+        }
+        j
+    }
+
+    /// The post-impact state `z(0) = (q⁺, q̇⁺)` (the first point).
+    pub fn start(&self) -> &[f64] {
+        &self.pts[0].0
     }
 
     /// The dense grid: every interval cut into `m` pieces (nodes included once).

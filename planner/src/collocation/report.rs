@@ -141,7 +141,7 @@ pub fn figures(plan: &CollocationPlan, r: &CollocationStageResult) -> Vec<(Strin
         .with_hline(0.0, "0");
     vec![
         (
-            format!("collocation{k}_q"),
+            format!("stage{k}_q"),
             Figure::new(
                 format!("{} stage c{k}: coordinates and rates", plan.model),
                 vec![q, dq],
@@ -149,11 +149,11 @@ pub fn figures(plan: &CollocationPlan, r: &CollocationStageResult) -> Vec<(Strin
             ),
         ),
         (
-            format!("collocation{k}_u"),
+            format!("stage{k}_u"),
             Figure::new(format!("{} stage c{k}: inputs", plan.model), vec![u], 1),
         ),
         (
-            format!("collocation{k}_contact"),
+            format!("stage{k}_contact"),
             Figure::new(
                 format!(
                     "{} stage c{k}: contact point and ground reaction",
