@@ -4,7 +4,8 @@
 //! against the value pass.
 
 use cycles::{
-    ControllerKind, Controllers, Gains, HybridOptions, PlannedGait, stride, stride_jacobian,
+    ControllerKind, Controllers, Gains, HybridOptions, JointGains, PlannedGait, stride,
+    stride_jacobian,
 };
 use model_dsl::runtime::Model;
 use std::time::Instant;
@@ -62,7 +63,14 @@ fn main() {
     let b = models::Biped2::default();
     let x = g.post_impact(&b).unwrap();
     for kind in [ControllerKind::OpenLoop, ControllerKind::FlatTracking] {
-        let c = Controllers::planned(&b, kind, &g, Gains::default()).unwrap();
+        let c = Controllers::planned(
+            &b,
+            kind,
+            &g.data(),
+            Gains::default(),
+            JointGains::from_pole(4.0),
+        )
+        .unwrap();
         case(&format!("biped2 {kind:?}"), &b, &c, &x);
     }
 }

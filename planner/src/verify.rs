@@ -2,9 +2,9 @@
 //! `verify_factor ×` finer than the optimiser's, plus a forward simulation.
 //! A stage counts as feasible only if this passes.
 
-use crate::record::RowVerdict;
 use crate::gait;
 use crate::problem::step_length;
+use crate::record::RowVerdict;
 use crate::samples::{self, Sample};
 use crate::settings::PlanSettings;
 use crate::simulate::{self, SimOptions, SimResult};
@@ -341,12 +341,7 @@ fn check_swing(settings: &PlanSettings, m: &Metrics, checks: &mut Checks) {
 
 /// The final stage's contact checks: no early touch-down, (36), (37), (39),
 /// impact validity and friction.
-fn check_contact(
-    settings: &PlanSettings,
-    m: &Metrics,
-    sim: &SimResult,
-    checks: &mut Checks,
-) {
+fn check_contact(settings: &PlanSettings, m: &Metrics, sim: &SimResult, checks: &mut Checks) {
     let (c, tol) = (&settings.constraints, settings.verify.tol);
     checks.check(
         yes_no(

@@ -94,7 +94,13 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
             }
             let src = Source::embedded("biped2")
                 .ok_or_else(|| CliError::Failed("no source for biped2".into()))?;
-            let r = gaitfile::model_ref(&m, ModelSource::Builtin { name: "biped2".into() }, &src);
+            let r = gaitfile::model_ref(
+                &m,
+                ModelSource::Builtin {
+                    name: "biped2".into(),
+                },
+                &src,
+            );
             run_model(&m, r, "embedded, compiled", asked, &config, &args.out)
         }
         // A built-in name (and no file of that name): the compiled model,
@@ -406,7 +412,10 @@ fn run_flat<M: Model>(
 /// The `schema` and `gait` keys of a `stageK.json` ([`GaitRecord`]).
 fn gait_fields(extra: &mut output::Extra, rec: &GaitRecord) -> Result<(), CliError> {
     let v = serde_json::to_value(rec).map_err(|e| CliError::Failed(e.to_string()))?;
-    extra.insert("schema".into(), serde_json::Value::from(planner::record::SCHEMA));
+    extra.insert(
+        "schema".into(),
+        serde_json::Value::from(planner::record::SCHEMA),
+    );
     extra.insert("gait".into(), v);
     Ok(())
 }

@@ -50,9 +50,9 @@ pub struct GainArgs {
 impl GainArgs {
     fn pole(&self) -> Result<Option<f64>, CliError> {
         match self.pole {
-            Some(p) if !(p > 0.0 && p.is_finite()) => Err(CliError::Failed(format!(
-                "--pole {p}: must be positive"
-            ))),
+            Some(p) if !(p > 0.0 && p.is_finite()) => {
+                Err(CliError::Failed(format!("--pole {p}: must be positive")))
+            }
             p => Ok(p),
         }
     }
@@ -150,9 +150,7 @@ pub fn run(args: &StabilityArgs) -> Result<Outcome, CliError> {
     }
     let mut g = gaitfile::load(&args.stage)?;
     super::term::note(&g.describe());
-    let at = |e: &dyn std::fmt::Display| {
-        CliError::Failed(format!("{}: {e}", args.stage.display()))
-    };
+    let at = |e: &dyn std::fmt::Display| CliError::Failed(format!("{}: {e}", args.stage.display()));
     let kind: ControllerKind = args.controller.into();
     with_model!(&mut g.model, m => {
         let (ctrl, name) = args.gains.controller(&*m, kind, &g.data).map_err(|e| at(&e))?;

@@ -35,12 +35,92 @@ fn compass_by_collocation_ends_verified() {
         "{stdout}"
     );
     assert!(stdout.contains("feasible (verified)"), "{stdout}");
-    let csv = std::fs::read_to_string(out.join("collocation1.csv")).unwrap();
+    let csv = std::fs::read_to_string(out.join("stage1.csv")).unwrap();
     assert!(
         csv.starts_with("t,q1,q2,dq1,dq2,ddq1,ddq2,u,"),
         "{}",
         &csv[..80]
     );
+}
+
+/// plan → stability (open loop, joint tracking) → simulate on a model that is
+/// not flat, through the gait file alone; a changed model file, a flat
+/// controller on a collocation gait and a schema-1 collocation file are one
+/// clear error each.
+#[test]
+fn a_collocation_gait_goes_through_stability_and_simulate() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("walker.model");
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/compass.model"),
+    )
+    .unwrap();
+    std::fs::write(&model, &text).unwrap();
+    let out = dir.path().join("out");
+    let (m, o) = (model.to_str().unwrap(), out.to_str().unwrap());
+    let (code, stdout, stderr) = flatwalk(&["plan", "--model", m, "--out", o]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    // The plan prints both controllers' multipliers of the verified stages.
+    assert!(stdout.contains("stage c1: open loop"), "{stdout}");
+    assert!(stdout.contains("joint tracking"), "{stdout}");
+    let gait = out.join("stage1.json");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&gait).unwrap()).unwrap();
+    assert_eq!(doc["schema"], 2);
+    assert_eq!(doc["gait"]["trajectory"]["kind"], "collocation");
+    assert_eq!(doc["gait"]["model"]["source"]["path"], m);
+    assert_eq!(doc["gait"]["verified"], true);
+    assert!(
+        doc["floquet_open_loop"].is_array(),
+        "{}",
+        doc["floquet_note"]
+    );
+    let g = gait.to_str().unwrap();
+    let radius = |controller: &str| -> f64 {
+        let (code, stdout, stderr) = flatwalk(&[
+            "stability",
+            g,
+            "--controller",
+            controller,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(code, 0, "{controller}: {stdout}\n{stderr}");
+        assert!(stderr.contains("collocation; verified"), "{stderr}");
+        let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+        assert_eq!(v["status"], "converged", "{v}");
+        v["spectral_radius"].as_f64().unwrap()
+    };
+    // The same open-loop radius as the plan wrote.
+    let ol = doc["floquet_open_loop"][0].clone();
+    let want = ol["re"].as_f64().unwrap().hypot(ol["im"].as_f64().unwrap());
+    assert!((radius("open-loop") - want).abs() < 1e-6 * want);
+    assert!(radius("joint-tracking").is_finite());
+    let (code, stdout, stderr) = flatwalk(&["simulate", g, "--steps", "2"]);
+    assert!(code == 0 || code == 3, "{stdout}\n{stderr}");
+    assert!(stdout.contains("controller OpenLoop"), "{stdout}");
+    let (code, _, e) = flatwalk(&["stability", g, "--controller", "flat-tracking"]);
+    assert_eq!(code, 1);
+    assert!(e.contains("joint-tracking"), "{e}");
+    // A schema-1 collocation file (no `gait`): named as such.
+    let old = dir.path().join("old.json");
+    std::fs::write(&old, r#"{"transcription": "collocation", "stage": 1}"#).unwrap();
+    let (code, _, e) = flatwalk(&[
+        "stability",
+        old.to_str().unwrap(),
+        "--controller",
+        "open-loop",
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        e.contains("no `gait` object") && e.contains("schema 1"),
+        "{e}"
+    );
+    // The model file changed since: refused, naming it.
+    std::fs::write(&model, format!("{text}\n# edited\n")).unwrap();
+    let (code, _, e) = flatwalk(&["stability", g, "--controller", "open-loop"]);
+    assert_eq!(code, 1);
+    assert!(e.contains("changed since this gait was planned"), "{e}");
 }
 
 #[test]

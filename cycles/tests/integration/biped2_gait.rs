@@ -3,8 +3,8 @@
 //! loop (stable; a perturbed walker returns to the cycle).
 
 use cycles::{
-    ControllerKind, Controllers, Gains, HybridOptions, LimitCycle, PlannedGait, ShootingOptions,
-    Status, find_limit_cycle, simulate,
+    ControllerKind, Controllers, Gains, HybridOptions, JointGains, LimitCycle, PlannedGait,
+    ShootingOptions, Status, find_limit_cycle, simulate,
 };
 use model_dsl::runtime::Model;
 
@@ -25,7 +25,8 @@ fn cycle(
 ) -> (models::Biped2, Controllers, LimitCycle, Vec<f64>) {
     let g = gait();
     let m = model(&g);
-    let ctrl = Controllers::planned(&m, kind, &g, gains).unwrap();
+    let ctrl =
+        Controllers::planned(&m, kind, &g.data(), gains, JointGains::from_pole(4.0)).unwrap();
     let x0 = g.post_impact(&m).unwrap();
     let lc = find_limit_cycle(&m, &ctrl, &x0, &ShootingOptions::default());
     assert_eq!(lc.status, Status::Converged, "{}", lc.message);
@@ -79,7 +80,14 @@ fn flat_tracking_is_stable_and_recovers() {
     assert!(d[5] < 1e-6, "{d:?}");
     // The same push open loop: the walker leaves the cycle (it grows ×4 per step
     // until it falls or the steps stop being steps).
-    let ol = Controllers::planned(&m, ControllerKind::OpenLoop, &gait(), Gains::default()).unwrap();
+    let ol = Controllers::planned(
+        &m,
+        ControllerKind::OpenLoop,
+        &gait().data(),
+        Gains::default(),
+        JointGains::from_pole(4.0),
+    )
+    .unwrap();
     let sim = simulate(&m, &ol, &z, 6, &HybridOptions::default(), 0);
     let grew = sim
         .steps

@@ -3,6 +3,7 @@
 //! the monomorphised code each). Add a test file here and name it below.
 
 mod biped2_gait;
+mod joint_tracking;
 mod planned_report;
 mod simplest_walker;
 mod stride_map;

@@ -3,8 +3,8 @@
 //! `stageK.json` keys, and an honest note when no cycle is found.
 
 use cycles::{
-    ControllerKind, Controllers, Gains, PlannedGait, ShootingOptions, StageFloquet, StageStability,
-    Status, find_limit_cycle,
+    ControllerKind, Controllers, Gains, JointGains, PlannedGait, ShootingOptions, StageFloquet,
+    StageStability, Status, find_limit_cycle,
 };
 use model_dsl::runtime::Model;
 
@@ -21,17 +21,30 @@ fn model() -> models::Biped2 {
 #[test]
 fn report_matches_the_direct_search_and_its_json_keys() {
     let (m, g) = (model(), gait());
-    let s = StageStability::of(&m, &g).unwrap();
+    let s = StageStability::of(&m, g.stage, &g.data()).unwrap();
     for (kind, got) in [
         (ControllerKind::OpenLoop, &s.open_loop),
-        (ControllerKind::FlatTracking, &s.flat_tracking),
+        (
+            ControllerKind::FlatTracking,
+            s.flat_tracking.as_ref().unwrap(),
+        ),
     ] {
-        let c = Controllers::planned(&m, kind, &g, Gains::from_pole(4.0)).unwrap();
+        let c = Controllers::planned(
+            &m,
+            kind,
+            &g.data(),
+            Gains::from_pole(4.0),
+            JointGains::from_pole(4.0),
+        )
+        .unwrap();
         let lc = find_limit_cycle(&m, &c, &g.post_impact(&m).unwrap(), &Default::default());
         assert_eq!(got.multipliers, lc.multipliers);
         assert_eq!(got.radius(), Some(lc.spectral_radius));
     }
-    assert!(s.open_loop.radius().unwrap() > 1.0 && s.flat_tracking.radius().unwrap() < 1.0);
+    assert!(
+        s.open_loop.radius().unwrap() > 1.0
+            && s.flat_tracking.as_ref().unwrap().radius().unwrap() < 1.0
+    );
     assert_eq!(s.note(), None);
     let v = serde_json::to_value(StageFloquet::of(&s)).unwrap();
     let ol = v["floquet_open_loop"].as_array().unwrap();
@@ -52,8 +65,15 @@ fn no_cycle_is_a_note_not_a_number() {
     let mut m = model();
     m.set_parameter("eps", 0.01).unwrap();
     let g = gait();
-    let s = StageStability::of(&m, &g).unwrap();
-    let c = Controllers::planned(&m, ControllerKind::OpenLoop, &g, Gains::default()).unwrap();
+    let s = StageStability::of(&m, g.stage, &g.data()).unwrap();
+    let c = Controllers::planned(
+        &m,
+        ControllerKind::OpenLoop,
+        &g.data(),
+        Gains::default(),
+        JointGains::from_pole(4.0),
+    )
+    .unwrap();
     let lc = find_limit_cycle(
         &m,
         &c,
@@ -63,7 +83,7 @@ fn no_cycle_is_a_note_not_a_number() {
     assert_eq!(lc.status, Status::NotConverged, "{}", lc.message);
     assert_eq!(s.open_loop.status, lc.status);
     assert_eq!(s.open_loop.radius(), None);
-    assert!(s.flat_tracking.radius().unwrap() < 1.0);
+    assert!(s.flat_tracking.as_ref().unwrap().radius().unwrap() < 1.0);
     let note = s.note().unwrap();
     assert!(
         note.starts_with("open loop: no cycle (not-converged at residual"),

@@ -3,8 +3,8 @@
 //! the short-period (unstable) gait of the simplest walker.
 
 use cycles::{
-    ControllerKind, Controllers, Gains, HybridOptions, PlannedGait, ShootingOptions, Status,
-    find_limit_cycle, stride, stride_jacobian,
+    ControllerKind, Controllers, Gains, HybridOptions, JointGains, PlannedGait, ShootingOptions,
+    Status, find_limit_cycle, stride, stride_jacobian,
 };
 use model_dsl::runtime::Model;
 use std::f64::consts::PI;
@@ -70,7 +70,14 @@ fn exact_jacobian_matches_finite_differences() {
     // biped2 under flat tracking: the derivative goes through the controller.
     let g = PlannedGait::from_json(include_str!("fixtures/biped2_stage4.json")).unwrap();
     let b = models::Biped2::default();
-    let c = Controllers::planned(&b, ControllerKind::FlatTracking, &g, Gains::default()).unwrap();
+    let c = Controllers::planned(
+        &b,
+        ControllerKind::FlatTracking,
+        &g.data(),
+        Gains::default(),
+        JointGains::from_pole(4.0),
+    )
+    .unwrap();
     let mut x = g.post_impact(&b).unwrap();
     x[2] += 0.003;
     x[1] -= 0.002;

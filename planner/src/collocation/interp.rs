@@ -138,12 +138,13 @@ impl Interpolant {
         }
     }
 
-    /// The coordinates' trajectory and its first two derivatives, and the
-    /// input, at `t` in any scalar type (a dual `t` differentiates through
-    /// the time): `q(t)` is the state interpolant's coordinate part, `q̇` and
-    /// `q̈` are its exact derivatives (one interpolant, not the velocity
-    /// part's own). Outside `[0, T]` the first or last interval's
-    /// polynomials continue.
+    /// The coordinates, their rates and accelerations, and the input at `t`
+    /// in any scalar type (a dual `t` differentiates through the time): `q`
+    /// and `q̇` are the state interpolant's two parts ([`Interpolant::eval`]),
+    /// `q̈ = d q̇/dt` (the quadratic through the dynamics' `q̈` at the points,
+    /// so it equals the dynamics there). `q̇` equals `dq/dt` at the points
+    /// and to the scheme's order between them. Outside `[0, T]` the first or
+    /// last interval's polynomials continue.
     pub fn jet<D: model_dsl::runtime::Scalar>(&self, t: D) -> Jet<D> {
         let n = self.layout.dof;
         let (k, _) = self.locate(t.re().clamp(0.0, self.period));
@@ -162,12 +163,16 @@ impl Interpolant {
                 let (za, fa, ua) = &self.pts[a];
                 let (_, fm, um) = &self.pts[a + 1];
                 let (_, fb, ub) = &self.pts[a + 2];
-                for i in 0..n {
+                for i in 0..2 * n {
                     let c2 = 0.5 * (-3.0 * fa[i] + 4.0 * fm[i] - fb[i]) / h;
                     let c3 = (2.0 * fa[i] - 4.0 * fm[i] + 2.0 * fb[i]) / (3.0 * h * h);
-                    j.q.push(tau * (tau * (tau * c3 + c2) + fa[i]) + za[i]);
-                    j.dq.push(tau * (tau * (3.0 * c3) + 2.0 * c2) + fa[i]);
-                    j.ddq.push(tau * (6.0 * c3) + 2.0 * c2);
+                    let z = tau * (tau * (tau * c3 + c2) + fa[i]) + za[i];
+                    if i < n {
+                        j.q.push(z);
+                    } else {
+                        j.dq.push(z);
+                        j.ddq.push(tau * (tau * (3.0 * c3) + 2.0 * c2) + fa[i]);
+                    }
                 }
                 let la = (s - 0.5) * (s - 1.0) * 2.0;
                 let lm = s * (s - 1.0) * (-4.0);
@@ -179,11 +184,15 @@ impl Interpolant {
             Scheme::Trapezoid => {
                 let (za, fa, ua) = &self.pts[a];
                 let (_, fb, ub) = &self.pts[a + 1];
-                for i in 0..n {
+                for i in 0..2 * n {
                     let c2 = 0.5 * (fb[i] - fa[i]) / h;
-                    j.q.push(tau * (tau * c2 + fa[i]) + za[i]);
-                    j.dq.push(tau * (2.0 * c2) + fa[i]);
-                    j.ddq.push(D::from(2.0 * c2));
+                    let z = tau * (tau * c2 + fa[i]) + za[i];
+                    if i < n {
+                        j.q.push(z);
+                    } else {
+                        j.dq.push(z);
+                        j.ddq.push(tau * (2.0 * c2) + fa[i]);
+                    }
                 }
                 j.u = (0..ua.len())
                     .map(|i| (-s + 1.0) * ua[i] + s * ub[i])

@@ -62,9 +62,10 @@ impl<D: Scalar> GaitTrajectory<D> {
                 let layout = data
                     .layout(model.dof(), model.inputs().len())?
                     .expect("a collocation record has a layout");
-                let ip = Interpolant::new(model, layout, x).ok_or_else(|| ModelError::Singular {
-                    what: format!("mass matrix of `{}` on the planned points", model.name()),
-                })?;
+                let ip =
+                    Interpolant::new(model, layout, x).ok_or_else(|| ModelError::Singular {
+                        what: format!("mass matrix of `{}` on the planned points", model.name()),
+                    })?;
                 Ok(Self::Collocation(Box::new(ip)))
             }
         }

@@ -129,7 +129,6 @@ impl TrajectoryData {
     }
 }
 
-
 /// How the solver ended.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SolverRecord {
