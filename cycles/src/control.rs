@@ -19,6 +19,9 @@
 //!   `v = ÿ_d + k_d (ẏ_d − ẏ) + k_p (y_d − y)` gives `ë + k_d ė + k_p e = 0`
 //!   (`Bᵀ D⁻¹ B` is positive definite when `B` has full column rank). The
 //!   unactuated coordinates follow from the dynamics.
+//! * `virtual-constraints` (any actuated model, a gait along which the phase
+//!   moves one way): the actuated joints as functions of a phase instead of
+//!   time ([`crate::virtual_constraints`]).
 //!
 //! The reference is indexed by **time since the last impact** and reset at every
 //! impact. Why time and not a phase variable: with time the closed loop is exactly
@@ -30,6 +33,7 @@
 use model_dsl::runtime::{Model, ModelError, Scalar};
 use num_dual::Dual64;
 use planner::linalg;
+use crate::virtual_constraints::{PhaseError, VirtualConstraints};
 use planner::record::{GaitTrajectory, TrajectoryData, TrajectoryError};
 use serde::{Deserialize, Serialize};
 
@@ -45,6 +49,8 @@ pub enum ControllerKind {
     FlatTracking,
     /// Partial feedback linearisation of the actuated joints `Bᵀq`, tracking the plan.
     JointTracking,
+    /// Virtual constraints `Bᵀq = h_d(θ)` from the plan, phase θ (hybrid zero dynamics).
+    VirtualConstraints,
 }
 
 impl std::str::FromStr for ControllerKind {
@@ -55,8 +61,10 @@ impl std::str::FromStr for ControllerKind {
             "open-loop" => Ok(Self::OpenLoop),
             "flat-tracking" => Ok(Self::FlatTracking),
             "joint-tracking" => Ok(Self::JointTracking),
+            "virtual-constraints" => Ok(Self::VirtualConstraints),
             other => Err(format!(
-                "unknown controller `{other}`; expected none, open-loop, flat-tracking or joint-tracking"
+                "unknown controller `{other}`; expected none, open-loop, flat-tracking, \
+                 joint-tracking or virtual-constraints"
             )),
         }
     }
@@ -126,6 +134,19 @@ pub enum Controller<D> {
     FlatTracking(Reference<D>, Gains),
     /// Joint tracking of the reference with gains.
     JointTracking(Reference<D>, JointGains),
+    /// Virtual constraints from the reference.
+    VirtualConstraints(Box<VirtualConstraints<D>>),
+}
+
+/// Why a planned controller could not be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// The gait's trajectory could not be built on the model.
+    #[error(transparent)]
+    Trajectory(#[from] TrajectoryError),
+    /// The gait has no monotone phase.
+    #[error(transparent)]
+    Phase(#[from] PhaseError),
 }
 
 impl<D: Scalar> Controller<D> {
@@ -156,6 +177,7 @@ impl<D: Scalar> Controller<D> {
                 let d = r.jet(model, t)?;
                 joint_tracking(model, q, dq, &d.q, &d.dq, &d.ddq, g)
             }
+            Controller::VirtualConstraints(v) => v.input(model, q, dq),
         }
     }
 }
@@ -235,28 +257,29 @@ impl Controllers {
 
     /// A controller that uses the planned trajectory `data` on `model` (the
     /// model its gait names, with its parameters): open loop, flat tracking
-    /// (flat gaits only) with `gains`, or joint tracking with `joint`.
+    /// (flat gaits only) with `gains`, or joint tracking or virtual
+    /// constraints (phase: the first coordinate) with `joint`.
     pub fn planned<M: Model>(
         model: &M,
         kind: ControllerKind,
         data: &TrajectoryData,
         gains: Gains,
         joint: JointGains,
-    ) -> Result<Self, TrajectoryError> {
+    ) -> Result<Self, ControlError> {
         if kind == ControllerKind::None {
             return Ok(Self::none());
         }
         let rf = GaitTrajectory::<f64>::new(model, data)?;
         let rd = GaitTrajectory::<Dual64>::new(model, data)?;
         if kind == ControllerKind::FlatTracking && rf.flat(0.0).is_none() {
-            return Err(TrajectoryError::Model(ModelError::NotFlat {
+            return Err(ControlError::Trajectory(TrajectoryError::Model(ModelError::NotFlat {
                 model: model.name().to_string(),
                 reason: format!(
                     "flat tracking follows a flat output's plan; this gait was planned by {} \
                      (use --controller joint-tracking or open-loop)",
                     data.kind()
                 ),
-            }));
+            })));
         }
         Ok(match kind {
             ControllerKind::None => Self::none(),
@@ -272,6 +295,20 @@ impl Controllers {
                 f: Controller::JointTracking(rf, joint),
                 d: Controller::JointTracking(rd, joint),
             },
+            ControllerKind::VirtualConstraints => {
+                let c = crate::virtual_constraints::default_phase(model);
+                Self {
+                    f: Controller::VirtualConstraints(Box::new(VirtualConstraints::new(
+                        model,
+                        rf,
+                        c.clone(),
+                        joint,
+                    )?)),
+                    d: Controller::VirtualConstraints(Box::new(VirtualConstraints::new(
+                        model, rd, c, joint,
+                    )?)),
+                }
+            }
         })
     }
 }

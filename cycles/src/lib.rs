@@ -11,7 +11,10 @@
 //! * [`shooting`]: Newton's method on `P(x) − x`, with an honest status.
 //! * [`floquet`]: the multipliers, eigenvalues of `P`'s Jacobian restricted to the
 //!   post-impact surface.
-//! * [`control`]: the controllers (none, open-loop planned input, flat tracking).
+//! * [`control`]: the controllers (none, open-loop planned input, flat tracking, joint
+//!   tracking, virtual constraints).
+//! * [`virtual_constraints`]: the planned gait as virtual constraints of a phase, and its
+//!   `δ_zero²`.
 //! * [`gait`]: a planned gait read from a planner stage (`stageK.json`).
 //! * [`search`]: a passive cycle with no guess (a grid of post-impact starts built
 //!   from the model, walked passively, Newton from the best; continuation in the slope).
@@ -29,8 +32,10 @@ pub mod planned;
 pub mod search;
 pub mod shooting;
 pub mod stride;
+pub mod virtual_constraints;
 
-pub use control::{Controller, ControllerKind, Controllers, Gains, JointGains};
+pub use control::{ControlError, Controller, ControllerKind, Controllers, Gains, JointGains};
+pub use virtual_constraints::{PhaseError, VirtualConstraints, delta_zero_squared};
 pub use floquet::multipliers;
 pub use gait::PlannedGait;
 pub use hybrid::{HybridError, HybridOptions, Simulation, simulate};

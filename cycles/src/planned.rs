@@ -7,7 +7,7 @@
 //! computation as `flatwalk stability STAGE.json` with its default options, so a
 //! plan's `stability.json`, its `stageK.json` and a sweep's rows agree with it.
 
-use crate::control::{ControllerKind, Controllers, Gains, JointGains};
+use crate::control::{ControlError, ControllerKind, Controllers, Gains, JointGains};
 use crate::shooting::{LimitCycle, ShootingOptions, Status, find_limit_cycle};
 use model_dsl::runtime::Model;
 use planner::record::{GaitTrajectory, TrajectoryData, TrajectoryError};
@@ -92,6 +92,15 @@ pub struct StageStability {
     pub flat_tracking: Option<Summary>,
     /// Joint tracking with the default gains.
     pub joint_tracking: Summary,
+    /// Virtual constraints (phase: the first coordinate) with the joint
+    /// gains; `None` when the phase is not monotone along the gait.
+    pub virtual_constraints: Option<Summary>,
+    /// The restricted Poincaré map's multiplier `δ_zero²` (one degree of
+    /// underactuation, a monotone phase).
+    pub delta_zero_sq: Option<f64>,
+    /// Why there are no virtual constraints.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phase_note: Option<String>,
 }
 
 impl StageStability {
@@ -101,8 +110,20 @@ impl StageStability {
         model: &M,
         stage: usize,
         data: &TrajectoryData,
-    ) -> Result<Self, TrajectoryError> {
+    ) -> Result<Self, ControlError> {
         let flat = matches!(data, TrajectoryData::Flat { .. });
+        let (virtual_constraints, delta_zero_sq, phase_note) =
+            match summary(model, data, ControllerKind::VirtualConstraints) {
+                Ok(s) => {
+                    let tr = GaitTrajectory::<f64>::new(model, data)?;
+                    let c = crate::virtual_constraints::default_phase(model);
+                    let d = crate::virtual_constraints::delta_zero_squared(model, &tr, &c)
+                        .map_err(TrajectoryError::from)?;
+                    (Some(s), d, None)
+                }
+                Err(ControlError::Phase(e)) => (None, None, Some(e.to_string())),
+                Err(e) => return Err(e),
+            };
         Ok(Self {
             stage,
             open_loop: summary(model, data, ControllerKind::OpenLoop)?,
@@ -112,6 +133,9 @@ impl StageStability {
                 None
             },
             joint_tracking: summary(model, data, ControllerKind::JointTracking)?,
+            virtual_constraints,
+            delta_zero_sq,
+            phase_note,
         })
     }
 
@@ -128,10 +152,16 @@ impl StageStability {
             all.push(("flat tracking", f));
         }
         all.push(("joint tracking", &self.joint_tracking));
-        let parts: Vec<String> = all
+        if let Some(v) = &self.virtual_constraints {
+            all.push(("virtual constraints", v));
+        }
+        let mut parts: Vec<String> = all
             .iter()
             .filter_map(|(name, s)| Some(format!("{name}: no cycle ({})", s.why_not()?)))
             .collect();
+        if let Some(p) = &self.phase_note {
+            parts.push(format!("virtual constraints: {p}"));
+        }
         (!parts.is_empty()).then(|| parts.join("; "))
     }
 }
@@ -141,7 +171,7 @@ pub fn summary<M: Model>(
     model: &M,
     data: &TrajectoryData,
     kind: ControllerKind,
-) -> Result<Summary, TrajectoryError> {
+) -> Result<Summary, ControlError> {
     let r = GaitTrajectory::<f64>::new(model, data)?;
     let c = Controllers::planned(
         model,
@@ -165,6 +195,10 @@ pub struct StageFloquet {
     pub floquet_tracking: Option<Vec<Complex>>,
     /// Joint tracking, default gains.
     pub floquet_joint_tracking: Option<Vec<Complex>>,
+    /// Virtual constraints, default gains (`null` without a monotone phase).
+    pub floquet_virtual_constraints: Option<Vec<Complex>>,
+    /// `δ_zero²` of the virtual constraints' zero dynamics.
+    pub delta_zero_sq: Option<f64>,
     /// Why one of them is missing.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub floquet_note: Option<String>,
@@ -177,6 +211,8 @@ impl StageFloquet {
             floquet_open_loop: s.open_loop.complex(),
             floquet_tracking: s.flat_tracking.as_ref().and_then(Summary::complex),
             floquet_joint_tracking: s.joint_tracking.complex(),
+            floquet_virtual_constraints: s.virtual_constraints.as_ref().and_then(Summary::complex),
+            delta_zero_sq: s.delta_zero_sq,
             floquet_note: s.note(),
         }
     }
@@ -187,6 +223,8 @@ impl StageFloquet {
             floquet_open_loop: None,
             floquet_tracking: None,
             floquet_joint_tracking: None,
+            floquet_virtual_constraints: None,
+            delta_zero_sq: None,
             floquet_note: Some(why.to_string()),
         }
     }

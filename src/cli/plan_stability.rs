@@ -70,7 +70,7 @@ fn radius(s: &Summary) -> String {
 /// The printed table.
 pub fn table(rows: &[StageStability]) -> String {
     let mut t = String::from(
-        "stability (largest |Floquet multiplier|; flat tracking: poles at -4; joint tracking: poles at -8/T; `flatwalk stability`):\n",
+        "stability (largest |Floquet multiplier|; flat tracking: poles at -4; joint tracking and virtual constraints: poles at -8/T; `flatwalk stability`):\n",
     );
     for r in rows {
         let flat = r
@@ -78,8 +78,13 @@ pub fn table(rows: &[StageStability]) -> String {
             .as_ref()
             .map(|f| format!(", flat tracking {}", radius(f)))
             .unwrap_or_default();
+        let vc = match (&r.virtual_constraints, r.delta_zero_sq) {
+            (Some(v), Some(d)) => format!(", virtual constraints {} (δ_zero² = {d:.4})", radius(v)),
+            (Some(v), None) => format!(", virtual constraints {}", radius(v)),
+            (None, _) => ", virtual constraints: none (phase q1 not monotone)".into(),
+        };
         t.push_str(&format!(
-            "  stage {}{}: open loop {}{flat}, joint tracking {}\n",
+            "  stage {}{}: open loop {}{flat}, joint tracking {}{vc}\n",
             if r.flat_tracking.is_some() { "" } else { "c" },
             r.stage,
             radius(&r.open_loop),

@@ -1,4 +1,4 @@
-//! `flatwalk simulate MODEL|STAGE.json --steps N [--controller none|open-loop|flat-tracking|joint-tracking]
+//! `flatwalk simulate MODEL|STAGE.json --steps N [--controller none|open-loop|flat-tracking|joint-tracking|virtual-constraints]
 //! [--perturb NAME=VALUE]… [--out DIR]`: hybrid simulation over many steps (continuous
 //! phase, impact event, impact map and relabelling; `cycles::simulate`). Prints one line
 //! per step with the step-to-step change of the post-impact state (→ 0 when the walker
@@ -29,6 +29,8 @@ pub enum ControllerArg {
     FlatTracking,
     /// Joint tracking of the plan (needs a STAGE.json).
     JointTracking,
+    /// Virtual constraints from the plan (needs a STAGE.json).
+    VirtualConstraints,
 }
 
 /// Arguments of `flatwalk simulate`.
@@ -116,7 +118,7 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
         let kind = args.controller.unwrap_or(ControllerArg::None);
         if kind != ControllerArg::None {
             return Err(CliError::Failed(
-                "--controller open-loop, flat-tracking and joint-tracking follow a planned gait: give a STAGE.json"
+                "--controller open-loop, flat-tracking, joint-tracking and virtual-constraints follow a planned gait: give a STAGE.json"
                     .into(),
             ));
         }
@@ -153,6 +155,7 @@ fn go<M: Model>(
                 ControllerArg::OpenLoop => ControllerKind::OpenLoop,
                 ControllerArg::FlatTracking => ControllerKind::FlatTracking,
                 ControllerArg::JointTracking => ControllerKind::JointTracking,
+                ControllerArg::VirtualConstraints => ControllerKind::VirtualConstraints,
             };
             let (c, _) = args.gains.controller(&*m, kind, g)?;
             let start = GaitTrajectory::<f64>::new(&*m, g)

@@ -22,6 +22,9 @@ pub enum PlannedController {
     FlatTracking,
     /// Partial feedback linearisation of the actuated joints `Bᵀq`, tracking the plan.
     JointTracking,
+    /// Virtual constraints `Bᵀq = h_d(θ)` of the phase θ = the first coordinate
+    /// (hybrid zero dynamics; the gait must move θ one way).
+    VirtualConstraints,
 }
 
 impl From<PlannedController> for ControllerKind {
@@ -30,6 +33,7 @@ impl From<PlannedController> for ControllerKind {
             PlannedController::OpenLoop => ControllerKind::OpenLoop,
             PlannedController::FlatTracking => ControllerKind::FlatTracking,
             PlannedController::JointTracking => ControllerKind::JointTracking,
+            PlannedController::VirtualConstraints => ControllerKind::VirtualConstraints,
         }
     }
 }
@@ -38,11 +42,12 @@ impl From<PlannedController> for ControllerKind {
 #[derive(Debug, Clone, clap::Args)]
 pub struct GainArgs {
     /// Every error pole at −P: flat tracking `(s + P)⁴` (default P = 4),
-    /// joint tracking `(s + P)²` (default P = 8/T, T the planned period).
+    /// joint tracking and virtual constraints `(s + P)²` (default P = 8/T, T
+    /// the planned period).
     #[arg(long, value_name = "P", conflicts_with = "gains")]
     pub pole: Option<f64>,
     /// Gains instead of `--pole`: flat tracking `k0,k1,k2,k3` on `e, ė, ë, e⁽³⁾`;
-    /// joint tracking `kp,kd`.
+    /// joint tracking and virtual constraints `kp,kd`.
     #[arg(long, value_name = "K0,K1,K2,K3|KP,KD")]
     pub gains: Option<String>,
 }
@@ -105,7 +110,9 @@ impl GainArgs {
             .period();
         let (g, j) = match kind {
             ControllerKind::FlatTracking => (self.gains()?, JointGains::default_for(period)),
-            ControllerKind::JointTracking => (Gains::default(), self.joint(period)?),
+            ControllerKind::JointTracking | ControllerKind::VirtualConstraints => {
+                (Gains::default(), self.joint(period)?)
+            }
             _ => (Gains::default(), JointGains::default_for(period)),
         };
         let c = Controllers::planned(m, kind, data, g, j).map_err(|e| fail(&e))?;
@@ -114,6 +121,12 @@ impl GainArgs {
             ControllerKind::JointTracking => {
                 format!("joint-tracking (kp = {:.4}, kd = {:.4})", j.kp, j.kd)
             }
+            ControllerKind::VirtualConstraints => format!(
+                "virtual-constraints (phase {}, kp = {:.4}, kd = {:.4})",
+                cycles::virtual_constraints::phase_text(m, &cycles::virtual_constraints::default_phase(m)),
+                j.kp,
+                j.kd
+            ),
             ControllerKind::OpenLoop => "open-loop".into(),
             ControllerKind::None => "none".into(),
         };
@@ -160,6 +173,18 @@ pub fn run(args: &StabilityArgs) -> Result<Outcome, CliError> {
         let mut opts = ShootingOptions::default();
         opts.hybrid.dt = args.dt;
         let lc = cycles::find_limit_cycle(&*m, &ctrl, &guess, &opts);
+        if kind == ControllerKind::VirtualConstraints {
+            let tr = GaitTrajectory::<f64>::new(&*m, &g.data).map_err(|e| at(&e))?;
+            let c = cycles::virtual_constraints::default_phase(&*m);
+            match cycles::delta_zero_squared(&*m, &tr, &c).map_err(|e| at(&e))? {
+                Some(d) => super::term::note(&format!(
+                    "δ_zero² = {d:.6}: the zero dynamics' multiplier, which the closed loop's \
+                     tends to as the gains grow ({})",
+                    if d < 1.0 { "stable" } else { "unstable" }
+                )),
+                None => super::term::note("δ_zero²: not defined (more than one unactuated direction)"),
+            }
+        }
         Report::new(&*m, &name, lc).print(args.format)
     })
 }
