@@ -30,10 +30,10 @@
 //! timing error for the next step; the multipliers measure it. Beyond the planned
 //! period `T` (a late impact) the reference continues ([`GaitTrajectory`]).
 
+use crate::virtual_constraints::{PhaseError, VirtualConstraints};
 use model_dsl::runtime::{Model, ModelError, Scalar};
 use num_dual::Dual64;
 use planner::linalg;
-use crate::virtual_constraints::{PhaseError, VirtualConstraints};
 use planner::record::{GaitTrajectory, TrajectoryData, TrajectoryError};
 use serde::{Deserialize, Serialize};
 
@@ -272,14 +272,16 @@ impl Controllers {
         let rf = GaitTrajectory::<f64>::new(model, data)?;
         let rd = GaitTrajectory::<Dual64>::new(model, data)?;
         if kind == ControllerKind::FlatTracking && rf.flat(0.0).is_none() {
-            return Err(ControlError::Trajectory(TrajectoryError::Model(ModelError::NotFlat {
-                model: model.name().to_string(),
-                reason: format!(
-                    "flat tracking follows a flat output's plan; this gait was planned by {} \
+            return Err(ControlError::Trajectory(TrajectoryError::Model(
+                ModelError::NotFlat {
+                    model: model.name().to_string(),
+                    reason: format!(
+                        "flat tracking follows a flat output's plan; this gait was planned by {} \
                      (use --controller joint-tracking or open-loop)",
-                    data.kind()
-                ),
-            })));
+                        data.kind()
+                    ),
+                },
+            )));
         }
         Ok(match kind {
             ControllerKind::None => Self::none(),

@@ -35,7 +35,6 @@ pub mod stride;
 pub mod virtual_constraints;
 
 pub use control::{ControlError, Controller, ControllerKind, Controllers, Gains, JointGains};
-pub use virtual_constraints::{PhaseError, VirtualConstraints, delta_zero_squared};
 pub use floquet::multipliers;
 pub use gait::PlannedGait;
 pub use hybrid::{HybridError, HybridOptions, Simulation, simulate};
@@ -43,3 +42,4 @@ pub use planned::{Complex, StageFloquet, StageStability, Summary};
 pub use search::{FoundBy, GridSummary, Search, SearchOptions, search_limit_cycle};
 pub use shooting::{LimitCycle, ShootingOptions, Status, find_limit_cycle};
 pub use stride::{Stride, StrideJacobian, stride, stride_jacobian};
+pub use virtual_constraints::{PhaseError, VirtualConstraints, delta_zero_squared};

@@ -150,7 +150,9 @@ impl<D: Scalar> VirtualConstraints<D> {
         let (first, last) = (self.table[0], self.table[self.table.len() - 1]);
         let up = last.1 > first.1;
         // Bracket by bisection on the table (θ monotone), else start at an end.
-        let k = self.table.partition_point(|&(_, v)| if up { v < th } else { v > th });
+        let k = self
+            .table
+            .partition_point(|&(_, v)| if up { v < th } else { v > th });
         let mut t = match k {
             0 => first.0,
             k if k >= self.table.len() => last.0,
@@ -250,7 +252,11 @@ pub fn delta_zero_squared<M: Model>(
 fn left_null(b: &[f64], n: usize, nu: usize) -> Option<Vec<f64>> {
     // Project each unit vector off the columns of B; keep the largest rest.
     let btb: Vec<f64> = (0..nu * nu)
-        .map(|k| (0..n).map(|i| b[i * nu + k / nu] * b[i * nu + k % nu]).sum())
+        .map(|k| {
+            (0..n)
+                .map(|i| b[i * nu + k / nu] * b[i * nu + k % nu])
+                .sum()
+        })
         .collect();
     let mut best: Option<Vec<f64>> = None;
     for e in 0..n {
@@ -261,7 +267,10 @@ fn left_null(b: &[f64], n: usize, nu: usize) -> Option<Vec<f64>> {
             .collect();
         w[e] += 1.0;
         let norm = w.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if best.as_ref().is_none_or(|bw| norm > bw.iter().map(|v| v * v).sum::<f64>().sqrt()) {
+        if best
+            .as_ref()
+            .is_none_or(|bw| norm > bw.iter().map(|v| v * v).sum::<f64>().sqrt())
+        {
             best = Some(w);
         }
     }

@@ -123,7 +123,10 @@ impl GainArgs {
             }
             ControllerKind::VirtualConstraints => format!(
                 "virtual-constraints (phase {}, kp = {:.4}, kd = {:.4})",
-                cycles::virtual_constraints::phase_text(m, &cycles::virtual_constraints::default_phase(m)),
+                cycles::virtual_constraints::phase_text(
+                    m,
+                    &cycles::virtual_constraints::default_phase(m)
+                ),
                 j.kp,
                 j.kd
             ),

@@ -7,3 +7,4 @@ mod joint_tracking;
 mod planned_report;
 mod simplest_walker;
 mod stride_map;
+mod virtual_constraints;
