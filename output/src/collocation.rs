@@ -30,20 +30,23 @@ pub fn stage_csv(
     w.into_inner().map_err(|e| enc(&e.error().to_string()))
 }
 
-/// Write `stageK.csv`, the figures and `stageK.json` (with `extra`) of stage
-/// `r` into `dir`; returns the file names written.
+/// Write `stageK.csv`, the figures (if `with_figures`) and `stageK.json`
+/// (with `extra`) of stage `r` into `dir`; returns the file names written.
 pub fn write_stage(
     dir: &Path,
     plan: &CollocationPlan,
     r: &CollocationStageResult,
     extra: &Extra,
+    with_figures: bool,
 ) -> Result<Vec<String>, OutputError> {
     let k = r.stage;
     let csv_name = format!("stage{k}.csv");
     atomic::write(&dir.join(&csv_name), &stage_csv(plan, r)?)?;
     let mut figs = Vec::new();
-    for (stem, fig) in report::figures(plan, r) {
-        figs.extend(atomic::write_figure(dir, &stem, &fig)?);
+    if with_figures {
+        for (stem, fig) in report::figures(plan, r) {
+            figs.extend(atomic::write_figure(dir, &stem, &fig)?);
+        }
     }
     let json_name = format!("stage{k}.json");
     let doc = stage_json(&CollocationReport::new(plan, r), &figs, extra)?;
@@ -85,7 +88,7 @@ mod tests {
             .collect();
         assert_eq!(lines[6], want.join(","));
         let dir = tempfile::tempdir().unwrap();
-        let files = write_stage(dir.path(), &plan, r, &Extra::new()).unwrap();
+        let files = write_stage(dir.path(), &plan, r, &Extra::new(), true).unwrap();
         assert_eq!(files[..2], ["stage1.csv", "stage1.json"]);
         assert_eq!(files.len(), 2 + 6);
         for f in &files {

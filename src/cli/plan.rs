@@ -284,7 +284,7 @@ fn run_collocation<M: Model>(
         let rec = GaitRecord::from_collocation(model_ref.clone(), r);
         let mut extra = super::plan_stability::stage_fields(&stab, r.stage);
         gait_fields(&mut extra, &rec)?;
-        output::collocation::write_stage(&out, &plan, r, &extra)
+        output::collocation::write_stage(&out, &plan, r, &extra, true)
             .map_err(|e| CliError::Failed(e.to_string()))?;
         for f in &r.verification.failures {
             outln!("  stage c{}: {f}", r.stage);

@@ -127,22 +127,55 @@ pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
         );
         return Ok(Outcome::Done);
     }
-    let settings = match &args.config {
+    let m = match &args.model {
+        None => None,
+        Some(p) => Some(
+            model_dsl::Interpreted::from_file(p)
+                .map_err(|e| format!("--model {}: {e}", p.display()))?,
+        ),
+    };
+    // A model that is not flat is swept by collocation (as `plan` plans it),
+    // with the `[collocation]` table of the config.
+    let flat = m.as_ref().is_none_or(|m| m.is_flat());
+    let (settings, collocation) = match &args.config {
+        Some(p) if !flat => {
+            let text = super::input::read_config(p)?;
+            let c = planner::PlanConfig::from_toml(&text)
+                .map_err(|e| e.in_file(p.display()).to_string())?;
+            (c.flat, Some(c.collocation))
+        }
         Some(p) => {
             let text = super::input::read_config(p)?;
-            PlanSettings::from_toml(&text).map_err(|e| e.in_file(p.display()).to_string())?
+            let s =
+                PlanSettings::from_toml(&text).map_err(|e| e.in_file(p.display()).to_string())?;
+            (s, None)
         }
-        None => PlanSettings::default(),
+        None if !flat => (PlanSettings::default(), Some(Default::default())),
+        None => (PlanSettings::default(), None),
     };
-    match &args.model {
-        None => {
-            let src = Source::embedded("biped2").ok_or_else(|| failed("no biped2 source"))?;
-            go(models::Biped2::default(), &src, settings, args)
+    match (&args.model, m) {
+        (Some(p), Some(m)) => {
+            let src = Source::file(p)?;
+            let r = super::gaitfile::model_ref(
+                &m,
+                planner::ModelSource::File {
+                    path: p.display().to_string(),
+                },
+                &src,
+            );
+            go(m, &src, r, settings, collocation, args)
         }
-        Some(p) => {
-            let m = model_dsl::Interpreted::from_file(p)
-                .map_err(|e| format!("--model {}: {e}", p.display()))?;
-            go(m, &Source::file(p)?, settings, args)
+        _ => {
+            let src = Source::embedded("biped2").ok_or_else(|| failed("no biped2 source"))?;
+            let m = models::Biped2::default();
+            let r = super::gaitfile::model_ref(
+                &m,
+                planner::ModelSource::Builtin {
+                    name: "biped2".into(),
+                },
+                &src,
+            );
+            go(m, &src, r, settings, None, args)
         }
     }
 }
@@ -177,7 +210,9 @@ fn check_parameters<M: Model + Clone>(
 fn go<M: Model + Clone + Send>(
     model: M,
     src: &Source,
+    model_ref: planner::ModelRef,
     settings: PlanSettings,
+    collocation: Option<planner::collocation::CollocationSettings>,
     args: &SweepArgs,
 ) -> Result<Outcome, CliError> {
     let axes = args
@@ -201,6 +236,10 @@ fn go<M: Model + Clone + Send>(
         Some(name) => spec.with_chain(name).map_err(failed)?,
         None => spec,
     };
+    let spec = match collocation {
+        Some(c) => spec.with_collocation(c).map_err(failed)?,
+        None => spec,
+    };
     check_parameters(&spec, &defaults, &model, src)?;
     // More workers than the machine has threads only cost memory (each holds
     // a plan's state): clamp, and say so.
@@ -217,8 +256,13 @@ fn go<M: Model + Clone + Send>(
         None => rayon::current_num_threads().min(threads),
     };
     outln!(
-        "flatwalk sweep: model {}, {} point(s) ({}), chains along {}{}, {jobs} thread(s) → {}",
+        "flatwalk sweep: model {} ({}), {} point(s) ({}), chains along {}{}, {jobs} thread(s) → {}",
         spec.model,
+        if spec.collocation.is_some() {
+            "collocation"
+        } else {
+            "flat"
+        },
         spec.grid.len(),
         spec.grid
             .axes
@@ -239,6 +283,7 @@ fn go<M: Model + Clone + Send>(
         shard,
         figures: args.figures,
         provenance: sweep::Provenance::here(jobs),
+        model_ref: Some(model_ref),
     };
     let progress = sweep::progress::Progress::new();
     let s = sweep::run(&spec, &model, &args.out, &opts, &STOP, &progress).map_err(failed)?;

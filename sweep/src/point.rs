@@ -11,6 +11,7 @@
 //! the report's guess. Which one was kept is recorded ([`Start`]).
 
 use model_dsl::runtime::Model;
+use planner::collocation::{self, CollocationError, CollocationSettings, CollocationStageResult};
 use planner::plan::{self, PlanError, StageResult};
 use planner::{PlanSettings, Stage, gait};
 use serde::{Deserialize, Serialize};
@@ -70,8 +71,11 @@ impl Start {
 /// The outcome of one point.
 #[derive(Clone, Debug)]
 pub struct PointResult {
-    /// The kept stages (all five after a cold start, the final stage after a warm one).
+    /// The kept flat stages (all five after a cold start, the final stage
+    /// after a warm one; none for a collocation sweep).
     pub stages: Vec<StageResult>,
+    /// The kept collocation stages (none for a flat sweep).
+    pub collocation: Vec<CollocationStageResult>,
     /// How the kept result was started.
     pub start: Start,
     /// The seed offered (its point number), whether kept or not.
@@ -88,9 +92,27 @@ impl PointResult {
         self.stages.last()
     }
 
+    /// The last collocation stage, if this is a collocation point.
+    pub fn last_collocation(&self) -> Option<&CollocationStageResult> {
+        self.collocation.last()
+    }
+
     /// The seed this point hands on: its own final gait if verified, else
     /// the seed it was given (so a failed point does not cut its branch).
     pub fn seed_out(&self, k: usize, given: Option<&Seed>) -> Option<Seed> {
+        if let Some(r) = self.last_collocation() {
+            return if r.feasible() && r.stage + 1 == collocation::STAGES.len() {
+                Some(Seed {
+                    from: k,
+                    x: r.x.clone(),
+                    lambda: Vec::new(),
+                    z_l: Vec::new(),
+                    z_u: Vec::new(),
+                })
+            } else {
+                given.cloned()
+            };
+        }
         match self.last() {
             Some(r) if r.stage == Stage::Final && r.verification.passed => Some(Seed::of(k, r)),
             _ => given.cloned(),
@@ -190,6 +212,7 @@ pub fn run_point<M: Model>(
         if r.verification.passed {
             return Ok(PointResult {
                 stages: vec![r],
+                collocation: Vec::new(),
                 start: Start::Warm,
                 seed_from: Some(s.from),
                 iterations,
@@ -208,7 +231,55 @@ pub fn run_point<M: Model>(
     let stages = cold;
     Ok(PointResult {
         stages,
+        collocation: Vec::new(),
         start,
+        seed_from: seed.map(|s| s.from),
+        iterations,
+        time: t0.elapsed(),
+    })
+}
+
+/// Plan one point by collocation: from `seed`'s gait if given and of this
+/// grid (the neighbour's final decision vector), else (or if that does not
+/// end verified) from the model's straight-line start. `settings` and
+/// `model` hold this point's values.
+pub fn run_point_collocation<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+    seed: Option<&Seed>,
+) -> Result<PointResult, CollocationError> {
+    let t0 = Instant::now();
+    let resolved = collocation::plan::resolve(model, settings);
+    let (x0, period) = collocation::plan::start(model, &resolved)?;
+    let mut iterations = 0;
+    let mut warm_tried = false;
+    if let Some(s) = seed
+        && s.x.len() == x0.len()
+    {
+        let p = collocation::plan_from(model, &resolved, s.x.clone(), period)?;
+        iterations += p.stages.iter().map(|r| r.iterations).sum::<usize>();
+        if p.stages.last().is_some_and(|r| r.feasible()) {
+            return Ok(PointResult {
+                stages: Vec::new(),
+                collocation: p.stages,
+                start: Start::Warm,
+                seed_from: Some(s.from),
+                iterations,
+                time: t0.elapsed(),
+            });
+        }
+        warm_tried = true;
+    }
+    let p = collocation::plan_from(model, &resolved, x0, period)?;
+    iterations += p.stages.iter().map(|r| r.iterations).sum::<usize>();
+    Ok(PointResult {
+        stages: Vec::new(),
+        collocation: p.stages,
+        start: if warm_tried {
+            Start::ColdAfterWarm
+        } else {
+            Start::Cold
+        },
         seed_from: seed.map(|s| s.from),
         iterations,
         time: t0.elapsed(),

@@ -88,6 +88,9 @@ impl Row {
         r: &PointResult,
         stability: RowFigures,
     ) -> Self {
+        if let Some(c) = r.last_collocation() {
+            return Self::of_collocation(index, values, dir, r, c, stability);
+        }
         let last = r.last();
         let m = last.map(|s| &s.verification.metrics);
         let f = |g: fn(&planner::Metrics) -> f64| m.map_or(f64::NAN, g);
@@ -122,6 +125,45 @@ impl Row {
             failure: last
                 .and_then(|s| s.verification.failures.first().cloned())
                 .unwrap_or_default(),
+        }
+    }
+
+    fn of_collocation(
+        index: usize,
+        values: Vec<f64>,
+        dir: String,
+        r: &PointResult,
+        c: &planner::collocation::CollocationStageResult,
+        stability: RowFigures,
+    ) -> Self {
+        let m = &c.verification.metrics;
+        let last = c.stage + 1 == planner::collocation::STAGES.len();
+        Self {
+            index,
+            values,
+            status: if last {
+                format!("{:?}", c.status)
+            } else {
+                format!("stage c{}: {:?}", c.stage, c.status)
+            },
+            verified: last && c.feasible(),
+            converged: c.status.is_success(),
+            objective: c.objective,
+            period: m.period,
+            step_length: m.step_length,
+            min_h: m.min_height,
+            back_swing: f64::NAN,
+            required_friction: m.required_friction,
+            cost_of_transport: m.cost_of_transport,
+            iterations: r.iterations,
+            time_s: r.time.as_secs_f64(),
+            open_loop_rho: stability.open_loop_rho,
+            tracking_rho: stability.tracking_rho,
+            stability_note: stability.note,
+            start: r.start,
+            seed_from: r.seed_from,
+            dir,
+            failure: c.verification.failures.first().cloned().unwrap_or_default(),
         }
     }
 

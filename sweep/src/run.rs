@@ -27,6 +27,9 @@ pub struct RunOptions {
     pub figures: bool,
     /// Recorded in `sweep.json`.
     pub provenance: crate::output::Provenance,
+    /// Where the model came from: with it, every point's `stageK.json` holds
+    /// its gait record (schema 2), readable by `flatwalk stability`.
+    pub model_ref: Option<planner::ModelRef>,
 }
 
 /// Told about progress (the CLI draws a bar).
@@ -83,9 +86,52 @@ struct Ctx<'a, M> {
     abort: AtomicBool,
     obs: &'a dyn Observer,
     figures: bool,
+    model_ref: Option<planner::ModelRef>,
 }
 
 impl<M: Model + Clone + Send> Ctx<'_, M> {
+    /// Plan one point by the spec's transcription.
+    fn plan(
+        &self,
+        model: &M,
+        settings: &planner::PlanSettings,
+        seed: Option<&Seed>,
+    ) -> Result<point::PointResult, String> {
+        match &self.spec.collocation {
+            Some(c) => point::run_point_collocation(model, c, seed).map_err(|e| e.to_string()),
+            None => point::run_point(model, settings, seed).map_err(|e| e.to_string()),
+        }
+    }
+
+    /// The gait record of every kept stage (none without a model reference).
+    fn records(
+        &self,
+        model: &M,
+        settings: &planner::PlanSettings,
+        r: &point::PointResult,
+    ) -> Vec<(String, planner::GaitRecord)> {
+        let Some(base) = &self.model_ref else {
+            return Vec::new();
+        };
+        let mref = planner::ModelRef {
+            parameters: model.parameters().into_iter().collect(),
+            ..base.clone()
+        };
+        let flat = r.stages.iter().map(|s| {
+            (
+                s.stage.index().to_string(),
+                planner::GaitRecord::from_flat(mref.clone(), settings, s),
+            )
+        });
+        let colloc = r.collocation.iter().map(|s| {
+            (
+                format!("c{}", s.stage),
+                planner::GaitRecord::from_collocation(mref.clone(), s),
+            )
+        });
+        flat.chain(colloc).collect()
+    }
+
     /// Plan (or load) point `k` from `seed`; returns the seed it hands on.
     fn visit(&self, k: usize, seed: Option<&Seed>) -> Option<Option<Seed>> {
         if let Some(p) = &self.stored[k] {
@@ -103,17 +149,20 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
                 None,
                 seed.cloned(),
             ),
-            Ok((model, settings)) => match point::run_point(&model, &settings, seed) {
+            Ok((model, settings)) => match self.plan(&model, &settings, seed) {
                 Ok(mut r) => {
                     let t0 = Instant::now();
                     let stab = stability::of_point(&model, &settings, &r);
                     r.time += t0.elapsed();
                     let row = Row::new(k, values, dir, &r, stab.row_figures());
                     let s = r.seed_out(k, seed);
+                    let records = self.records(&model, &settings, &r);
                     let saved = Saved {
                         result: r,
                         stability: stab,
                         parameters: model.parameters(),
+                        names: (model.coordinates(), model.inputs()),
+                        records,
                     };
                     (row, Some(saved), Some(settings), s)
                 }
@@ -234,6 +283,7 @@ pub fn run<M: Model + Clone + Send>(
         abort: AtomicBool::new(false),
         obs,
         figures: opts.figures,
+        model_ref: opts.model_ref.clone(),
     };
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(j) = opts.jobs {

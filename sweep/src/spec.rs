@@ -29,6 +29,11 @@ pub struct Spec {
     /// (`None`: the last; so specs written before the choice keep their id).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub chain: Option<usize>,
+    /// Plan every point by direct collocation with these settings (a model
+    /// that is not flat); `None`: the flat transcription with `settings`.
+    /// Only model parameters are varied then.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collocation: Option<planner::collocation::CollocationSettings>,
 }
 
 /// FNV-1a, 64 bit (a stable fingerprint; not for security).
@@ -97,6 +102,7 @@ impl Spec {
             grid,
             targets,
             chain: (chain != last).then_some(chain),
+            collocation: None,
         };
         for k in 0..spec.grid.len() {
             spec.point(&model, k)?;
@@ -142,6 +148,30 @@ impl Spec {
             reason: e.to_string(),
         })?;
         Ok((model, settings))
+    }
+
+    /// `self` planned by collocation with `settings` (every varied name must
+    /// be a model parameter).
+    pub fn with_collocation(
+        mut self,
+        settings: planner::collocation::CollocationSettings,
+    ) -> Result<Self, SweepError> {
+        if let Some(t) = self.targets.iter().find(|t| !t.model) {
+            return Err(SweepError::Settings {
+                at: format!("--vary {}", t.name),
+                reason: format!(
+                    "a collocation sweep varies model parameters; `{}` is a flat plan \
+                     setting, not a parameter of model `{}`",
+                    t.name, self.model
+                ),
+            });
+        }
+        settings.validate().map_err(|e| SweepError::Settings {
+            at: "collocation settings".into(),
+            reason: e.to_string(),
+        })?;
+        self.collocation = Some(settings);
+        Ok(self)
     }
 
     /// The axis continuation chains run along.

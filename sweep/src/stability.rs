@@ -24,6 +24,23 @@ pub struct PointStability {
 /// Search the cycles of the final stage of `r` if it verified (`model` and
 /// `settings` are the point's).
 pub fn of_point<M: Model>(model: &M, settings: &PlanSettings, r: &PointResult) -> PointStability {
+    if let Some(c) = r.last_collocation() {
+        let stages = if c.feasible() {
+            let data = planner::TrajectoryData::Collocation {
+                scheme: c.layout.scheme,
+                intervals: c.layout.intervals,
+                reversal: c.layout.reversal,
+                x: c.x.clone(),
+            };
+            vec![(
+                c.stage,
+                StageStability::of(model, c.stage, &data).map_err(|e| e.to_string()),
+            )]
+        } else {
+            Vec::new()
+        };
+        return PointStability { stages };
+    }
     let stages = r
         .stages
         .iter()
@@ -47,7 +64,8 @@ pub fn of_point<M: Model>(model: &M, settings: &PlanSettings, r: &PointResult) -
 pub struct RowFigures {
     /// Largest |multiplier| open loop (NaN when not available).
     pub open_loop_rho: f64,
-    /// Largest |multiplier| under flat tracking (NaN when not available).
+    /// Largest |multiplier| under the feedback controller: flat tracking for
+    /// a flat gait, joint tracking otherwise (NaN when not available).
     pub tracking_rho: f64,
     /// Why a figure is missing (empty when both are there).
     pub note: String,
@@ -67,8 +85,8 @@ impl RowFigures {
 impl PointStability {
     /// The final stage's figures (the point's gait), or why there are none.
     pub fn row_figures(&self) -> RowFigures {
-        let k = Stage::Final.index();
-        match self.stages.iter().find(|(s, _)| *s == k) {
+        // Only the final stage (the point's gait) is ever searched.
+        match self.stages.last() {
             None => RowFigures::none("not verified"),
             Some((_, Err(e))) => RowFigures::none(&format!("cycle computation failed: {e}")),
             Some((_, Ok(s))) => RowFigures {

@@ -34,6 +34,11 @@ pub struct Saved {
     pub stability: PointStability,
     /// The point's model parameters (`model_parameters` of `stageK.json`).
     pub parameters: Vec<(String, f64)>,
+    /// The model's coordinate and input names (collocation files).
+    pub names: (Vec<String>, Vec<String>),
+    /// The gait record of each stage (`gait` of `stageK.json`), if the
+    /// sweep knows where its model came from.
+    pub records: Vec<(String, planner::GaitRecord)>,
 }
 
 /// The point's file name.
@@ -89,10 +94,40 @@ pub fn save(
         .tempdir_in(&points)
         .map_err(SweepError::io(&points))?;
     if let Some(saved) = result {
+        let with_record = |label: String, mut extra: ::output::Extra| {
+            if let Some((_, rec)) = saved.records.iter().find(|(l, _)| *l == label)
+                && let Ok(v) = serde_json::to_value(rec)
+            {
+                extra.insert("schema".into(), planner::record::SCHEMA.into());
+                extra.insert("gait".into(), v);
+            }
+            extra
+        };
+        let fail = |e: ::output::OutputError| SweepError::Output(format!("{}: {e}", file.row.dir));
         for s in &saved.result.stages {
-            let extra = saved.stability.stage_fields(s.stage.index());
+            let extra = with_record(
+                s.stage.index().to_string(),
+                saved.stability.stage_fields(s.stage.index()),
+            );
             ::output::write_stage(tmp.path(), s, settings, &saved.parameters, &extra, figures)
-                .map_err(|e| SweepError::Output(format!("{}: {e}", file.row.dir)))?;
+                .map_err(fail)?;
+        }
+        if !saved.result.collocation.is_empty() {
+            let plan = planner::collocation::CollocationPlan {
+                model: file.row.dir.clone(),
+                coordinates: saved.names.0.clone(),
+                inputs: saved.names.1.clone(),
+                layout: saved.result.collocation[0].layout,
+                stages: Vec::new(),
+            };
+            for s in &saved.result.collocation {
+                let extra = with_record(
+                    format!("c{}", s.stage),
+                    saved.stability.stage_fields(s.stage),
+                );
+                ::output::collocation::write_stage(tmp.path(), &plan, s, &extra, figures)
+                    .map_err(fail)?;
+            }
         }
     }
     let text = serde_json::to_string(file).map_err(|e| SweepError::Output(e.to_string()))?;

@@ -511,3 +511,72 @@ fn a_verified_point_has_the_stability_of_flatwalk_stability() {
     );
     assert!(ol > 1.0 && tr < 1.0, "{ol} {tr}");
 }
+
+/// A model that is not flat is swept by collocation: three points of the
+/// compass gait over the hip mass, each verified (the second and third warm
+/// from a neighbour), each point's `stage1.json` a gait file that
+/// `flatwalk stability` reads to the row's figure; a flat plan setting as
+/// an axis is refused.
+#[test]
+fn a_model_that_is_not_flat_is_swept_by_collocation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("c");
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/models/compass.model");
+    let o = flatwalk(&[
+        "sweep",
+        "--model",
+        model,
+        "--vary",
+        "mh=8:12:3",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    assert!(
+        o.status.success(),
+        "{}\n{}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    assert!(text(&o.stdout).contains("model compass (collocation)"));
+    assert_eq!(column(&out, "verified"), ["true", "true", "true"]);
+    assert!(
+        column(&out, "start").iter().any(|s| s == "warm"),
+        "{:?}",
+        column(&out, "start")
+    );
+    let rho: f64 = column(&out, "open_loop_rho")[1].parse().unwrap();
+    let stage = out.join("points/0001/stage1.json");
+    let o = flatwalk(&[
+        "stability",
+        stage.to_str().unwrap(),
+        "--controller",
+        "open-loop",
+        "--format",
+        "json",
+    ])
+    .output()
+    .unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["parameters"]["mh"], 10.0);
+    assert!((v["spectral_radius"].as_f64().unwrap() - rho).abs() < 1e-8);
+    let o = flatwalk(&[
+        "sweep",
+        "--model",
+        model,
+        "--vary",
+        "grid=10:20:2",
+        "--out",
+        tmp.path().join("x").to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        text(&o.stderr).contains("a collocation sweep varies model parameters"),
+        "{}",
+        text(&o.stderr)
+    );
+}
