@@ -48,7 +48,7 @@ pub struct LoadedGait {
 /// Read a gait file and load its model.
 pub fn load(path: &Path) -> Result<LoadedGait, CliError> {
     let at = |e: &dyn std::fmt::Display| CliError::Failed(format!("{}: {e}", path.display()));
-    let text = super::input::read_text(path, "gait file", super::input::MAX_STAGE_BYTES)?;
+    let text = super::input::read_text(path, "stage result", super::input::MAX_STAGE_BYTES)?;
     let doc: serde_json::Value = serde_json::from_str(&text).map_err(|e| at(&e))?;
     if doc.get("gait").is_none() && doc.get("settings").is_some() {
         let (g, m) = walker::load_stage(path)?;

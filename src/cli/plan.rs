@@ -173,7 +173,7 @@ fn flat_reason<M: Model>(m: &M) -> Option<String> {
     })
 }
 
-fn run_model<M: Model>(
+fn run_model<M: Model + Sync>(
     model: &M,
     model_ref: ModelRef,
     origin: &str,
@@ -251,7 +251,7 @@ fn name(t: Transcription) -> &'static str {
     }
 }
 
-fn run_collocation<M: Model>(
+fn run_collocation<M: Model + Sync>(
     model: &M,
     model_ref: ModelRef,
     config: &PlanConfig,
@@ -313,7 +313,7 @@ fn run_collocation<M: Model>(
 }
 
 /// The flat transcription's staged plan.
-fn run_flat<M: Model>(
+fn run_flat<M: Model + Sync>(
     model: &M,
     model_ref: ModelRef,
     settings: &PlanSettings,

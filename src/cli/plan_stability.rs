@@ -8,13 +8,14 @@ use model_dsl::runtime::Model;
 use planner::{PlanSettings, StageResult};
 
 /// Multipliers of every verified stage.
-pub fn stabilities<M: Model>(
+pub fn stabilities<M: Model + Sync>(
     m: &M,
     results: &[StageResult],
     settings: &PlanSettings,
 ) -> Result<Vec<StageStability>, String> {
+    use rayon::prelude::*;
     results
-        .iter()
+        .par_iter()
         .filter(|r| r.verification.passed)
         .map(|r| {
             let data = planner::TrajectoryData::Flat {
@@ -27,12 +28,13 @@ pub fn stabilities<M: Model>(
 }
 
 /// Multipliers of every verified collocation stage (open loop and joint tracking).
-pub fn collocation<M: Model>(
+pub fn collocation<M: Model + Sync>(
     m: &M,
     results: &[planner::collocation::CollocationStageResult],
 ) -> Result<Vec<StageStability>, String> {
+    use rayon::prelude::*;
     results
-        .iter()
+        .par_iter()
         .filter(|r| r.feasible())
         .map(|r| {
             let data = planner::TrajectoryData::Collocation {
