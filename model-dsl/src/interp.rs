@@ -1,5 +1,8 @@
 //! The interpreter: a derived model evaluated from CSE'd tapes of its expressions,
 //! implementing [`Model`] exactly like the code the `codegen` proc-macro emits.
+//!
+//! Each tape is lowered once into a [`Program`] (parameters folded in as
+//! constants, see [`program`]); [`Model::set_parameter`] lowers them again.
 
 use crate::derive::Derivation;
 use crate::derive::calc::{acc, vel};
@@ -7,6 +10,11 @@ use crate::expr::{Id, Tape};
 use crate::model::Diagnostic;
 use crate::numeric::{check_len, impact_from_parts};
 use crate::runtime::{FlatPoint, Impact, Model, ModelError, Scalar};
+use program::{Input, Program};
+
+pub mod program;
+#[cfg(test)]
+mod tests;
 
 /// Where a tape input's value comes from.
 #[derive(Clone, Copy, Debug)]
@@ -18,11 +26,13 @@ enum Slot {
     Flat(usize),
 }
 
-/// A tape plus the source of each of its inputs.
+/// A tape, the source of each of its inputs, and the program lowered from
+/// both at the current parameter values.
 #[derive(Clone, Debug)]
 struct Compiled {
     tape: Tape,
     slots: Vec<Slot>,
+    program: Program,
 }
 
 impl Compiled {
@@ -53,10 +63,42 @@ impl Compiled {
                 }
             })
             .collect();
-        Compiled { tape, slots }
+        let mut c = Compiled {
+            tape,
+            slots,
+            program: Program::default(),
+        };
+        c.lower(&m.params);
+        c
     }
 
-    fn eval<D: Scalar>(
+    /// (Re)build the program at these parameter values.
+    fn lower(&mut self, params: &[(String, f64)]) {
+        let slots = &self.slots;
+        self.program = Program::new(&self.tape, &|k| {
+            let run = |src, idx: usize| Input::Run {
+                src,
+                idx: idx as u32,
+            };
+            match slots[k] {
+                Slot::Q(i) => run(0, i),
+                Slot::Dq(i) => run(1, i),
+                Slot::Ddq(i) => run(2, i),
+                Slot::Flat(i) => run(3, i),
+                Slot::Param(i) => Input::Value(params[i].1),
+            }
+        });
+    }
+
+    /// The outputs at `(q, q̇, q̈, y)` (the slices a tape does not read may be empty).
+    fn eval<D: Scalar>(&self, q: &[D], dq: &[D], ddq: &[D], flat: &[D]) -> Vec<D> {
+        self.program.eval(&[q, dq, ddq, flat])
+    }
+
+    /// The same by the tape itself, with the parameters as inputs (the
+    /// reference the programs are tested against).
+    #[cfg(test)]
+    fn eval_tape<D: Scalar>(
         &self,
         params: &[(String, f64)],
         q: &[D],
@@ -75,7 +117,6 @@ impl Compiled {
                 Slot::Flat(i) => flat[i],
             })
             .collect();
-        // Arity is right by construction.
         self.tape.eval(&inputs).unwrap_or_default()
     }
 }
@@ -160,6 +201,26 @@ impl Interpreted {
         }
     }
 
+    /// Every compiled tape, in a fixed order.
+    fn each_compiled(&mut self, f: &mut dyn FnMut(&mut Compiled)) {
+        let mut all: Vec<&mut Compiled> = vec![
+            &mut self.mass,
+            &mut self.bias,
+            &mut self.kinetic,
+            &mut self.potential,
+            &mut self.ground_reaction,
+        ];
+        all.extend(self.swing_foot.as_mut());
+        all.extend(self.impact.as_mut());
+        all.extend(self.pose.as_mut());
+        if let Ok(t) = &mut self.flat {
+            all.extend([&mut t.output, &mut t.derivatives, &mut t.inverse]);
+        }
+        for c in all {
+            f(c);
+        }
+    }
+
     /// The symbolic derivation behind this model.
     pub fn derivation(&self) -> &Derivation {
         &self.derivation
@@ -203,6 +264,8 @@ impl Model for Interpreted {
         match self.params.iter_mut().find(|(n, _)| n == name) {
             Some(p) => {
                 p.1 = value;
+                let params = self.params.clone();
+                self.each_compiled(&mut |c| c.lower(&params));
                 Ok(())
             }
             None => Err(ModelError::UnknownParameter {
@@ -213,16 +276,16 @@ impl Model for Interpreted {
     }
     fn nominal_pose(&self) -> Option<Vec<f64>> {
         let p = self.pose.as_ref()?;
-        Some(p.eval::<f64>(&self.params, &[], &[], &[], &[]))
+        Some(p.eval::<f64>(&[], &[], &[], &[]))
     }
     fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D> {
         assert_len("q", q, self.n());
-        self.mass.eval(&self.params, q, &[], &[], &[])
+        self.mass.eval(q, &[], &[], &[])
     }
     fn bias<D: Scalar>(&self, q: &[D], dq: &[D]) -> Vec<D> {
         assert_len("q", q, self.n());
         assert_len("dq", dq, self.n());
-        self.bias.eval(&self.params, q, dq, &[], &[])
+        self.bias.eval(q, dq, &[], &[])
     }
     fn input_map(&self) -> Vec<f64> {
         self.derivation.dynamics.input_map.clone()
@@ -230,17 +293,17 @@ impl Model for Interpreted {
     fn kinetic_energy<D: Scalar>(&self, q: &[D], dq: &[D]) -> D {
         assert_len("q", q, self.n());
         assert_len("dq", dq, self.n());
-        self.kinetic.eval(&self.params, q, dq, &[], &[])[0]
+        self.kinetic.eval(q, dq, &[], &[])[0]
     }
     fn potential_energy<D: Scalar>(&self, q: &[D]) -> D {
         assert_len("q", q, self.n());
-        self.potential.eval(&self.params, q, &[], &[], &[])[0]
+        self.potential.eval(q, &[], &[], &[])[0]
     }
     fn swing_foot<D: Scalar>(&self, q: &[D]) -> [D; 2] {
         assert_len("q", q, self.n());
         match &self.swing_foot {
             Some(f) => {
-                let v = f.eval(&self.params, q, &[], &[], &[]);
+                let v = f.eval(q, &[], &[], &[]);
                 [v[0], v[1]]
             }
             None => [D::from(f64::NAN); 2],
@@ -250,7 +313,7 @@ impl Model for Interpreted {
         assert_len("q", q, self.n());
         assert_len("dq", dq, self.n());
         assert_len("ddq", ddq, self.n());
-        let v = self.ground_reaction.eval(&self.params, q, dq, ddq, &[]);
+        let v = self.ground_reaction.eval(q, dq, ddq, &[]);
         [v[0], v[1]]
     }
     fn impact<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<Impact<D>, ModelError> {
@@ -262,7 +325,7 @@ impl Model for Interpreted {
                 model: self.name().to_string(),
             });
         };
-        let v = impact.eval(&self.params, q, &[], &[], &[]);
+        let v = impact.eval(q, &[], &[], &[]);
         let ne = n + 2;
         let (de, rest) = v.split_at(ne * ne);
         let (jac, rest) = rest.split_at(2 * n);
@@ -278,19 +341,19 @@ impl Model for Interpreted {
     fn flat_output<D: Scalar>(&self, q: &[D]) -> Result<D, ModelError> {
         let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;
         check_len("q", q, self.n())?;
-        Ok(f.output.eval(&self.params, q, &[], &[], &[])[0])
+        Ok(f.output.eval(q, &[], &[], &[])[0])
     }
     fn flat_derivatives<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<[D; 4], ModelError> {
         let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;
         check_len("q", q, self.n())?;
         check_len("dq", dq, self.n())?;
-        let v = f.derivatives.eval(&self.params, q, dq, &[], &[]);
+        let v = f.derivatives.eval(q, dq, &[], &[]);
         Ok([v[0], v[1], v[2], v[3]])
     }
     fn flat_inverse<D: Scalar>(&self, y: &[D; 5]) -> Result<FlatPoint<D>, ModelError> {
         let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;
         let n = self.n();
-        let v = f.inverse.eval(&self.params, &[], &[], &[], y);
+        let v = f.inverse.eval(&[], &[], &[], y);
         Ok(FlatPoint {
             q: v[..n].to_vec(),
             dq: v[n..2 * n].to_vec(),

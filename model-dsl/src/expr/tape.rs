@@ -160,6 +160,16 @@ impl Tape {
         &self.ops
     }
 
+    /// The operand slots of an n-ary [`Op::Add`] or [`Op::Mul`] `(start, len)`.
+    pub fn args(&self, start: u32, len: u32) -> &[u32] {
+        &self.args[start as usize..(start + len) as usize]
+    }
+
+    /// The slot of each root, in the order given to [`Tape::new`].
+    pub fn outputs(&self) -> &[u32] {
+        &self.outputs
+    }
+
     /// Evaluate all roots; `inputs[i]` is the value of `self.inputs()[i]`.
     pub fn eval<D: Scalar>(&self, inputs: &[D]) -> Result<Vec<D>, EvalError> {
         let mut slots = Vec::with_capacity(self.ops.len());

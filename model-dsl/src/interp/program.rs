@@ -1,0 +1,411 @@
+//! Register programs: a [`Tape`] lowered for fast evaluation in every scalar
+//! the planner uses (`f64`, `Dual64`, `HyperDual64`, nested duals).
+//!
+//! The lowering, done once per model (and again when a parameter changes):
+//!
+//! * **parameters are constants**, and every subexpression of numbers and
+//!   parameters only is folded into one `f64` (the mass matrix of a compass is
+//!   then a handful of ops);
+//! * **operands may be `f64` constants**: `x * c` and `x + c` scale or shift a
+//!   dual number instead of multiplying two duals, one of them all zeros;
+//! * **negation is lazy**: `a + (-1)·b·c` becomes `a − b·c` (a `Neg` is emitted
+//!   only where a negated value is used as is);
+//! * **`sin` and `cos` of one argument are one `sin_cos`**;
+//! * n-ary sums and products become chains of binary ops, dead ops are removed.
+//!
+//! Evaluation is one pass over a flat instruction list into one register
+//! buffer (one allocation per call); the inputs are read from the caller's
+//! slices (`q`, `q̇`, `q̈`, the flat output's derivatives), not copied.
+//!
+//! Every rewrite is exact in IEEE arithmetic for the real part and for every
+//! derivative part (`(−a)·b = −(a·b)`, `a + (−b) = a − b`, `x·D(c) = x·c`
+//! where `D(c)` has zero derivative parts) except for the sign of a zero and
+//! for the folding of constants, which rounds like `f64` instead of like the
+//! real part of a dual (`powi`, `powf`); results agree with
+//! [`Tape::eval`] to the last bits (a test checks ≤ 1e-12 relative on every
+//! model file).
+
+use crate::expr::{Func, Op, Tape};
+use crate::runtime::Scalar;
+use std::collections::HashMap;
+
+/// Where a tape input's value comes from when the program is lowered.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Input {
+    /// Read at run time: `inputs[src][idx]`.
+    Run {
+        /// Which input slice.
+        src: u32,
+        /// Index within it.
+        idx: u32,
+    },
+    /// A value fixed at lowering (a parameter).
+    Value(f64),
+}
+
+/// One instruction; each pushes one register (`SinCos` two: sin, then cos).
+/// Operands are register indices.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Ins {
+    Load(u32, u32),
+    Const(f64),
+    Add(u32, u32),
+    AddC(u32, f64),
+    Sub(u32, u32),
+    /// `c − x`.
+    RSubC(u32, f64),
+    Mul(u32, u32),
+    MulC(u32, f64),
+    Neg(u32),
+    Sq(u32),
+    Powi(u32, i32),
+    Powf(u32, f64),
+    Pow(u32, u32),
+    SinCos(u32),
+    Func(Func, u32),
+}
+
+impl Ins {
+    fn operands(&self) -> [Option<u32>; 2] {
+        use Ins::*;
+        match *self {
+            Load(..) | Const(_) => [None, None],
+            Add(a, b) | Sub(a, b) | Mul(a, b) | Pow(a, b) => [Some(a), Some(b)],
+            AddC(a, _) | RSubC(a, _) | MulC(a, _) | Neg(a) | Sq(a) | Powi(a, _) | Powf(a, _)
+            | SinCos(a) | Func(_, a) => [Some(a), None],
+        }
+    }
+
+    fn operands_mut(&mut self) -> [Option<&mut u32>; 2] {
+        use Ins::*;
+        match self {
+            Load(..) | Const(_) => [None, None],
+            Add(a, b) | Sub(a, b) | Mul(a, b) | Pow(a, b) => [Some(a), Some(b)],
+            AddC(a, _) | RSubC(a, _) | MulC(a, _) | Neg(a) | Sq(a) | Powi(a, _) | Powf(a, _)
+            | SinCos(a) | Func(_, a) => [Some(a), None],
+        }
+    }
+
+    fn width(&self) -> u32 {
+        if matches!(self, Ins::SinCos(_)) { 2 } else { 1 }
+    }
+}
+
+/// An output: a register or a folded constant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Out {
+    Reg(u32),
+    Const(f64),
+}
+
+/// A value during lowering.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Val {
+    Const(f64),
+    Reg(u32),
+    /// The negation of a register, not yet emitted.
+    Neg(u32),
+}
+
+/// A lowered tape (see the module documentation).
+#[derive(Clone, Debug, Default)]
+pub struct Program {
+    code: Vec<Ins>,
+    regs: usize,
+    outputs: Vec<Out>,
+}
+
+struct Lower {
+    code: Vec<Ins>,
+    regs: u32,
+    negated: HashMap<u32, u32>,
+}
+
+impl Lower {
+    fn emit(&mut self, i: Ins) -> u32 {
+        let r = self.regs;
+        self.regs += i.width();
+        self.code.push(i);
+        r
+    }
+
+    /// `v` in a register.
+    fn reg(&mut self, v: Val) -> u32 {
+        match v {
+            Val::Reg(r) => r,
+            Val::Const(c) => self.emit(Ins::Const(c)),
+            Val::Neg(r) => match self.negated.get(&r) {
+                Some(&n) => n,
+                None => {
+                    let n = self.emit(Ins::Neg(r));
+                    self.negated.insert(r, n);
+                    n
+                }
+            },
+        }
+    }
+
+    fn add(&mut self, a: Val, b: Val) -> Val {
+        use Val::*;
+        match (a, b) {
+            (Const(x), Const(y)) => Const(x + y),
+            (Reg(r), Const(c)) | (Const(c), Reg(r)) => Reg(self.emit(Ins::AddC(r, c))),
+            (Neg(r), Const(c)) | (Const(c), Neg(r)) => Reg(self.emit(Ins::RSubC(r, c))),
+            (Reg(x), Reg(y)) => Reg(self.emit(Ins::Add(x, y))),
+            (Reg(x), Neg(y)) | (Neg(y), Reg(x)) => Reg(self.emit(Ins::Sub(x, y))),
+            (Neg(x), Neg(y)) => Neg(self.emit(Ins::Add(x, y))),
+        }
+    }
+
+    fn mul(&mut self, a: Val, b: Val) -> Val {
+        use Val::*;
+        match (a, b) {
+            (Const(x), Const(y)) => Const(x * y),
+            (Reg(r), Const(c)) | (Const(c), Reg(r)) => self.scale(r, c),
+            (Neg(r), Const(c)) | (Const(c), Neg(r)) => self.scale(r, -c),
+            (Reg(x), Reg(y)) | (Neg(x), Neg(y)) => Reg(self.emit(Ins::Mul(x, y))),
+            (Reg(x), Neg(y)) | (Neg(x), Reg(y)) => Neg(self.emit(Ins::Mul(x, y))),
+        }
+    }
+
+    fn scale(&mut self, r: u32, c: f64) -> Val {
+        if c == 1.0 {
+            Val::Reg(r)
+        } else if c == -1.0 {
+            Val::Neg(r)
+        } else {
+            Val::Reg(self.emit(Ins::MulC(r, c)))
+        }
+    }
+}
+
+impl Program {
+    /// Lower `tape`; `input(i)` says where tape input `i` comes from.
+    pub fn new(tape: &Tape, input: &dyn Fn(usize) -> Input) -> Program {
+        let ops = tape.ops();
+        // Arguments that have both a sine and a cosine.
+        let mut trig = vec![(false, false); ops.len()];
+        for op in ops {
+            match *op {
+                Op::Func(Func::Sin, a) => trig[a as usize].0 = true,
+                Op::Func(Func::Cos, a) => trig[a as usize].1 = true,
+                _ => {}
+            }
+        }
+        let mut sincos: HashMap<u32, u32> = HashMap::new();
+        let mut l = Lower {
+            code: Vec::with_capacity(ops.len()),
+            regs: 0,
+            negated: HashMap::new(),
+        };
+        let mut val: Vec<Val> = Vec::with_capacity(ops.len());
+        for op in ops {
+            let v = match *op {
+                Op::Input(i) => match input(i as usize) {
+                    Input::Value(c) => Val::Const(c),
+                    Input::Run { src, idx } => Val::Reg(l.emit(Ins::Load(src, idx))),
+                },
+                Op::Const(c) => Val::Const(c),
+                Op::Add2(x, y) => l.add(val[x as usize], val[y as usize]),
+                Op::Mul2(x, y) => l.mul(val[x as usize], val[y as usize]),
+                Op::Add(st, n) | Op::Mul(st, n) => {
+                    let args = tape.args(st, n);
+                    let mut acc = val[args[0] as usize];
+                    for &a in &args[1..] {
+                        acc = if matches!(op, Op::Add(..)) {
+                            l.add(acc, val[a as usize])
+                        } else {
+                            l.mul(acc, val[a as usize])
+                        };
+                    }
+                    acc
+                }
+                Op::Powi(a, k) => match val[a as usize] {
+                    Val::Const(c) => Val::Const(c.powi(k)),
+                    x => match k {
+                        0 => Val::Const(1.0),
+                        1 => x,
+                        2 => {
+                            // (−x)² = x².
+                            let r = match x {
+                                Val::Neg(r) | Val::Reg(r) => r,
+                                Val::Const(_) => unreachable!(),
+                            };
+                            Val::Reg(l.emit(Ins::Sq(r)))
+                        }
+                        _ => {
+                            let r = l.reg(x);
+                            Val::Reg(l.emit(Ins::Powi(r, k)))
+                        }
+                    },
+                },
+                Op::Powf(a, p) => match val[a as usize] {
+                    Val::Const(c) => Val::Const(c.powf(p)),
+                    x => {
+                        let r = l.reg(x);
+                        Val::Reg(l.emit(Ins::Powf(r, p)))
+                    }
+                },
+                Op::Pow(a, b) => match (val[a as usize], val[b as usize]) {
+                    (Val::Const(x), Val::Const(y)) => Val::Const(x.powf(y)),
+                    (x, y) => {
+                        let (x, y) = (l.reg(x), l.reg(y));
+                        Val::Reg(l.emit(Ins::Pow(x, y)))
+                    }
+                },
+                Op::Func(f, a) => match val[a as usize] {
+                    Val::Const(c) => Val::Const(apply(f, c)),
+                    x => {
+                        let r = l.reg(x);
+                        match f {
+                            Func::Sin | Func::Cos if trig[a as usize] == (true, true) => {
+                                let s = *sincos
+                                    .entry(a)
+                                    .or_insert_with(|| l.emit(Ins::SinCos(r)));
+                                Val::Reg(if f == Func::Sin { s } else { s + 1 })
+                            }
+                            _ => Val::Reg(l.emit(Ins::Func(f, r))),
+                        }
+                    }
+                },
+            };
+            val.push(v);
+        }
+        let outputs: Vec<Out> = tape
+            .outputs()
+            .iter()
+            .map(|&o| match val[o as usize] {
+                Val::Const(c) => Out::Const(c),
+                v => Out::Reg(l.reg(v)),
+            })
+            .collect();
+        Program::compact(l.code, outputs)
+    }
+
+    /// Drop the instructions no output needs and renumber the registers.
+    fn compact(code: Vec<Ins>, mut outputs: Vec<Out>) -> Program {
+        // Register of the first value of each instruction.
+        let mut first = Vec::with_capacity(code.len());
+        let mut owner = Vec::new(); // register -> instruction
+        for (k, i) in code.iter().enumerate() {
+            first.push(owner.len() as u32);
+            for _ in 0..i.width() {
+                owner.push(k);
+            }
+        }
+        let mut live = vec![false; code.len()];
+        for o in &outputs {
+            if let Out::Reg(r) = o {
+                live[owner[*r as usize]] = true;
+            }
+        }
+        for k in (0..code.len()).rev() {
+            if live[k] {
+                for r in code[k].operands().into_iter().flatten() {
+                    live[owner[r as usize]] = true;
+                }
+            }
+        }
+        let mut new_first = vec![0u32; code.len()];
+        let mut kept = Vec::with_capacity(code.len());
+        let mut regs = 0u32;
+        for (k, mut i) in code.into_iter().enumerate() {
+            if !live[k] {
+                continue;
+            }
+            for r in i.operands_mut().into_iter().flatten() {
+                let o = owner[*r as usize];
+                *r = new_first[o] + (*r - first[o]);
+            }
+            new_first[k] = regs;
+            regs += i.width();
+            kept.push(i);
+        }
+        for o in &mut outputs {
+            if let Out::Reg(r) = o {
+                let k = owner[*r as usize];
+                *r = new_first[k] + (*r - first[k]);
+            }
+        }
+        Program {
+            code: kept,
+            regs: regs as usize,
+            outputs,
+        }
+    }
+
+    /// Number of instructions.
+    #[cfg(test)]
+    pub fn len(&self) -> usize {
+        self.code.len()
+    }
+
+    /// Evaluate, appending the outputs to `out`; `inputs[src][idx]` are the
+    /// run-time inputs named by [`Input::Run`] (indices out of range panic).
+    pub fn run<D: Scalar>(&self, inputs: &[&[D]], out: &mut Vec<D>) {
+        let mut r: Vec<D> = Vec::with_capacity(self.regs);
+        for ins in &self.code {
+            let v = match *ins {
+                Ins::Load(s, i) => inputs[s as usize][i as usize],
+                Ins::Const(c) => D::from(c),
+                Ins::Add(a, b) => r[a as usize] + r[b as usize],
+                Ins::AddC(a, c) => r[a as usize] + c,
+                Ins::Sub(a, b) => r[a as usize] - r[b as usize],
+                Ins::RSubC(a, c) => -r[a as usize] + c,
+                Ins::Mul(a, b) => r[a as usize] * r[b as usize],
+                Ins::MulC(a, c) => r[a as usize] * c,
+                Ins::Neg(a) => -r[a as usize],
+                Ins::Sq(a) => {
+                    let x = r[a as usize];
+                    x * x
+                }
+                Ins::Powi(a, k) => {
+                    let x = r[a as usize];
+                    // Literal exponents let the common cases inline.
+                    match k {
+                        -1 => x.powi(-1),
+                        -2 => x.powi(-2),
+                        3 => x.powi(3),
+                        4 => x.powi(4),
+                        _ => x.powi(k),
+                    }
+                }
+                Ins::Powf(a, p) => r[a as usize].powf(p),
+                Ins::Pow(a, b) => r[a as usize].powd(r[b as usize]),
+                Ins::SinCos(a) => {
+                    let (s, c) = r[a as usize].sin_cos();
+                    r.push(s);
+                    c
+                }
+                Ins::Func(f, a) => apply(f, r[a as usize]),
+            };
+            r.push(v);
+        }
+        out.extend(self.outputs.iter().map(|o| match *o {
+            Out::Reg(i) => r[i as usize],
+            Out::Const(c) => D::from(c),
+        }));
+    }
+
+    /// Evaluate into a new vector.
+    pub fn eval<D: Scalar>(&self, inputs: &[&[D]]) -> Vec<D> {
+        let mut out = Vec::with_capacity(self.outputs.len());
+        self.run(inputs, &mut out);
+        out
+    }
+}
+
+/// An elementary function in any scalar (as [`Tape::eval`] applies it).
+fn apply<D: Scalar>(f: Func, x: D) -> D {
+    match f {
+        Func::Sin => x.sin(),
+        Func::Cos => x.cos(),
+        Func::Tan => x.tan(),
+        Func::Asin => x.asin(),
+        Func::Acos => x.acos(),
+        Func::Atan => x.atan(),
+        Func::Sqrt => x.sqrt(),
+        Func::Exp => x.exp(),
+        Func::Ln => x.ln(),
+    }
+}
