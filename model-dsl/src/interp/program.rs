@@ -46,7 +46,7 @@ pub enum Input {
 /// One instruction; each pushes one register (`SinCos` two: sin, then cos).
 /// Operands are register indices.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Ins {
+pub(super) enum Ins {
     Load(u32, u32),
     Const(f64),
     Add(u32, u32),
@@ -63,7 +63,17 @@ enum Ins {
     Pow(u32, u32),
     SinCos(u32),
     Func(Func, u32),
+    /// `c + Σ ±r`, left to right, over `args[start..start + len]` (the top bit
+    /// of an argument negates it).
+    Sum(u32, u16, f64),
+    /// `Π r` over `args[start..start + len]`, two or more registers.
+    Prod(u32, u16),
+    /// `(Π r) · c`, one or more registers.
+    ProdC(u32, u16, f64),
 }
+
+/// The top bit of a [`Ins::Sum`] argument: subtract it.
+const NEG: u32 = 1 << 31;
 
 impl Ins {
     fn operands(&self) -> [Option<u32>; 2] {
@@ -73,6 +83,7 @@ impl Ins {
             Add(a, b) | Sub(a, b) | Mul(a, b) | Pow(a, b) => [Some(a), Some(b)],
             AddC(a, _) | RSubC(a, _) | MulC(a, _) | Neg(a) | Sq(a) | Powi(a, _) | Powf(a, _)
             | SinCos(a) | Func(_, a) => [Some(a), None],
+            Sum(..) | Prod(..) | ProdC(..) => [None, None],
         }
     }
 
@@ -83,6 +94,17 @@ impl Ins {
             Add(a, b) | Sub(a, b) | Mul(a, b) | Pow(a, b) => [Some(a), Some(b)],
             AddC(a, _) | RSubC(a, _) | MulC(a, _) | Neg(a) | Sq(a) | Powi(a, _) | Powf(a, _)
             | SinCos(a) | Func(_, a) => [Some(a), None],
+            Sum(..) | Prod(..) | ProdC(..) => [None, None],
+        }
+    }
+
+    /// The argument range of an n-ary instruction.
+    fn args(&self) -> Option<std::ops::Range<usize>> {
+        match *self {
+            Ins::Sum(st, n, _) | Ins::Prod(st, n) | Ins::ProdC(st, n, _) => {
+                Some(st as usize..st as usize + n as usize)
+            }
+            _ => None,
         }
     }
 
@@ -110,13 +132,15 @@ enum Val {
 /// A lowered tape (see the module documentation).
 #[derive(Clone, Debug, Default)]
 pub struct Program {
-    code: Vec<Ins>,
+    pub(super) code: Vec<Ins>,
+    args: Vec<u32>,
     regs: usize,
     outputs: Vec<Out>,
 }
 
 struct Lower {
     code: Vec<Ins>,
+    args: Vec<u32>,
     regs: u32,
     negated: HashMap<u32, u32>,
 }
@@ -168,6 +192,68 @@ impl Lower {
         }
     }
 
+    /// A sum, left to right as written (a constant only leading: otherwise
+    /// binary ops, which keep the order).
+    fn sum(&mut self, terms: &[Val]) -> Val {
+        let lead = terms.iter().take_while(|t| matches!(t, Val::Const(_))).count();
+        let rest = &terms[lead..];
+        let interleaved = rest.iter().any(|t| matches!(t, Val::Const(_)));
+        if interleaved || rest.len() <= 2 {
+            let mut acc = terms[0];
+            for &t in &terms[1..] {
+                acc = self.add(acc, t);
+            }
+            return acc;
+        }
+        let c0 = terms[..lead].iter().fold(None, |acc: Option<f64>, t| match t {
+            Val::Const(c) => Some(acc.map_or(*c, |a| a + c)),
+            _ => acc,
+        });
+        let start = self.args.len() as u32;
+        for t in rest {
+            self.args.push(match *t {
+                Val::Reg(r) => r,
+                Val::Neg(r) => r | NEG,
+                Val::Const(_) => unreachable!(),
+            });
+        }
+        // With no constant the first term is added to 0 (exact up to the sign of a zero).
+        Val::Reg(self.emit(Ins::Sum(start, rest.len() as u16, c0.unwrap_or(0.0))))
+    }
+
+    /// A product: the registers left to right, then the product of the
+    /// constants (and signs) once.
+    fn prod(&mut self, terms: &[Val]) -> Val {
+        let mut c = 1.0;
+        let mut regs = Vec::with_capacity(terms.len());
+        for t in terms {
+            match *t {
+                Val::Const(k) => c *= k,
+                Val::Reg(r) => regs.push(r),
+                Val::Neg(r) => {
+                    c = -c;
+                    regs.push(r)
+                }
+            }
+        }
+        match regs.len() {
+            0 => Val::Const(c),
+            1 => self.scale(regs[0], c),
+            2 if c == 1.0 => Val::Reg(self.emit(Ins::Mul(regs[0], regs[1]))),
+            n => {
+                // A sign goes into the constant (`(−a)·b = a·(−b)`), so that the
+                // sums it feeds rarely subtract (a data-dependent branch).
+                let start = self.args.len() as u32;
+                self.args.extend(&regs);
+                if c == 1.0 {
+                    Val::Reg(self.emit(Ins::Prod(start, n as u16)))
+                } else {
+                    Val::Reg(self.emit(Ins::ProdC(start, n as u16, c)))
+                }
+            }
+        }
+    }
+
     fn scale(&mut self, r: u32, c: f64) -> Val {
         if c == 1.0 {
             Val::Reg(r)
@@ -195,6 +281,7 @@ impl Program {
         let mut sincos: HashMap<u32, u32> = HashMap::new();
         let mut l = Lower {
             code: Vec::with_capacity(ops.len()),
+            args: Vec::new(),
             regs: 0,
             negated: HashMap::new(),
         };
@@ -208,17 +295,13 @@ impl Program {
                 Op::Const(c) => Val::Const(c),
                 Op::Add2(x, y) => l.add(val[x as usize], val[y as usize]),
                 Op::Mul2(x, y) => l.mul(val[x as usize], val[y as usize]),
-                Op::Add(st, n) | Op::Mul(st, n) => {
-                    let args = tape.args(st, n);
-                    let mut acc = val[args[0] as usize];
-                    for &a in &args[1..] {
-                        acc = if matches!(op, Op::Add(..)) {
-                            l.add(acc, val[a as usize])
-                        } else {
-                            l.mul(acc, val[a as usize])
-                        };
-                    }
-                    acc
+                Op::Add(st, n) => {
+                    let terms: Vec<Val> = tape.args(st, n).iter().map(|&a| val[a as usize]).collect();
+                    l.sum(&terms)
+                }
+                Op::Mul(st, n) => {
+                    let terms: Vec<Val> = tape.args(st, n).iter().map(|&a| val[a as usize]).collect();
+                    l.prod(&terms)
                 }
                 Op::Powi(a, k) => match val[a as usize] {
                     Val::Const(c) => Val::Const(c.powi(k)),
@@ -279,11 +362,11 @@ impl Program {
                 v => Out::Reg(l.reg(v)),
             })
             .collect();
-        Program::compact(l.code, outputs)
+        Program::compact(l.code, l.args, outputs)
     }
 
     /// Drop the instructions no output needs and renumber the registers.
-    fn compact(code: Vec<Ins>, mut outputs: Vec<Out>) -> Program {
+    fn compact(code: Vec<Ins>, mut args: Vec<u32>, mut outputs: Vec<Out>) -> Program {
         // Register of the first value of each instruction.
         let mut first = Vec::with_capacity(code.len());
         let mut owner = Vec::new(); // register -> instruction
@@ -304,6 +387,9 @@ impl Program {
                 for r in code[k].operands().into_iter().flatten() {
                     live[owner[r as usize]] = true;
                 }
+                for &a in &args[code[k].args().unwrap_or(0..0)] {
+                    live[owner[(a & !NEG) as usize]] = true;
+                }
             }
         }
         let mut new_first = vec![0u32; code.len()];
@@ -317,6 +403,11 @@ impl Program {
                 let o = owner[*r as usize];
                 *r = new_first[o] + (*r - first[o]);
             }
+            for a in &mut args[i.args().unwrap_or(0..0)] {
+                let (r, sign) = (*a & !NEG, *a & NEG);
+                let o = owner[r as usize];
+                *a = (new_first[o] + (r - first[o])) | sign;
+            }
             new_first[k] = regs;
             regs += i.width();
             kept.push(i);
@@ -329,6 +420,7 @@ impl Program {
         }
         Program {
             code: kept,
+            args,
             regs: regs as usize,
             outputs,
         }
@@ -378,6 +470,25 @@ impl Program {
                     c
                 }
                 Ins::Func(f, a) => apply(f, r[a as usize]),
+                Ins::Sum(st, n, c) => {
+                    let a = &self.args[st as usize..st as usize + n as usize];
+                    let term = |x: u32| {
+                        let v = r[(x & !NEG) as usize];
+                        if x & NEG != 0 { -v } else { v }
+                    };
+                    let mut acc = term(a[0]) + c;
+                    for &x in &a[1..] {
+                        let v = r[(x & !NEG) as usize];
+                        if x & NEG != 0 {
+                            acc -= v;
+                        } else {
+                            acc += v;
+                        }
+                    }
+                    acc
+                }
+                Ins::Prod(st, n) => self.prod(&r, st, n),
+                Ins::ProdC(st, n, c) => self.prod(&r, st, n) * c,
             };
             r.push(v);
         }
@@ -385,6 +496,16 @@ impl Program {
             Out::Reg(i) => r[i as usize],
             Out::Const(c) => D::from(c),
         }));
+    }
+
+    #[inline(always)]
+    fn prod<D: Scalar>(&self, r: &[D], st: u32, n: u16) -> D {
+        let a = &self.args[st as usize..st as usize + n as usize];
+        let mut acc = r[a[0] as usize];
+        for &x in &a[1..] {
+            acc *= r[x as usize];
+        }
+        acc
     }
 
     /// Evaluate into a new vector.

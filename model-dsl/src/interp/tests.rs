@@ -133,3 +133,27 @@ fn parameters_fold_into_few_instructions() {
         m.mass.tape.len()
     );
 }
+
+#[test]
+#[ignore]
+fn print_stats() {
+    for f in ["compass.model", "kneed_biped.model"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models").join(f);
+        let mut m = Interpreted::from_file(&path).unwrap();
+        let mut k = 0;
+        m.each_compiled(&mut |c| {
+            let mut h = std::collections::BTreeMap::new();
+            for op in c.tape.ops() {
+                let s = format!("{op:?}");
+                *h.entry(s.split('(').next().unwrap().to_string()).or_insert(0) += 1;
+            }
+            let mut hp = std::collections::BTreeMap::new();
+            for op in &c.program.code {
+                let s = format!("{op:?}");
+                *hp.entry(s.split('(').next().unwrap().to_string()).or_insert(0) += 1;
+            }
+            println!("{f} {k}: tape {} {h:?}\n   program {} {hp:?}", c.tape.len(), c.program.len());
+            k += 1;
+        });
+    }
+}
