@@ -95,6 +95,17 @@ impl Compiled {
         self.program.eval(&[q, dq, ddq, flat])
     }
 
+    /// The first `N` outputs (no allocation for a small program).
+    fn eval_n<D: Scalar, const N: usize>(
+        &self,
+        q: &[D],
+        dq: &[D],
+        ddq: &[D],
+        flat: &[D],
+    ) -> [D; N] {
+        self.program.eval_array(&[q, dq, ddq, flat])
+    }
+
     /// The same by the tape itself, with the parameters as inputs (the
     /// reference the programs are tested against).
     #[cfg(test)]
@@ -293,19 +304,16 @@ impl Model for Interpreted {
     fn kinetic_energy<D: Scalar>(&self, q: &[D], dq: &[D]) -> D {
         assert_len("q", q, self.n());
         assert_len("dq", dq, self.n());
-        self.kinetic.eval(q, dq, &[], &[])[0]
+        self.kinetic.eval_n::<D, 1>(q, dq, &[], &[])[0]
     }
     fn potential_energy<D: Scalar>(&self, q: &[D]) -> D {
         assert_len("q", q, self.n());
-        self.potential.eval(q, &[], &[], &[])[0]
+        self.potential.eval_n::<D, 1>(q, &[], &[], &[])[0]
     }
     fn swing_foot<D: Scalar>(&self, q: &[D]) -> [D; 2] {
         assert_len("q", q, self.n());
         match &self.swing_foot {
-            Some(f) => {
-                let v = f.eval(q, &[], &[], &[]);
-                [v[0], v[1]]
-            }
+            Some(f) => f.eval_n(q, &[], &[], &[]),
             None => [D::from(f64::NAN); 2],
         }
     }
@@ -313,8 +321,7 @@ impl Model for Interpreted {
         assert_len("q", q, self.n());
         assert_len("dq", dq, self.n());
         assert_len("ddq", ddq, self.n());
-        let v = self.ground_reaction.eval(q, dq, ddq, &[]);
-        [v[0], v[1]]
+        self.ground_reaction.eval_n(q, dq, ddq, &[])
     }
     fn impact<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<Impact<D>, ModelError> {
         let n = self.n();
@@ -341,14 +348,13 @@ impl Model for Interpreted {
     fn flat_output<D: Scalar>(&self, q: &[D]) -> Result<D, ModelError> {
         let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;
         check_len("q", q, self.n())?;
-        Ok(f.output.eval(q, &[], &[], &[])[0])
+        Ok(f.output.eval_n::<D, 1>(q, &[], &[], &[])[0])
     }
     fn flat_derivatives<D: Scalar>(&self, q: &[D], dq: &[D]) -> Result<[D; 4], ModelError> {
         let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;
         check_len("q", q, self.n())?;
         check_len("dq", dq, self.n())?;
-        let v = f.derivatives.eval(q, dq, &[], &[]);
-        Ok([v[0], v[1], v[2], v[3]])
+        Ok(f.derivatives.eval_n(q, dq, &[], &[]))
     }
     fn flat_inverse<D: Scalar>(&self, y: &[D; 5]) -> Result<FlatPoint<D>, ModelError> {
         let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;

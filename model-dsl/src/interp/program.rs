@@ -14,8 +14,9 @@
 //! * n-ary sums and products become chains of binary ops, dead ops are removed.
 //!
 //! Evaluation is one pass over a flat instruction list into one register
-//! buffer (one allocation per call); the inputs are read from the caller's
-//! slices (`q`, `q̇`, `q̈`, the flat output's derivatives), not copied.
+//! file (on the stack up to [`STACK`] registers, else one allocation per
+//! call); the inputs are read from the caller's slices (`q`, `q̇`, `q̈`, the
+//! flat output's derivatives), not copied.
 //!
 //! Every rewrite is exact in IEEE arithmetic for the real part and for every
 //! derivative part (`(−a)·b = −(a·b)`, `a + (−b) = a − b`, `x·D(c) = x·c`
@@ -46,7 +47,7 @@ pub enum Input {
 /// One instruction; each pushes one register (`SinCos` two: sin, then cos).
 /// Operands are register indices.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) enum Ins {
+enum Ins {
     Load(u32, u32),
     Const(f64),
     Add(u32, u32),
@@ -81,8 +82,15 @@ impl Ins {
         match *self {
             Load(..) | Const(_) => [None, None],
             Add(a, b) | Sub(a, b) | Mul(a, b) | Pow(a, b) => [Some(a), Some(b)],
-            AddC(a, _) | RSubC(a, _) | MulC(a, _) | Neg(a) | Sq(a) | Powi(a, _) | Powf(a, _)
-            | SinCos(a) | Func(_, a) => [Some(a), None],
+            AddC(a, _)
+            | RSubC(a, _)
+            | MulC(a, _)
+            | Neg(a)
+            | Sq(a)
+            | Powi(a, _)
+            | Powf(a, _)
+            | SinCos(a)
+            | Func(_, a) => [Some(a), None],
             Sum(..) | Prod(..) | ProdC(..) => [None, None],
         }
     }
@@ -92,8 +100,15 @@ impl Ins {
         match self {
             Load(..) | Const(_) => [None, None],
             Add(a, b) | Sub(a, b) | Mul(a, b) | Pow(a, b) => [Some(a), Some(b)],
-            AddC(a, _) | RSubC(a, _) | MulC(a, _) | Neg(a) | Sq(a) | Powi(a, _) | Powf(a, _)
-            | SinCos(a) | Func(_, a) => [Some(a), None],
+            AddC(a, _)
+            | RSubC(a, _)
+            | MulC(a, _)
+            | Neg(a)
+            | Sq(a)
+            | Powi(a, _)
+            | Powf(a, _)
+            | SinCos(a)
+            | Func(_, a) => [Some(a), None],
             Sum(..) | Prod(..) | ProdC(..) => [None, None],
         }
     }
@@ -132,7 +147,7 @@ enum Val {
 /// A lowered tape (see the module documentation).
 #[derive(Clone, Debug, Default)]
 pub struct Program {
-    pub(super) code: Vec<Ins>,
+    code: Vec<Ins>,
     args: Vec<u32>,
     regs: usize,
     outputs: Vec<Out>,
@@ -195,7 +210,10 @@ impl Lower {
     /// A sum, left to right as written (a constant only leading: otherwise
     /// binary ops, which keep the order).
     fn sum(&mut self, terms: &[Val]) -> Val {
-        let lead = terms.iter().take_while(|t| matches!(t, Val::Const(_))).count();
+        let lead = terms
+            .iter()
+            .take_while(|t| matches!(t, Val::Const(_)))
+            .count();
         let rest = &terms[lead..];
         let interleaved = rest.iter().any(|t| matches!(t, Val::Const(_)));
         if interleaved || rest.len() <= 2 {
@@ -205,10 +223,12 @@ impl Lower {
             }
             return acc;
         }
-        let c0 = terms[..lead].iter().fold(None, |acc: Option<f64>, t| match t {
-            Val::Const(c) => Some(acc.map_or(*c, |a| a + c)),
-            _ => acc,
-        });
+        let c0 = terms[..lead]
+            .iter()
+            .fold(None, |acc: Option<f64>, t| match t {
+                Val::Const(c) => Some(acc.map_or(*c, |a| a + c)),
+                _ => acc,
+            });
         let start = self.args.len() as u32;
         for t in rest {
             self.args.push(match *t {
@@ -296,11 +316,13 @@ impl Program {
                 Op::Add2(x, y) => l.add(val[x as usize], val[y as usize]),
                 Op::Mul2(x, y) => l.mul(val[x as usize], val[y as usize]),
                 Op::Add(st, n) => {
-                    let terms: Vec<Val> = tape.args(st, n).iter().map(|&a| val[a as usize]).collect();
+                    let terms: Vec<Val> =
+                        tape.args(st, n).iter().map(|&a| val[a as usize]).collect();
                     l.sum(&terms)
                 }
                 Op::Mul(st, n) => {
-                    let terms: Vec<Val> = tape.args(st, n).iter().map(|&a| val[a as usize]).collect();
+                    let terms: Vec<Val> =
+                        tape.args(st, n).iter().map(|&a| val[a as usize]).collect();
                     l.prod(&terms)
                 }
                 Op::Powi(a, k) => match val[a as usize] {
@@ -342,9 +364,7 @@ impl Program {
                         let r = l.reg(x);
                         match f {
                             Func::Sin | Func::Cos if trig[a as usize] == (true, true) => {
-                                let s = *sincos
-                                    .entry(a)
-                                    .or_insert_with(|| l.emit(Ins::SinCos(r)));
+                                let s = *sincos.entry(a).or_insert_with(|| l.emit(Ins::SinCos(r)));
                                 Val::Reg(if f == Func::Sin { s } else { s + 1 })
                             }
                             _ => Val::Reg(l.emit(Ins::Func(f, r))),
@@ -435,7 +455,35 @@ impl Program {
     /// Evaluate, appending the outputs to `out`; `inputs[src][idx]` are the
     /// run-time inputs named by [`Input::Run`] (indices out of range panic).
     pub fn run<D: Scalar>(&self, inputs: &[&[D]], out: &mut Vec<D>) {
-        let mut r: Vec<D> = Vec::with_capacity(self.regs);
+        self.with_regs(inputs, |r| {
+            out.extend(self.outputs.iter().map(|o| output(r, o)));
+        })
+    }
+
+    /// Evaluate the first `N` outputs into an array (no allocation for a
+    /// program of at most [`STACK`] registers).
+    pub fn eval_array<D: Scalar, const N: usize>(&self, inputs: &[&[D]]) -> [D; N] {
+        self.with_regs(inputs, |r| {
+            std::array::from_fn(|k| output(r, &self.outputs[k]))
+        })
+    }
+
+    /// Run the program in a register file on the stack (small programs) or
+    /// on the heap, then `f` on the registers.
+    fn with_regs<D: Scalar, R>(&self, inputs: &[&[D]], f: impl FnOnce(&[D]) -> R) -> R {
+        if self.regs <= STACK {
+            let mut r = [D::from(0.0); STACK];
+            self.exec(inputs, &mut r);
+            f(&r)
+        } else {
+            let mut r = vec![D::from(0.0); self.regs];
+            self.exec(inputs, &mut r);
+            f(&r)
+        }
+    }
+
+    fn exec<D: Scalar>(&self, inputs: &[&[D]], r: &mut [D]) {
+        let mut k = 0;
         for ins in &self.code {
             let v = match *ins {
                 Ins::Load(s, i) => inputs[s as usize][i as usize],
@@ -466,7 +514,8 @@ impl Program {
                 Ins::Pow(a, b) => r[a as usize].powd(r[b as usize]),
                 Ins::SinCos(a) => {
                     let (s, c) = r[a as usize].sin_cos();
-                    r.push(s);
+                    r[k] = s;
+                    k += 1;
                     c
                 }
                 Ins::Func(f, a) => apply(f, r[a as usize]),
@@ -487,15 +536,12 @@ impl Program {
                     }
                     acc
                 }
-                Ins::Prod(st, n) => self.prod(&r, st, n),
-                Ins::ProdC(st, n, c) => self.prod(&r, st, n) * c,
+                Ins::Prod(st, n) => self.prod(r, st, n),
+                Ins::ProdC(st, n, c) => self.prod(r, st, n) * c,
             };
-            r.push(v);
+            r[k] = v;
+            k += 1;
         }
-        out.extend(self.outputs.iter().map(|o| match *o {
-            Out::Reg(i) => r[i as usize],
-            Out::Const(c) => D::from(c),
-        }));
     }
 
     #[inline(always)]
@@ -513,6 +559,16 @@ impl Program {
         let mut out = Vec::with_capacity(self.outputs.len());
         self.run(inputs, &mut out);
         out
+    }
+}
+
+/// Programs of at most this many registers run in a register file on the stack.
+pub const STACK: usize = 48;
+
+fn output<D: Scalar>(r: &[D], o: &Out) -> D {
+    match *o {
+        Out::Reg(i) => r[i as usize],
+        Out::Const(c) => D::from(c),
     }
 }
 

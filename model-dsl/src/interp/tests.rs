@@ -58,7 +58,10 @@ impl Parts for Dual<HyperDual64> {
         p
     }
     fn seed(v: f64, k: usize) -> Self {
-        Dual::new(HyperDual64::seed(v, k), HyperDual64::seed(0.5 - 0.1 * k as f64, k + 1))
+        Dual::new(
+            HyperDual64::seed(v, k),
+            HyperDual64::seed(0.5 - 0.1 * k as f64, k + 1),
+        )
     }
 }
 
@@ -79,9 +82,15 @@ fn check<D: Parts>(name: &str, m: &mut Interpreted, point: usize) {
     let v = |k: usize, off: f64| 0.3 - 0.2 * k as f64 + 3.0 * (k % 2) as f64 + off;
     let p = point as f64 * 0.37;
     let q: Vec<D> = (0..n).map(|k| D::seed(v(k, p), k)).collect();
-    let dq: Vec<D> = (0..n).map(|k| D::seed(0.5 - 0.35 * k as f64 + p, k + 2)).collect();
-    let ddq: Vec<D> = (0..n).map(|k| D::seed(-0.4 + 0.3 * k as f64, k + 5)).collect();
-    let y: Vec<D> = (0..5).map(|k| D::seed(0.2 - 0.15 * k as f64 * (1.0 + p), k)).collect();
+    let dq: Vec<D> = (0..n)
+        .map(|k| D::seed(0.5 - 0.35 * k as f64 + p, k + 2))
+        .collect();
+    let ddq: Vec<D> = (0..n)
+        .map(|k| D::seed(-0.4 + 0.3 * k as f64, k + 5))
+        .collect();
+    let y: Vec<D> = (0..5)
+        .map(|k| D::seed(0.2 - 0.15 * k as f64 * (1.0 + p), k))
+        .collect();
     let params = m.params.clone();
     let mut k = 0;
     m.each_compiled(&mut |c| {
@@ -118,7 +127,10 @@ fn a_changed_parameter_changes_the_results() {
     let before = m.mass_matrix(&q);
     m.set_parameter("mh", 20.0).unwrap();
     let after = m.mass_matrix(&q);
-    assert!((after[0] - before[0] - 10.0f64).abs() < 1e-12, "{before:?} {after:?}");
+    assert!(
+        (after[0] - before[0] - 10.0f64).abs() < 1e-12,
+        "{before:?} {after:?}"
+    );
 }
 
 #[test]
@@ -132,28 +144,4 @@ fn parameters_fold_into_few_instructions() {
         m.mass.program.len(),
         m.mass.tape.len()
     );
-}
-
-#[test]
-#[ignore]
-fn print_stats() {
-    for f in ["compass.model", "kneed_biped.model"] {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models").join(f);
-        let mut m = Interpreted::from_file(&path).unwrap();
-        let mut k = 0;
-        m.each_compiled(&mut |c| {
-            let mut h = std::collections::BTreeMap::new();
-            for op in c.tape.ops() {
-                let s = format!("{op:?}");
-                *h.entry(s.split('(').next().unwrap().to_string()).or_insert(0) += 1;
-            }
-            let mut hp = std::collections::BTreeMap::new();
-            for op in &c.program.code {
-                let s = format!("{op:?}");
-                *hp.entry(s.split('(').next().unwrap().to_string()).or_insert(0) += 1;
-            }
-            println!("{f} {k}: tape {} {h:?}\n   program {} {hp:?}", c.tape.len(), c.program.len());
-            k += 1;
-        });
-    }
 }
