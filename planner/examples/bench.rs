@@ -7,6 +7,9 @@
 //! num-dual's sweep of the whole NLP per variable (`"autodiff"`, the
 //! baseline), and prints per stage: iterations, restoration iterations,
 //! solve time, time per iteration and the evaluation / linear-algebra split.
+//! Then the structured plan once more with the other Hessian (exact when the
+//! config says L-BFGS, and the reverse), per stage against the first
+//! structured run (ratios, same run).
 //! Then the derivative evaluations (gradient, Jacobian, Hessian of the
 //! Lagrangian) of the final stage's NLP at its solution, each path timed in
 //! the same run (ratios against the baseline).
@@ -33,7 +36,10 @@ fn main() {
         let wall = t0.elapsed().as_secs_f64();
         println!("\nderivatives = {d:?}");
         totals.push((d, wall, table(&res)));
-        last = res.last().map(|r| (r.stage, r.x.clone(), r.objective));
+        last = res
+            .last()
+            .filter(|r| r.x.iter().all(|v| v.is_finite()))
+            .map(|r| (r.stage, r.x.clone(), r.objective));
     }
     println!("\nsame run, structured vs autodiff (baseline):");
     let (a, s) = (&totals[0], &totals[1]);
@@ -47,6 +53,30 @@ fn main() {
         a.2.0 / s.2.0,
         1e3 * s.2.0 / s.2.1.max(1) as f64,
         1e3 * a.2.0 / a.2.1.max(1) as f64,
+    );
+    let other = match base.solver.hessian {
+        solver::HessianApprox::Exact => solver::HessianApprox::LBFGS,
+        _ => solver::HessianApprox::Exact,
+    };
+    let mut settings = base.clone();
+    settings.solver.derivatives = Derivatives::Structured;
+    settings.solver.hessian = other;
+    let t0 = Instant::now();
+    let res = planner::plan(&model, &settings, &planner::Stage::ALL).expect("plan");
+    let wall = t0.elapsed().as_secs_f64();
+    println!("\nderivatives = Structured, hessian = {other:?}");
+    let o = table(&res);
+    println!(
+        "\nsame run, hessian {other:?} vs {:?} (both structured): whole plan wall {wall:.3}s vs {:.3}s ({:.2}x); solves {:.3}s vs {:.3}s ({:.2}x); iterations {} vs {} ({:.2}x)",
+        base.solver.hessian,
+        s.1,
+        s.1 / wall,
+        o.0,
+        s.2.0,
+        s.2.0 / o.0,
+        o.1,
+        s.2.1,
+        s.2.1 as f64 / o.1.max(1) as f64,
     );
     if let Some((stage, x, _)) = last {
         eval_bench(&model, &base, stage, &x);

@@ -15,7 +15,7 @@ use crate::kkt::{KktSystem, LinearSolver};
 use crate::lbfgs::Lbfgs;
 use crate::linesearch::{self, Accepted, Dir, LsInput};
 use crate::mu::{BarrierUpdate, Errors};
-use crate::options::HessianApprox;
+use crate::options::{HessianApprox, Regularization};
 use crate::resto_target::RestoTarget;
 use crate::solution::Status;
 use crate::watchdog::{self, Verdict, Watch};
@@ -313,7 +313,10 @@ impl<'c> Loop<'c> {
         };
         let t_la = Instant::now();
         let sigma = core.sigma(it);
-        let sys = KktSystem::new(&core.lay, &hess, &sigma, &self.derivs.jac);
+        let mut sys = KktSystem::new(&core.lay, &hess, &sigma, &self.derivs.jac);
+        if ctx.opt.regularization == Regularization::Scaled {
+            sys = sys.with_scaled_regularization();
+        }
         let fac = factor_with_correction(
             &sys,
             self.linsol.as_mut(),

@@ -65,6 +65,8 @@ pub(crate) struct KktSystem<'a> {
     h_e: Vec<f64>,
     /// `D_i` of each row (0 for rows without elementary variables).
     pub(crate) d: Vec<f64>,
+    /// Weight `ω_j` of `δw` on each primal diagonal entry (1: `δw I`).
+    pub(crate) reg: Vec<f64>,
 }
 
 impl<'a> KktSystem<'a> {
@@ -82,7 +84,34 @@ impl<'a> KktSystem<'a> {
             jac,
             h_e,
             d,
+            reg: vec![1.0; n],
         }
+    }
+
+    /// Weigh `δw` by the magnitude of each diagonal entry of the condensed
+    /// primal block `W + Σ + Jᵀ D⁻¹ J` (inequality rows only; equality rows
+    /// stay in the augmented part), floored at `1e-8` of the largest
+    /// ([`crate::Regularization::Scaled`]).
+    pub(crate) fn with_scaled_regularization(mut self) -> Self {
+        let n = self.lay.n;
+        let mut diag: Vec<f64> = (0..n).map(|j| self.hess.diag[j] + self.sigma[j]).collect();
+        let h = &self.hess.lower;
+        for (k, (&i, &j)) in h.rows.iter().zip(&h.cols).enumerate() {
+            if i == j {
+                diag[j] += h.vals[k];
+            }
+        }
+        for (k, (&i, &j)) in self.jac.rows.iter().zip(&self.jac.cols).enumerate() {
+            if self.d[i] > 0.0 {
+                let v = self.jac.vals[k];
+                diag[j] += v * v / self.d[i];
+            }
+        }
+        let big = diag.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if big.is_finite() && big > 0.0 {
+            self.reg = diag.iter().map(|v| v.abs().max(1e-8 * big)).collect();
+        }
+        self
     }
 
     /// Right-hand side of the augmented system: `(r_x, q)`.
@@ -120,7 +149,7 @@ impl<'a> KktSystem<'a> {
         let jx = self.jac.mul(&dw[..n]);
         let mut res = r_w.to_vec();
         for j in 0..n {
-            res[j] += hx[j] + (self.sigma[j] + f.dw) * dw[j] + jtl[j];
+            res[j] += hx[j] + (self.sigma[j] + f.dw * self.reg[j]) * dw[j] + jtl[j];
         }
         let mut res_l: Vec<f64> = (0..lay.m).map(|i| r_l[i] + jx[i]).collect();
         for (k, &row) in lay.e_row.iter().enumerate() {

@@ -78,7 +78,9 @@ mod zstep;
 
 pub use autodiff::AutoDiff;
 pub use nlp::Nlp;
-pub use options::{HessianApprox, LinearSolverChoice, MuStrategy, Options, OptionsError};
+pub use options::{
+    HessianApprox, LinearSolverChoice, MuStrategy, Options, OptionsError, Regularization,
+};
 pub use problem::{EvalError, Problem, finite};
 pub use solution::{IterLog, Solution, Stats, Status, WarmStart};
 pub use solve::solve;

@@ -118,7 +118,7 @@ impl LinearSolver for DenseLblt {
         let target = (n, me, 0);
         let mut base = sys.hess.to_dense();
         for j in 0..n {
-            base[(j, j)] += sys.sigma[j] + dw;
+            base[(j, j)] += sys.sigma[j] + dw * sys.reg[j];
         }
         let ineq: Vec<usize> = (0..m).filter(|&i| sys.d[i] > 0.0).collect();
         if !ineq.is_empty() {

@@ -162,7 +162,7 @@ impl SparseLblt {
             v[s] += h.lower.vals[k];
         }
         for j in 0..n {
-            v[sym.diag_slot[j]] += h.diag[j] + sys.sigma[j] + dw;
+            v[sym.diag_slot[j]] += h.diag[j] + sys.sigma[j] + dw * sys.reg[j];
         }
         for (k, &s) in sym.jac_slot.iter().enumerate() {
             v[s] += sys.jac.vals[k];

@@ -19,6 +19,26 @@ pub enum MuStrategy {
     Adaptive,
 }
 
+/// How the inertia correction's `δw` enters the KKT matrix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
+pub enum Regularization {
+    /// `W + Σ + δw I` (IPOPT's rule).
+    Identity,
+    /// `W + Σ + δw diag(ω)`, `ω_j` the magnitude of the `j`-th diagonal entry
+    /// of the (condensed) primal block `W + Σ + Jᵀ D⁻¹ J`, floored at `1e-8`
+    /// of the largest: the correction of the Jacobi-scaled matrix, so that a
+    /// variable whose curvature is many orders below another's is not
+    /// swamped by a `δw` sized for the other. Measured (docs/flat-plan-iterations.md):
+    /// reaches hs016's optimum, but more iterations on the collocation gaits
+    /// and no fewer on the flat plan, so not the default.
+    Scaled,
+}
+
 /// Which Hessian of the Lagrangian the KKT system uses.
 ///
 /// With the `serde` feature: `"exact"`, `"lbfgs"` ([`HessianApprox::LBFGS`])
@@ -167,6 +187,8 @@ pub struct Options {
     pub hessian: HessianApprox,
     /// Dense or sparse KKT factorisation.
     pub linear_solver: LinearSolverChoice,
+    /// How the inertia correction's `δw` is applied.
+    pub regularization: Regularization,
     /// Relative relaxation of all inequality bounds (IPOPT's `bound_relax_factor`).
     pub bound_relax_factor: f64,
     /// Gradient-based scaling: rows/objective with larger gradients are scaled
@@ -201,6 +223,7 @@ impl Default for Options {
             mu_init: 0.1,
             hessian: HessianApprox::Exact,
             linear_solver: LinearSolverChoice::Auto,
+            regularization: Regularization::Identity,
             bound_relax_factor: 1e-8,
             scaling_max_gradient: 100.0,
             bound_push: 1e-2,

@@ -158,6 +158,29 @@ fn hs016() {
     assert!(near.status.is_success());
     assert!((near.objective - 0.25).abs() < 1e-6, "{}", near.objective);
 }
+/// With the inertia correction's `δw` weighed by the condensed diagonal
+/// (`Regularization::Scaled`, not the default) the same standard start
+/// reaches the literature optimum f* = 0.25; with `δw I` the vertex above.
+#[test]
+fn hs016_scaled_regularization_reaches_the_literature_optimum() {
+    use solver::{AutoDiff, Options, Regularization, solve};
+    let end = |regularization| {
+        let opt = Options {
+            regularization,
+            ..Options::default()
+        };
+        let s = solve(&AutoDiff::new(Hs016), &opt, None);
+        assert!(s.status.is_success(), "{:?}", s.status);
+        s.objective
+    };
+    let scaled = end(Regularization::Scaled);
+    assert!((scaled - 0.25).abs() < 1e-6, "{scaled}");
+    let identity = end(Regularization::Identity);
+    assert!(
+        (identity - HS016_VERTEX).abs() < 1e-6 * HS016_VERTEX,
+        "{identity}"
+    );
+}
 /// The literature optimum 81.5 - 25√3 is at (0.5, √3/2); from the standard
 /// start the iterates reach the mirror local minimiser (-0.5, √3/2) with
 /// f = 40.19873 (x1 at its lower bound, x1² + x2² >= 1 active). From a start
