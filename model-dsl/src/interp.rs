@@ -105,6 +105,7 @@ pub struct Interpreted {
     impact: Option<Compiled>,
     flat: Result<FlatTapes, String>,
     pose: Option<Compiled>,
+    gait: gait::GaitTapes,
 }
 
 impl Interpreted {
@@ -147,6 +148,7 @@ impl Interpreted {
             .map(|(ids, _)| Compiled::new(&d, ids));
         Interpreted {
             pose,
+            gait: gait::GaitTapes::new(&d),
             params: d.mechanism.params.clone(),
             mass: Compiled::new(&d, &dy.mass),
             bias: Compiled::new(&d, &dy.bias),
@@ -214,6 +216,17 @@ impl Model for Interpreted {
     fn nominal_pose(&self) -> Option<Vec<f64>> {
         let p = self.pose.as_ref()?;
         Some(p.eval::<f64>(&self.params, &[], &[], &[], &[]))
+    }
+    fn joint_limits(&self) -> Vec<(usize, f64, f64)> {
+        self.gait.joint_limits(&self.params)
+    }
+    fn has_swing_angle(&self) -> bool {
+        self.gait.has_swing_angle()
+    }
+    fn swing_angle<D: Scalar>(&self, q: &[D], dq: &[D]) -> Option<[D; 2]> {
+        assert_len("q", q, self.n());
+        assert_len("dq", dq, self.n());
+        self.gait.swing_angle(&self.params, q, dq)
     }
     fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D> {
         assert_len("q", q, self.n());
@@ -299,3 +312,6 @@ impl Model for Interpreted {
         })
     }
 }
+
+#[path = "interp_gait.rs"]
+mod gait;

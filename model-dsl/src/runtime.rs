@@ -81,6 +81,26 @@ pub trait Model: Sync {
         None
     }
 
+    /// The declared joint limits (`limit q5 in [-2.5, 0]` in the model file), as
+    /// `(coordinate index, lower, upper)` at the current parameters; an end may be
+    /// infinite. Empty when the model declares none.
+    fn joint_limits(&self) -> Vec<(usize, f64, f64)> {
+        Vec::new()
+    }
+
+    /// Whether the model declares a swing angle (`swing_angle EXPR`).
+    fn has_swing_angle(&self) -> bool {
+        false
+    }
+
+    /// The swing leg's absolute angle from the vertical and its rate,
+    /// `[φ(q), ∂φ/∂q · q̇]` (`swing_angle EXPR` in the model file; biped2's is
+    /// `q1 + q2 − π`); `None` when the model declares none.
+    fn swing_angle<D: Scalar>(&self, q: &[D], dq: &[D]) -> Option<[D; 2]> {
+        let _ = (q, dq);
+        None
+    }
+
     /// Mass matrix `D(q)`, row-major `n × n`.
     fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D>;
     /// Velocity and gravity terms `h(q, q̇)` with `D q̈ + h = B u`.

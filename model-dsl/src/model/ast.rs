@@ -152,6 +152,42 @@ pub struct Pose {
     pub span: Span,
 }
 
+/// One end of a `limit` box: a constant expression or an infinite end.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LimitEnd {
+    /// A constant (numbers, `pi`, parameters, constant lets).
+    Value(Expr),
+    /// `-inf` (`negative`) or `inf`, written at `span`.
+    Infinite {
+        /// `-inf`.
+        negative: bool,
+        /// Where.
+        span: Span,
+    },
+}
+
+/// `limit q5 in [-2.5, 0]`: a coordinate's box, imposed by the planner.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limit {
+    /// The coordinate.
+    pub coordinate: Name,
+    /// Lower end.
+    pub lo: LimitEnd,
+    /// Upper end.
+    pub hi: LimitEnd,
+    /// The whole statement.
+    pub span: Span,
+}
+
+/// `swing_angle q1 + q2 - pi`: the swing leg's absolute angle from the vertical.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SwingAngle {
+    /// The `swing_angle` keyword (for "may appear only once").
+    pub keyword: Span,
+    /// Its definition in terms of the coordinates.
+    pub value: Expr,
+}
+
 /// `flat y = q1 + eps*q2`: the declared flat output.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Flat {
@@ -198,4 +234,8 @@ pub struct ModelFile {
     pub flat: Option<Flat>,
     /// Nominal pose (optional).
     pub pose: Option<Pose>,
+    /// Joint limits, in the order written.
+    pub limits: Vec<Limit>,
+    /// The swing leg's absolute angle (optional).
+    pub swing_angle: Option<SwingAngle>,
 }

@@ -10,7 +10,8 @@ mod validate;
 pub use diag::{Diagnostic, Span};
 pub use parse::parse;
 pub use validate::{
-    LetDef, Mechanism, PI_NAME, ResolvedBody, ResolvedDamper, ResolvedInput, eval_const, validate,
+    LetDef, Mechanism, PI_NAME, ResolvedBody, ResolvedDamper, ResolvedInput, ResolvedLimit,
+    ResolvedSwing, eval_const, validate,
 };
 
 use crate::expr::Arena;

@@ -89,6 +89,8 @@ const STATEMENTS: &[&str] = &[
     "relabel",
     "flat",
     "pose",
+    "limit",
+    "swing_angle",
 ];
 
 struct Parser<'a> {
@@ -435,7 +437,7 @@ impl Parser<'_> {
                     kw.span,
                     format!(
                         "unknown statement `{other}`; expected one of model, coordinates, param, \
-                         let, gravity, point, body, input, spring, potential, damping, contact, relabel, flat, pose"
+                         let, gravity, point, body, input, spring, potential, damping, contact, relabel, flat, pose, limit, swing_angle"
                     ),
                 );
             }
@@ -563,6 +565,9 @@ fn is_ident_continue(c: char) -> bool {
 
 #[path = "parse_ext.rs"]
 mod ext;
+
+#[path = "parse_gait.rs"]
+mod gait;
 
 #[cfg(test)]
 #[path = "parse_tests.rs"]

@@ -20,6 +20,8 @@ impl Parser<'_> {
             "spring" => self.spring_stmt(start).map(|s| m.springs.push(s)),
             "potential" => self.expr().map(|e| m.potentials.push(e)),
             "damping" => self.damping_stmt(start).map(|d| m.dampers.push(d)),
+            "limit" => self.limit_stmt(start).map(|l| m.limits.push(l)),
+            "swing_angle" => self.swing_angle_stmt(kw, m),
             _ => return None,
         })
     }

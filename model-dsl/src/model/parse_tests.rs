@@ -38,7 +38,7 @@ fn comments_semicolons_and_multiline_bodies() {
 fn errors_point_at_the_offending_token() {
     assert_eq!(
         parse_err("model a\nfoo b"),
-        "t.model:2:1: unknown statement `foo`; expected one of model, coordinates, param, let, gravity, point, body, input, spring, potential, damping, contact, relabel, flat, pose"
+        "t.model:2:1: unknown statement `foo`; expected one of model, coordinates, param, let, gravity, point, body, input, spring, potential, damping, contact, relabel, flat, pose, limit, swing_angle"
     );
     assert_eq!(
         parse_err("model a\nmodel b"),

@@ -72,6 +72,10 @@ pub struct Mechanism {
     /// Declared nominal pose, one value per coordinate (0 where not named;
     /// parameters only), and where; `None` if the file has no `pose`.
     pub pose: Option<(Vec<Id>, Span)>,
+    /// Declared joint limits, in the order written.
+    pub limits: Vec<ResolvedLimit>,
+    /// Declared swing angle and its rate; `None` if the file has none.
+    pub swing_angle: Option<ResolvedSwing>,
 }
 
 /// A `let` as declared: what the user wrote and what it stands for.
@@ -515,6 +519,8 @@ impl Validator<'_> {
             }
             None => None,
         };
+        let limits = self.limits(arena, m, &params, &names, &mut expand)?;
+        let swing_angle = self.swing_angle(arena, m, &names, &mut expand)?;
         Ok(Mechanism {
             file: self.file.to_string(),
             src: self.src.to_string(),
@@ -536,6 +542,8 @@ impl Validator<'_> {
             flat,
             lets: let_defs,
             pose,
+            limits,
+            swing_angle,
         })
     }
 
@@ -673,6 +681,10 @@ pub fn eval_const(arena: &Arena, e: Id) -> Option<f64> {
 #[path = "validate_ext.rs"]
 mod ext;
 pub use ext::{ResolvedDamper, ResolvedInput};
+
+#[path = "validate_gait.rs"]
+mod gait;
+pub use gait::{ResolvedLimit, ResolvedSwing};
 
 #[cfg(test)]
 #[path = "validate_tests.rs"]

@@ -104,7 +104,7 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
         x0: Vec<f64>,
         bounds: (Vec<f64>, Vec<f64>),
     ) -> Self {
-        let table = table::table(settings, model.is_flat());
+        let table = table::table(settings, &table::ModelRows::of(model));
         let mut locs = vec![Loc::Global];
         locs.extend((0..layout.intervals).map(Loc::Interval));
         locs.push(Loc::Boundary);

@@ -74,9 +74,11 @@ pub enum Func {
     StanceRate,
     /// Contact point's horizontal velocity `ẋ_c`.
     SwingForward,
-    /// Swing leg's absolute rate `φ̇ = q̇₀ + q̇₁` (two-coordinate bipeds whose
-    /// second coordinate is the swing leg's angle relative to the stance leg).
+    /// Swing leg's absolute rate `φ̇ = ∂φ/∂q · q̇`, `φ` the model's declared
+    /// `swing_angle` ([`Model::swing_angle`]).
     SwingRate,
+    /// Coordinate `i` (its `limit` box from [`Model::joint_limits`] is the row's bounds).
+    JointLimit(usize),
     /// Flat output's second derivative `ÿ`.
     Ydd,
     /// Contact point beside the stance foot: `x_c` (the feet pass).
@@ -141,15 +143,54 @@ pub const STAGES: [StageSpec; 2] = [
 
 const INF: f64 = f64::INFINITY;
 
-/// The table for `settings` on a model (`flat`: whether it has a flat output).
+/// What of a model the table reads: whether it is flat, its joint limits and
+/// whether it declares a swing angle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelRows {
+    /// It has a flat output (row (40)).
+    pub flat: bool,
+    /// `(coordinate, lo, hi)`: one `joint_limit` row each.
+    pub limits: Vec<(usize, f64, f64)>,
+    /// It declares a `swing_angle` (the swing rows (41)).
+    pub swing_angle: bool,
+}
+
+impl ModelRows {
+    /// What `model` declares.
+    pub fn of<M: Model>(model: &M) -> Self {
+        Self {
+            flat: model.is_flat(),
+            limits: model.joint_limits(),
+            swing_angle: model.has_swing_angle(),
+        }
+    }
+}
+
+/// Why rows the settings ask for are not imposed on this model (one line each).
+pub fn notes(s: &CollocationSettings, m: &ModelRows, model_name: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    if s.constraints.swing_reversal && !m.swing_angle {
+        out.push(format!(
+            "swing rows (41) swing_back/swing_ahead not imposed: model `{model_name}` declares no \
+             `swing_angle`"
+        ));
+    }
+    out
+}
+
+/// The table for `settings` on a model (what it declares: `decl`).
 #[rustfmt::skip] // one constraint per line
-pub fn table(s: &CollocationSettings, flat: bool) -> Vec<RowSpec> {
+pub fn table(s: &CollocationSettings, decl: &ModelRows) -> Vec<RowSpec> {
     use Check::{Dense, Simulation, Solution};
     let row = |name, equation, from_stage, at, func, (lo, hi), check, tol| RowSpec {
         name, equation, from_stage, at, func, lo, hi, check, tol,
     };
     let (t, sim, m) = (s.verify.tol, s.verify.sim_tol, s.constraints.ydd_margin.unwrap_or(0.0));
     let on = |b: bool| b;
+    let (flat, swing) = (decl.flat, decl.swing_angle);
+    let limits = decl.limits.iter().map(|&(i, lo, hi)| {
+        row("joint_limit", None, 0, Where::Grid, Func::JointLimit(i), (lo, hi), Dense, t)
+    });
     [
         (on(true), row("mid_fraction", None, 0, Where::Global, Func::MidFraction, (0.15, 0.85), Solution, t)),
         (on(true), row("defects", None, 0, Where::Intervals, Func::Defect, (0.0, 0.0), Simulation, sim)),
@@ -165,8 +206,8 @@ pub fn table(s: &CollocationSettings, flat: bool) -> Vec<RowSpec> {
         (s.constraints.swing_forward, row("swing_forward", Some("41"), 0, Where::AfterPass, Func::SwingForward, (-INF, 0.0), Dense, t)),
         // (41) as meant: φ̇ ≤ 0 on [0, t_r], φ̇ ≥ 0 on [t_r, T], t_r free.
         (s.constraints.swing_reversal, row("reversal_fraction", Some("41"), 0, Where::Global, Func::ReversalFraction, (0.02, 0.9), Solution, t)),
-        (s.constraints.swing_reversal, row("swing_back", Some("41"), 1, Where::BeforeReversal, Func::SwingRate, (-INF, 0.0), Dense, t)),
-        (s.constraints.swing_reversal, row("swing_ahead", Some("41"), 1, Where::AfterReversal, Func::SwingRate, (0.0, INF), Dense, t)),
+        (s.constraints.swing_reversal && swing, row("swing_back", Some("41"), 1, Where::BeforeReversal, Func::SwingRate, (-INF, 0.0), Dense, t)),
+        (s.constraints.swing_reversal && swing, row("swing_ahead", Some("41"), 1, Where::AfterReversal, Func::SwingRate, (0.0, INF), Dense, t)),
         (flat && s.constraints.ydd_margin.is_some(), row("ydd_bound", Some("40"), 0, Where::Grid, Func::Ydd, (m - 1.0, 1.0 - m), Dense, t)),
         (on(true), row("normal_reaction", Some("36"), 1, Where::Grid, Func::Normal, (0.0, INF), Dense, t)),
         (on(true), row("impact_normal", None, 1, Where::Impact, Func::ImpactNormal, (0.0, INF), Solution, t)),
@@ -176,6 +217,7 @@ pub fn table(s: &CollocationSettings, flat: bool) -> Vec<RowSpec> {
     ]
     .into_iter()
     .filter_map(|(keep, r)| keep.then_some(r))
+    .chain(limits)
     .collect()
 }
 
@@ -247,7 +289,13 @@ impl Func {
             }
             Func::StanceRate => out.push(p.dq[0]),
             Func::SwingForward => out.push(dynamics::contact_motion(model, &p.q, &p.dq).1[0]),
-            Func::SwingRate => out.push(p.dq[0] + p.dq[1]),
+            Func::SwingRate => {
+                let phi = model.swing_angle(&p.q, &p.dq).ok_or_else(|| {
+                    RowError(format!("model `{}` declares no `swing_angle`", model.name()))
+                })?;
+                out.push(phi[1]);
+            }
+            Func::JointLimit(i) => out.push(p.q[i]),
             Func::Ydd => {
                 let y = model
                     .flat_derivatives(&p.q, &p.dq)

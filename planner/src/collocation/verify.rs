@@ -96,6 +96,8 @@ pub struct CollocationVerification {
     pub passed: bool,
     /// Failed checks, one line each.
     pub failures: Vec<String>,
+    /// Rows the settings ask for that this model does not get, and why (one line each).
+    pub notes: Vec<String>,
     /// Per table row.
     pub rows: Vec<RowCheck>,
     /// The re-simulation.
@@ -116,7 +118,8 @@ pub fn verify<M: Model>(
     let ip = Interpolant::new(model, layout, x)
         .ok_or_else(|| format!("singular mass matrix of `{}` on the solution", model.name()))?;
     let (period, t_mid, t_rev) = (ip.period(), ip.t_mid(), ip.t_rev());
-    let tab = table::table(settings, model.is_flat());
+    let declared = table::ModelRows::of(model);
+    let tab = table::table(settings, &declared);
     let mut dense = Vec::new();
     let mut states = Vec::new();
     for t in ip.dense_times(settings.verify.factor) {
@@ -206,8 +209,9 @@ pub fn verify<M: Model>(
                     spec.name, sim.max_deviation, sim.period_error, sim.periodicity_error, spec.tol
                 ),
                 _ => format!(
-                    "{}{}: violated by {worst:.3e} (tolerance {:.0e}, {:?})",
+                    "{}{}{}: violated by {worst:.3e} (tolerance {:.0e}, {:?})",
                     spec.name,
+                    subject(model, spec.func),
                     spec.equation.map(|e| format!(" ({e})")).unwrap_or_default(),
                     spec.tol,
                     spec.check
@@ -269,12 +273,26 @@ pub fn verify<M: Model>(
         CollocationVerification {
             passed: failures.is_empty(),
             failures,
+            notes: table::notes(settings, &declared, model.name()),
             rows,
             sim,
             metrics,
         },
         dense,
     ))
+}
+
+/// ` q5 in [-2.5, 0]` for a joint limit (the coordinate and its box), else nothing.
+fn subject<M: Model>(model: &M, f: table::Func) -> String {
+    let table::Func::JointLimit(i) = f else {
+        return String::new();
+    };
+    let name = model.coordinates().get(i).cloned().unwrap_or_default();
+    let b = model.joint_limits().into_iter().find(|l| l.0 == i);
+    match b {
+        Some((_, lo, hi)) => format!(" {name} in [{lo}, {hi}]"),
+        None => format!(" {name}"),
+    }
 }
 
 fn nlp_point(layout: &Layout, x: &[f64], p: usize) -> Vec<f64> {
