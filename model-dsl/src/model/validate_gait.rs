@@ -141,3 +141,7 @@ impl Validator<'_> {
         }))
     }
 }
+
+#[cfg(test)]
+#[path = "validate_gait_tests.rs"]
+mod tests;

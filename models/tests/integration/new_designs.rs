@@ -30,6 +30,12 @@ fn agree(c: &impl Model, i: &Interpreted) {
     assert!(close(&[c.potential_energy(&q)], &[i.potential_energy(&q)]));
     assert_eq!(c.has_contact(), i.has_contact());
     assert_eq!(c.nominal_pose(), i.nominal_pose());
+    assert_eq!(c.joint_limits(), i.joint_limits());
+    assert_eq!(c.has_swing_angle(), i.has_swing_angle());
+    match (c.swing_angle(&q, &dq), i.swing_angle(&q, &dq)) {
+        (Some(a), Some(b)) => assert!(close(&a, &b), "{a:?} vs {b:?}"),
+        (a, b) => assert_eq!(a, b),
+    }
     match (c.impact(&q, &dq), i.impact(&q, &dq)) {
         (Ok(a), Ok(b)) => {
             assert!(close(&a.q_plus, &b.q_plus));
@@ -49,6 +55,36 @@ fn compiled_designs_agree_with_the_interpreter() {
         &models::CounterweightBiped::default(),
         &interp("counterweight_biped.model"),
     );
+}
+
+#[test]
+fn compiled_limits_and_swing_angles() {
+    agree(&models::Biped2::default(), &interp("biped2.model"));
+    agree(&models::Compass::default(), &interp("compass.model"));
+    let k = models::KneedBiped::default();
+    // Knees bend one way: the stance knee q2 ≥ 0, the swing knee q5 ≤ 0.
+    assert_eq!(
+        k.joint_limits(),
+        vec![(1, 0.0, 2.5), (4, -2.5, 0.0)]
+    );
+    // The swing angle is the hip-to-foot line's: at q5 = 0 the thigh's, a4 − π.
+    let q = [-0.1, 0.2, 0.1, 3.3, 0.0];
+    let [phi, _] = k.swing_angle(&q, &[0.0; 5]).unwrap();
+    assert!((phi - (q[0] + q[1] + q[3] - std::f64::consts::PI)).abs() < 1e-14);
+    // With the knee bent, the line from the hip to the foot, from the downward vertical.
+    let q = [-0.1, 0.2, 0.1, 3.3, -0.7];
+    let [phi, _] = k.swing_angle(&q, &[0.0; 5]).unwrap();
+    let i = interp("kneed_biped.model");
+    let foot = k.swing_foot(&q);
+    let (l1, l2) = (0.4, 0.4);
+    let knee = [l1 * (-0.1f64).sin(), l1 * (-0.1f64).cos()];
+    let hip = [knee[0] + l2 * 0.1f64.sin(), knee[1] + l2 * 0.1f64.cos()];
+    let (dx, dz) = (foot[0] - hip[0], foot[1] - hip[1]);
+    // Angle from the downward vertical, measured like the links' (x = sin, z = cos).
+    let expected = dx.atan2(dz) - std::f64::consts::PI;
+    let wrap = |a: f64| (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU);
+    assert!((wrap(phi) - wrap(expected)).abs() < 1e-12, "{phi} vs {expected}");
+    assert!(i.has_swing_angle());
 }
 
 #[test]

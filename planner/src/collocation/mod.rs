@@ -23,6 +23,7 @@ pub mod nlp;
 pub mod plan;
 pub mod report;
 pub mod settings;
+pub mod shooting;
 pub mod sim;
 pub mod table;
 pub mod verify;

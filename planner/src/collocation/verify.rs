@@ -4,13 +4,21 @@
 //! the cubic, input from the quadratic, `q̈` from the dynamics); every
 //! `Check::Solution` row at the solution; the defects and the periodic
 //! boundary condition by re-simulating the nonlinear dynamics under the
-//! interpolated input and mapping its pre-impact state through the derived
+//! interpolated input over every interval from its planned start state
+//! ([`super::shooting`]) and mapping the last one's end through the derived
 //! impact map. A gait is feasible only if all of it passes.
+//!
+//! The open-loop replay of the whole step ([`super::sim`]) is reported too;
+//! it decides nothing when it leaves the plan, because an open-loop unstable
+//! gait (a walker with knees and a torso) amplifies any local error by the
+//! flow's `‖∂z(T)/∂z(0)‖` (a note says so). When it tracks the plan, its
+//! early touch-downs are failures.
 
 use super::interp::Interpolant;
 use super::layout::Layout;
 use super::nlp::CollocationNlp;
 use super::settings::CollocationSettings;
+use super::shooting::{self, ShootingReport};
 use super::sim::{self, SimReport};
 use super::table::{self, Check, PointState, Where};
 use crate::verify::extreme;
@@ -100,8 +108,11 @@ pub struct CollocationVerification {
     pub notes: Vec<String>,
     /// Per table row.
     pub rows: Vec<RowCheck>,
-    /// The re-simulation.
+    /// The open-loop replay of the whole step from the start state.
     pub sim: SimReport,
+    /// The re-simulation of every interval from its planned start (decides the
+    /// `Check::Simulation` rows).
+    pub shooting: ShootingReport,
     /// Measured numbers.
     pub metrics: CollocationMetrics,
 }
@@ -143,6 +154,7 @@ pub fn verify<M: Model>(
     nlp.eval_g(x, &mut g).map_err(|e| e.0)?;
     let l_step = -model.swing_foot(&nlp_point(&layout, x, layout.last()))[0];
     let sim = sim::simulate(model, &ip, 0.25 * l_step.abs());
+    let shots = shooting::shoot(model, &ip, layout.intervals);
     let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * period.max(1.0);
     let mut rows = Vec::new();
     let mut failures = Vec::new();
@@ -193,20 +205,19 @@ pub fn verify<M: Model>(
                 }
                 (worst, slack <= spec.tol)
             }
-            Check::Simulation => {
-                let e = sim
-                    .max_deviation
-                    .max(sim.period_error)
-                    .max(sim.periodicity_error);
-                (e, true)
-            }
+            Check::Simulation => (shots.max_deviation.max(shots.periodicity_error), true),
         };
         let passed = worst <= spec.tol;
         if !passed {
             failures.push(match spec.check {
                 Check::Simulation => format!(
-                    "{}: re-simulation deviation {:.2e}, |t_impact − T| {:.2e}, periodicity {:.2e} (limit {:.0e})",
-                    spec.name, sim.max_deviation, sim.period_error, sim.periodicity_error, spec.tol
+                    "{}: per-interval re-simulation deviation {:.2e} (interval {}), periodicity \
+                     {:.2e} (limit {:.0e})",
+                    spec.name,
+                    shots.max_deviation,
+                    shots.worst_interval,
+                    shots.periodicity_error,
+                    spec.tol
                 ),
                 _ => format!(
                     "{}{}{}: violated by {worst:.3e} (tolerance {:.0e}, {:?})",
@@ -228,13 +239,32 @@ pub fn verify<M: Model>(
             active,
         });
     }
-    if let Some(why) = &sim.stopped {
+    if let Some(why) = &shots.stopped {
         failures.push(format!("re-simulation {why}"));
     }
-    if stage >= 1 && !sim.early_contacts.is_empty() {
+    let mut notes = table::notes(settings, &declared, model.name());
+    // The open-loop replay decides only while it tracks the plan.
+    let tracks = sim.max_deviation <= settings.verify.sim_tol && sim.stopped.is_none();
+    if tracks && stage >= 1 && !sim.early_contacts.is_empty() {
         failures.push(format!(
             "re-simulated contact point touches down early at t = {:?}",
             sim.early_contacts
+        ));
+    }
+    if !tracks {
+        notes.push(format!(
+            "the open-loop replay of the whole step leaves the plan (deviation {:.2e}, \
+             |t_impact − T| {:.2e}, periodicity {:.2e}{}) while every interval re-simulated \
+             from the plan stays within {:.2e}: the gait is open-loop unstable; it needs \
+             feedback to be followed",
+            sim.max_deviation,
+            sim.period_error,
+            sim.periodicity_error,
+            sim.stopped
+                .as_ref()
+                .map(|w| format!(", {w}"))
+                .unwrap_or_default(),
+            shots.max_deviation
         ));
     }
     let energy: f64 = dense
@@ -273,9 +303,10 @@ pub fn verify<M: Model>(
         CollocationVerification {
             passed: failures.is_empty(),
             failures,
-            notes: table::notes(settings, &declared, model.name()),
+            notes,
             rows,
             sim,
+            shooting: shots,
             metrics,
         },
         dense,
