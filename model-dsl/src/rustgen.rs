@@ -96,9 +96,10 @@ fn block(d: &Derivation, roots: &[Id]) -> String {
 /// `include_bytes!` so that cargo rebuilds when the model file changes.
 ///
 /// The steps, in output order: the module header and parameter struct
-/// (`struct_items`), the `Model` impl's identity methods (`identity_fns`), the joint limits and swing angle (`gait_fns`), the swing
-/// dynamics (`dynamics_fns`), the contact quantities (`contact_fns`), the impact map
-/// (`impact_fn`), the flat output and inverse (`flat_fns`) and the closing lines.
+/// (`struct_items`), the `Model` impl's identity methods (`identity_fns`), the joint
+/// limits and swing angle (`gait_fns`), the swing dynamics (`dynamics_fns`), the
+/// contact quantities (`contact_fns`), the impact map (`impact_fn`), the flat output
+/// and inverse (`flat_fns`) and the closing lines.
 pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
     let m = &d.mechanism;
     let sname = struct_name(&m.name);

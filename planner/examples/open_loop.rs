@@ -41,7 +41,10 @@ fn rk4<M: Model>(m: &M, ip: &Interpolant, t0: f64, z0: &[f64], t1: f64, steps: u
 }
 
 fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// Largest singular value of a square matrix (power iteration on AᵀA).
@@ -50,8 +53,12 @@ fn sigma_max(a: &[Vec<f64>]) -> f64 {
     let mut v = vec![1.0; n];
     let mut s = 0.0;
     for _ in 0..500 {
-        let av: Vec<f64> = (0..n).map(|i| (0..n).map(|j| a[i][j] * v[j]).sum()).collect();
-        let atav: Vec<f64> = (0..n).map(|j| (0..n).map(|i| a[i][j] * av[i]).sum()).collect();
+        let av: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| a[i][j] * v[j]).sum())
+            .collect();
+        let atav: Vec<f64> = (0..n)
+            .map(|j| (0..n).map(|i| a[i][j] * av[i]).sum())
+            .collect();
         let norm = atav.iter().map(|x| x * x).sum::<f64>().sqrt();
         s = norm.sqrt();
         v = atav.iter().map(|x| x / norm).collect();

@@ -72,25 +72,8 @@ impl Validator<'_> {
             if out.iter().any(|o| o.coordinate == coordinate) {
                 return Err(self.err(c.span, format!("`{}` has a `limit` already", c.text)));
             }
-            let mut end = |e: &LimitEnd, which: &str| -> Result<(Option<Id>, f64, Span), Diagnostic> {
-                match e {
-                    LimitEnd::Infinite { negative, span } => {
-                        Ok((None, if *negative { f64::NEG_INFINITY } else { f64::INFINITY }, *span))
-                    }
-                    LimitEnd::Value(v) => {
-                        let id = expand(
-                            arena,
-                            v,
-                            &CONSTS,
-                            "a limit (numbers, `pi`, parameters, `-inf`, `inf`)",
-                            names,
-                        )?;
-                        let x = self.check_at_defaults(arena, id, params, v.span, |x| {
-                            format!("the {which} end of `limit {}` = {x}", c.text)
-                        })?;
-                        Ok((Some(id), x, v.span))
-                    }
-                }
+            let mut end = |e: &LimitEnd, which: &str| {
+                self.limit_end(arena, e, which, &c.text, params, names, expand)
             };
             let (lo, a, _) = end(&l.lo, "lower")?;
             let (hi, b, hi_span) = end(&l.hi, "upper")?;
@@ -111,6 +94,39 @@ impl Validator<'_> {
             });
         }
         Ok(out)
+    }
+
+    /// One end of `limit coordinate`: its expression (`None`: infinite), value at the
+    /// defaults, and where.
+    #[allow(clippy::too_many_arguments)]
+    fn limit_end(
+        &self,
+        arena: &mut Arena,
+        e: &LimitEnd,
+        which: &str,
+        coordinate: &str,
+        params: &[(String, f64)],
+        names: &HashMap<String, Kind>,
+        expand: &mut super::Expand<'_>,
+    ) -> Result<(Option<Id>, f64, Span), Diagnostic> {
+        match e {
+            LimitEnd::Infinite { negative, span } => {
+                let inf = if *negative {
+                    f64::NEG_INFINITY
+                } else {
+                    f64::INFINITY
+                };
+                Ok((None, inf, *span))
+            }
+            LimitEnd::Value(v) => {
+                let what = "a limit (numbers, `pi`, parameters, `-inf`, `inf`)";
+                let id = expand(arena, v, &CONSTS, what, names)?;
+                let x = self.check_at_defaults(arena, id, params, v.span, |x| {
+                    format!("the {which} end of `limit {coordinate}` = {x}")
+                })?;
+                Ok((Some(id), x, v.span))
+            }
+        }
     }
 
     /// The `swing_angle`: geometry that depends on some coordinate; its rate by the chain rule.

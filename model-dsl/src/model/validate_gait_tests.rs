@@ -65,8 +65,9 @@ fn limit_errors_are_at_their_line_and_column() {
         )
     );
     assert!(
-        error("limit q1 in [q2, 1]")
-            .starts_with(&format!("t.model:{l}:14: `q2` is a coordinate, not allowed in a limit")),
+        error("limit q1 in [q2, 1]").starts_with(&format!(
+            "t.model:{l}:14: `q2` is a coordinate, not allowed in a limit"
+        )),
         "{}",
         error("limit q1 in [q2, 1]")
     );

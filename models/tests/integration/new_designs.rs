@@ -63,10 +63,7 @@ fn compiled_limits_and_swing_angles() {
     agree(&models::Compass::default(), &interp("compass.model"));
     let k = models::KneedBiped::default();
     // Knees bend one way: the stance knee q2 ≥ 0, the swing knee q5 ≤ 0.
-    assert_eq!(
-        k.joint_limits(),
-        vec![(1, 0.0, 2.5), (4, -2.5, 0.0)]
-    );
+    assert_eq!(k.joint_limits(), vec![(1, 0.0, 2.5), (4, -2.5, 0.0)]);
     // The swing angle is the hip-to-foot line's: at q5 = 0 the thigh's, a4 − π.
     let q = [-0.1, 0.2, 0.1, 3.3, 0.0];
     let [phi, _] = k.swing_angle(&q, &[0.0; 5]).unwrap();
@@ -83,7 +80,10 @@ fn compiled_limits_and_swing_angles() {
     // Angle from the downward vertical, measured like the links' (x = sin, z = cos).
     let expected = dx.atan2(dz) - std::f64::consts::PI;
     let wrap = |a: f64| (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU);
-    assert!((wrap(phi) - wrap(expected)).abs() < 1e-12, "{phi} vs {expected}");
+    assert!(
+        (wrap(phi) - wrap(expected)).abs() < 1e-12,
+        "{phi} vs {expected}"
+    );
     assert!(i.has_swing_angle());
 }
 

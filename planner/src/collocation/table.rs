@@ -291,7 +291,10 @@ impl Func {
             Func::SwingForward => out.push(dynamics::contact_motion(model, &p.q, &p.dq).1[0]),
             Func::SwingRate => {
                 let phi = model.swing_angle(&p.q, &p.dq).ok_or_else(|| {
-                    RowError(format!("model `{}` declares no `swing_angle`", model.name()))
+                    RowError(format!(
+                        "model `{}` declares no `swing_angle`",
+                        model.name()
+                    ))
                 })?;
                 out.push(phi[1]);
             }
