@@ -106,6 +106,12 @@ pub struct Projection {
 /// a last few plain steps `−Jᵀ(JJᵀ)⁻¹ r` polish the residual. With two
 /// coordinates this is Newton's method on `r`.
 pub fn project<M: Model>(model: &M, step: f64, q0: &[f64]) -> Projection {
+    project_holding(model, step, q0, &[])
+}
+
+/// [`project`] with the coordinates `held` kept at their values in `q0`
+/// (their columns of the contact Jacobian taken as zero).
+pub fn project_holding<M: Model>(model: &M, step: f64, q0: &[f64], held: &[usize]) -> Projection {
     let mut q = q0.to_vec();
     let limit = |d: &mut [f64]| {
         let big = d.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
@@ -116,7 +122,11 @@ pub fn project<M: Model>(model: &M, step: f64, q0: &[f64]) -> Projection {
     let mut res = f64::INFINITY;
     let norm = |r: [f64; 2]| r[0].abs().max(r[1].abs());
     for it in 0..80 {
-        let (r, jm) = residual(model, &q, step);
+        let (r, mut jm) = residual(model, &q, step);
+        for &i in held {
+            jm[0][i] = 0.0;
+            jm[1][i] = 0.0;
+        }
         res = norm(r);
         if !res.is_finite() {
             break;
@@ -170,6 +180,38 @@ pub fn project<M: Model>(model: &M, step: f64, q0: &[f64]) -> Projection {
     }
 }
 
+/// [`project`] inside the model's joint limits ([`Model::joint_limits`]): `q0`
+/// clamped into its boxes, then projected; a coordinate the projection carries
+/// out of its box is held at the bound it crossed and the projection repeated
+/// (at most once per limited coordinate).
+pub fn project_within_limits<M: Model>(model: &M, step: f64, q0: &[f64]) -> Projection {
+    let limits: Vec<(usize, f64, f64)> = model
+        .joint_limits()
+        .into_iter()
+        .filter(|l| l.0 < q0.len())
+        .collect();
+    let mut q0 = q0.to_vec();
+    for &(i, lo, hi) in &limits {
+        q0[i] = q0[i].clamp(lo, hi);
+    }
+    let mut held = Vec::new();
+    loop {
+        let p = project_holding(model, step, &q0, &held);
+        let out: Vec<(usize, f64, f64)> = limits
+            .iter()
+            .copied()
+            .filter(|&(i, lo, hi)| !held.contains(&i) && !(lo..=hi).contains(&p.q[i]))
+            .collect();
+        if !p.converged || out.is_empty() {
+            return p;
+        }
+        for (i, lo, hi) in out {
+            q0[i] = p.q[i].clamp(lo, hi);
+            held.push(i);
+        }
+    }
+}
+
 /// Largest distance of the contact point from the stance foot over a scan
 /// of the first two coordinates (the others at 0).
 pub fn reach<M: Model>(model: &M) -> f64 {
@@ -192,7 +234,8 @@ pub fn reach<M: Model>(model: &M) -> f64 {
 /// The pre-impact configuration with the contact point at `(−step, 0)`.
 ///
 /// With a declared [`Model::nominal_pose`] `q₀`: the surface point closest to
-/// `q₀` ([`project`], a minimum-norm Gauss–Newton over all coordinates).
+/// `q₀` ([`project`], a minimum-norm Gauss–Newton over all coordinates),
+/// inside the joint limits ([`project_within_limits`]).
 /// Without one (or if that projection fails): [`project`] from every point of
 /// a scan of `(q₀, q₁)` (the other coordinates at the pose's values, 0
 /// without one), keeping the solution of largest potential energy (the
@@ -223,7 +266,7 @@ pub fn pre_impact_configuration<M: Model>(model: &M, step: f64) -> Result<Vec<f6
     let q0 = pose.unwrap_or_else(|| vec![0.0; n]);
     let mut closest = f64::INFINITY;
     if declared {
-        let p = project(model, step, &q0);
+        let p = project_within_limits(model, step, &q0);
         if p.converged {
             return Ok(p.q);
         }
@@ -236,7 +279,7 @@ pub fn pre_impact_configuration<M: Model>(model: &M, step: f64) -> Result<Vec<f6
             let mut q = q0.clone();
             q[0] = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * (i as f64 + 0.5) / m as f64;
             q[1] = 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / m as f64;
-            let p = project(model, step, &q);
+            let p = project_within_limits(model, step, &q);
             closest = closest.min(p.residual);
             if !p.converged {
                 continue;
@@ -453,7 +496,9 @@ mod tests {
         assert!(dist(&q0, &q0c) < 1e-15, "{q0:?} vs {q0c:?}");
         let step = 0.15 * reach(&m);
         assert!((step - 0.24).abs() < 1e-9, "{step}");
-        let q = pre_impact_configuration(&m, step).unwrap();
+        let free = project(&m, step, &q0);
+        assert!(free.converged);
+        let q = free.q;
         let (r, jac) = residual(&m, &q, step);
         assert!(r[0].abs().max(r[1].abs()) < 1e-10, "{r:?}");
         let d0 = dist(&q, &q0);
@@ -482,9 +527,25 @@ mod tests {
         let example = [-0.15, 0.0, 0.0, PI + 0.3, 0.0];
         let ex = project(&m, step, &example);
         assert!(ex.converged && dist(&ex.q, &q0) >= d0, "{:?}", ex.q);
+        // Unconstrained, the closest point bends a knee backwards; the planner's
+        // pose holds it at its limit and is on the surface, inside every box.
+        let limits = m.joint_limits();
+        assert!(
+            limits
+                .iter()
+                .any(|&(i, lo, hi)| !(lo..=hi).contains(&q[i])),
+            "{q:?}"
+        );
+        let within = pre_impact_configuration(&m, step).unwrap();
+        let (r, _) = residual(&m, &within, step);
+        assert!(r[0].abs().max(r[1].abs()) < 1e-10, "{r:?}");
+        for &(i, lo, hi) in &limits {
+            assert!((lo..=hi).contains(&within[i]), "{within:?}");
+        }
+        assert!(dist(&within, &q0) >= d0 - 1e-12);
         // Compiled and interpreted agree.
         let qc = pre_impact_configuration(&compiled, step).unwrap();
-        assert!(dist(&q, &qc) < 1e-12, "{q:?} vs {qc:?}");
+        assert!(dist(&within, &qc) < 1e-12, "{within:?} vs {qc:?}");
     }
 
     #[test]

@@ -4,6 +4,7 @@
 
 mod bspline_basis;
 mod collocation;
+mod limits;
 mod plan_stages;
 mod readme_config;
 mod reference_physics;

@@ -1,0 +1,126 @@
+//! The model's own rows in the collocation table: joint limits (`limit q in [lo, hi]`)
+//! at every point and checked between them, the swing rows (41) on the declared
+//! `swing_angle` (not imposed without one, and the verification says so), and the
+//! per-interval re-simulation that decides the defects.
+
+use model_dsl::Interpreted;
+use model_dsl::runtime::Model;
+use planner::collocation::table::{self, Func, ModelRows, PointState};
+use planner::collocation::{self, CollocationNlp, CollocationSettings};
+use solver::Nlp;
+
+fn start<M: Model>(
+    m: &M,
+    s: &CollocationSettings,
+) -> (CollocationSettings, collocation::Layout, Vec<f64>) {
+    let s = collocation::plan::resolve(m, s);
+    let (x, _) = collocation::plan::start(m, &s).expect("start");
+    (s.clone(), collocation::plan::layout(m, &s), x)
+}
+
+#[test]
+fn joint_limits_are_rows_at_every_point_and_checked_between_them() {
+    let m = models::KneedBiped::default();
+    let (s, l, mut x) = start(&m, &CollocationSettings::default());
+    let nlp = CollocationNlp::new(&m, &s, l, 0, x.clone(), (vec![], vec![]));
+    let (lo, hi) = nlp.con_bounds();
+    let limits: Vec<(f64, f64)> = nlp
+        .rows()
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| nlp.table()[r.spec].name == "joint_limit")
+        .map(|(i, _)| (lo[i], hi[i]))
+        .collect();
+    // Two boxes (stance knee q2 ≥ 0, swing knee q5 ≤ 0) at every point, from stage 0.
+    assert_eq!(limits.len(), 2 * l.points());
+    assert_eq!(limits.iter().filter(|b| **b == (0.0, 2.5)).count(), l.points());
+    assert_eq!(limits.iter().filter(|b| **b == (-2.5, 0.0)).count(), l.points());
+    // The straight-legged start holds them; a swing knee bent backwards at one node
+    // fails the dense check by the amount, named with its coordinate and box.
+    let (v, _) = collocation::verify::verify(&m, &s, l, 0, &x).unwrap();
+    assert!(
+        v.rows
+            .iter()
+            .filter(|r| r.name == "joint_limit")
+            .all(|r| r.passed)
+    );
+    let node = l.node(l.intervals / 4);
+    x[l.point(node) + 4] = 0.1;
+    let (v, _) = collocation::verify::verify(&m, &s, l, 0, &x).unwrap();
+    let worst = v
+        .rows
+        .iter()
+        .filter(|r| r.name == "joint_limit")
+        .map(|r| r.worst)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!((worst - 0.1).abs() < 1e-9, "{worst}");
+    assert!(
+        v.failures
+            .iter()
+            .any(|f| f.starts_with("joint_limit q5 in [-2.5, 0]: violated by 1.000e-1")),
+        "{:?}",
+        v.failures
+    );
+    // A model without limits has no such row.
+    let c = models::Compass::default();
+    assert!(ModelRows::of(&c).limits.is_empty());
+    let t = table::table(&CollocationSettings::default(), &ModelRows::of(&c));
+    assert!(t.iter().all(|r| r.name != "joint_limit"));
+}
+
+#[test]
+fn the_swing_rows_use_the_declared_swing_angle_or_are_not_imposed() {
+    let mut s = CollocationSettings::default();
+    s.constraints.swing_reversal = true;
+    // compass declares φ = q1 + q2 − π: the row's value is its rate q̇1 + q̇2.
+    let m = models::Compass::default();
+    let p = PointState::new(&m, vec![-0.2, 3.4], vec![0.7, -1.9], vec![0.0]).unwrap();
+    let mut out: Vec<f64> = Vec::new();
+    Func::SwingRate.eval_point(&m, &s, &p, &mut out).unwrap();
+    assert!((out[0] - (0.7 - 1.9)).abs() < 1e-15, "{out:?}");
+    let names = |t: &[collocation::RowSpec]| t.iter().map(|r| r.name).collect::<Vec<_>>();
+    let with = table::table(&s, &ModelRows::of(&m));
+    assert!(names(&with).contains(&"swing_back") && names(&with).contains(&"swing_ahead"));
+    // The same walker without a `swing_angle`: no swing rows, and a note saying so.
+    let src = model_dsl::COMPASS_SOURCE
+        .lines()
+        .filter(|l| !l.starts_with("swing_angle"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let bare = Interpreted::from_source("compass.model", &src).unwrap();
+    assert!(!bare.has_swing_angle());
+    let without = table::table(&s, &ModelRows::of(&bare));
+    assert!(!names(&without).contains(&"swing_back"));
+    assert!(!names(&without).contains(&"swing_ahead"));
+    assert!(names(&without).contains(&"reversal_fraction"));
+    let (s, l, x) = start(&bare, &s);
+    let (v, _) = collocation::verify::verify(&bare, &s, l, 1, &x).unwrap();
+    assert!(
+        v.notes
+            .iter()
+            .any(|n| n.contains("not imposed") && n.contains("declares no `swing_angle`")),
+        "{:?}",
+        v.notes
+    );
+    // Without the setting, no note.
+    let (s0, l0, x0) = start(&bare, &CollocationSettings::default());
+    let (v0, _) = collocation::verify::verify(&bare, &s0, l0, 1, &x0).unwrap();
+    assert!(v0.notes.iter().all(|n| !n.contains("swing_angle")));
+}
+
+#[test]
+fn the_defects_are_decided_interval_by_interval() {
+    // The straight-line start is no motion of the dynamics: every interval
+    // re-simulated from it leaves it, and the defects row fails by that amount.
+    let m = models::Compass::default();
+    let (s, l, x) = start(&m, &CollocationSettings::default());
+    let (v, _) = collocation::verify::verify(&m, &s, l, 0, &x).unwrap();
+    let defects = v.rows.iter().find(|r| r.name == "defects").unwrap();
+    assert!(!defects.passed);
+    assert!(v.shooting.max_deviation > 1e-2, "{:?}", v.shooting);
+    assert_eq!(
+        defects.worst,
+        v.shooting.max_deviation.max(v.shooting.periodicity_error)
+    );
+    assert!(v.shooting.worst_interval < l.intervals);
+}
