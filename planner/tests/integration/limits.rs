@@ -53,7 +53,8 @@ fn joint_limits_are_rows_at_every_point_and_checked_between_them() {
         .filter(|r| r.name == "joint_limit")
         .map(|r| r.worst)
         .fold(f64::NEG_INFINITY, f64::max);
-    assert!((worst - 0.1).abs() < 1e-9, "{worst}");
+    // At least the node's excess (the cubic around it may add a little).
+    assert!((0.1 - 1e-12..0.101).contains(&worst), "{worst}");
     assert!(
         v.failures
             .iter()
