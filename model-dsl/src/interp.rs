@@ -157,6 +157,7 @@ pub struct Interpreted {
     impact: Option<Compiled>,
     flat: Result<FlatTapes, String>,
     pose: Option<Compiled>,
+    gait: gait::GaitTapes,
 }
 
 impl Interpreted {
@@ -199,6 +200,7 @@ impl Interpreted {
             .map(|(ids, _)| Compiled::new(&d, ids));
         Interpreted {
             pose,
+            gait: gait::GaitTapes::new(&d),
             params: d.mechanism.params.clone(),
             mass: Compiled::new(&d, &dy.mass),
             bias: Compiled::new(&d, &dy.bias),
@@ -289,6 +291,17 @@ impl Model for Interpreted {
         let p = self.pose.as_ref()?;
         Some(p.eval::<f64>(&[], &[], &[], &[]))
     }
+    fn joint_limits(&self) -> Vec<(usize, f64, f64)> {
+        self.gait.joint_limits(&self.params)
+    }
+    fn has_swing_angle(&self) -> bool {
+        self.gait.has_swing_angle()
+    }
+    fn swing_angle<D: Scalar>(&self, q: &[D], dq: &[D]) -> Option<[D; 2]> {
+        assert_len("q", q, self.n());
+        assert_len("dq", dq, self.n());
+        self.gait.swing_angle(&self.params, q, dq)
+    }
     fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D> {
         assert_len("q", q, self.n());
         self.mass.eval(q, &[], &[], &[])
@@ -368,3 +381,6 @@ impl Model for Interpreted {
         })
     }
 }
+
+#[path = "interp_gait.rs"]
+mod gait;

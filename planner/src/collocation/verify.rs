@@ -4,13 +4,21 @@
 //! the cubic, input from the quadratic, `q̈` from the dynamics); every
 //! `Check::Solution` row at the solution; the defects and the periodic
 //! boundary condition by re-simulating the nonlinear dynamics under the
-//! interpolated input and mapping its pre-impact state through the derived
+//! interpolated input over every interval from its planned start state
+//! ([`super::shooting`]) and mapping the last one's end through the derived
 //! impact map. A gait is feasible only if all of it passes.
+//!
+//! The open-loop replay of the whole step ([`super::sim`]) is reported too;
+//! it decides nothing when it leaves the plan, because an open-loop unstable
+//! gait (a walker with knees and a torso) amplifies any local error by the
+//! flow's `‖∂z(T)/∂z(0)‖` (a note says so). When it tracks the plan, its
+//! early touch-downs are failures.
 
 use super::interp::Interpolant;
 use super::layout::Layout;
 use super::nlp::CollocationNlp;
 use super::settings::CollocationSettings;
+use super::shooting::{self, ShootingReport};
 use super::sim::{self, SimReport};
 use super::table::{self, Check, PointState, Where};
 use crate::verify::extreme;
@@ -96,10 +104,15 @@ pub struct CollocationVerification {
     pub passed: bool,
     /// Failed checks, one line each.
     pub failures: Vec<String>,
+    /// Rows the settings ask for that this model does not get, and why (one line each).
+    pub notes: Vec<String>,
     /// Per table row.
     pub rows: Vec<RowCheck>,
-    /// The re-simulation.
+    /// The open-loop replay of the whole step from the start state.
     pub sim: SimReport,
+    /// The re-simulation of every interval from its planned start (decides the
+    /// `Check::Simulation` rows).
+    pub shooting: ShootingReport,
     /// Measured numbers.
     pub metrics: CollocationMetrics,
 }
@@ -116,7 +129,8 @@ pub fn verify<M: Model>(
     let ip = Interpolant::new(model, layout, x)
         .ok_or_else(|| format!("singular mass matrix of `{}` on the solution", model.name()))?;
     let (period, t_mid, t_rev) = (ip.period(), ip.t_mid(), ip.t_rev());
-    let tab = table::table(settings, model.is_flat());
+    let declared = table::ModelRows::of(model);
+    let tab = table::table(settings, &declared);
     let mut dense = Vec::new();
     let mut states = Vec::new();
     for t in ip.dense_times(settings.verify.factor) {
@@ -140,6 +154,7 @@ pub fn verify<M: Model>(
     nlp.eval_g(x, &mut g).map_err(|e| e.0)?;
     let l_step = -model.swing_foot(&nlp_point(&layout, x, layout.last()))[0];
     let sim = sim::simulate(model, &ip, 0.25 * l_step.abs());
+    let shots = shooting::shoot(model, &ip, layout.intervals);
     let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * period.max(1.0);
     let mut rows = Vec::new();
     let mut failures = Vec::new();
@@ -190,24 +205,24 @@ pub fn verify<M: Model>(
                 }
                 (worst, slack <= spec.tol)
             }
-            Check::Simulation => {
-                let e = sim
-                    .max_deviation
-                    .max(sim.period_error)
-                    .max(sim.periodicity_error);
-                (e, true)
-            }
+            Check::Simulation => (shots.max_deviation.max(shots.periodicity_error), true),
         };
         let passed = worst <= spec.tol;
         if !passed {
             failures.push(match spec.check {
                 Check::Simulation => format!(
-                    "{}: re-simulation deviation {:.2e}, |t_impact − T| {:.2e}, periodicity {:.2e} (limit {:.0e})",
-                    spec.name, sim.max_deviation, sim.period_error, sim.periodicity_error, spec.tol
+                    "{}: per-interval re-simulation deviation {:.2e} (interval {}), periodicity \
+                     {:.2e} (limit {:.0e})",
+                    spec.name,
+                    shots.max_deviation,
+                    shots.worst_interval,
+                    shots.periodicity_error,
+                    spec.tol
                 ),
                 _ => format!(
-                    "{}{}: violated by {worst:.3e} (tolerance {:.0e}, {:?})",
+                    "{}{}{}: violated by {worst:.3e} (tolerance {:.0e}, {:?})",
                     spec.name,
+                    subject(model, spec.func),
                     spec.equation.map(|e| format!(" ({e})")).unwrap_or_default(),
                     spec.tol,
                     spec.check
@@ -224,13 +239,32 @@ pub fn verify<M: Model>(
             active,
         });
     }
-    if let Some(why) = &sim.stopped {
+    if let Some(why) = &shots.stopped {
         failures.push(format!("re-simulation {why}"));
     }
-    if stage >= 1 && !sim.early_contacts.is_empty() {
+    let mut notes = table::notes(settings, &declared, model.name());
+    // The open-loop replay decides only while it tracks the plan.
+    let tracks = sim.max_deviation <= settings.verify.sim_tol && sim.stopped.is_none();
+    if tracks && stage >= 1 && !sim.early_contacts.is_empty() {
         failures.push(format!(
             "re-simulated contact point touches down early at t = {:?}",
             sim.early_contacts
+        ));
+    }
+    if !tracks {
+        notes.push(format!(
+            "the open-loop replay of the whole step leaves the plan (deviation {:.2e}, \
+             |t_impact − T| {:.2e}, periodicity {:.2e}{}) while every interval re-simulated \
+             from the plan stays within {:.2e}: the gait is open-loop unstable; it needs \
+             feedback to be followed",
+            sim.max_deviation,
+            sim.period_error,
+            sim.periodicity_error,
+            sim.stopped
+                .as_ref()
+                .map(|w| format!(", {w}"))
+                .unwrap_or_default(),
+            shots.max_deviation
         ));
     }
     let energy: f64 = dense
@@ -269,12 +303,27 @@ pub fn verify<M: Model>(
         CollocationVerification {
             passed: failures.is_empty(),
             failures,
+            notes,
             rows,
             sim,
+            shooting: shots,
             metrics,
         },
         dense,
     ))
+}
+
+/// ` q5 in [-2.5, 0]` for a joint limit (the coordinate and its box), else nothing.
+fn subject<M: Model>(model: &M, f: table::Func) -> String {
+    let table::Func::JointLimit(i) = f else {
+        return String::new();
+    };
+    let name = model.coordinates().get(i).cloned().unwrap_or_default();
+    let b = model.joint_limits().into_iter().find(|l| l.0 == i);
+    match b {
+        Some((_, lo, hi)) => format!(" {name} in [{lo}, {hi}]"),
+        None => format!(" {name}"),
+    }
 }
 
 fn nlp_point(layout: &Layout, x: &[f64], p: usize) -> Vec<f64> {

@@ -5,6 +5,7 @@
 mod bspline_basis;
 mod collocation;
 mod hessian_fd;
+mod limits;
 mod plan_stages;
 mod readme_config;
 mod reference_physics;
