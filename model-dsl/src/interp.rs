@@ -226,6 +226,7 @@ impl Interpreted {
         all.extend(self.swing_foot.as_mut());
         all.extend(self.impact.as_mut());
         all.extend(self.pose.as_mut());
+        all.extend(self.gait.compiled_mut());
         if let Ok(t) = &mut self.flat {
             all.extend([&mut t.output, &mut t.derivatives, &mut t.inverse]);
         }
@@ -292,7 +293,7 @@ impl Model for Interpreted {
         Some(p.eval::<f64>(&[], &[], &[], &[]))
     }
     fn joint_limits(&self) -> Vec<(usize, f64, f64)> {
-        self.gait.joint_limits(&self.params)
+        self.gait.joint_limits()
     }
     fn has_swing_angle(&self) -> bool {
         self.gait.has_swing_angle()
@@ -300,7 +301,7 @@ impl Model for Interpreted {
     fn swing_angle<D: Scalar>(&self, q: &[D], dq: &[D]) -> Option<[D; 2]> {
         assert_len("q", q, self.n());
         assert_len("dq", dq, self.n());
-        self.gait.swing_angle(&self.params, q, dq)
+        self.gait.swing_angle(q, dq)
     }
     fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D> {
         assert_len("q", q, self.n());

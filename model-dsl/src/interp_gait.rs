@@ -50,11 +50,16 @@ impl GaitTapes {
         }
     }
 
-    pub(super) fn joint_limits(&self, params: &[(String, f64)]) -> Vec<(usize, f64, f64)> {
+    /// The compiled programs, for re-lowering at new parameter values.
+    pub(super) fn compiled_mut(&mut self) -> impl Iterator<Item = &mut Compiled> {
+        self.ends.iter_mut().chain(self.swing.iter_mut())
+    }
+
+    pub(super) fn joint_limits(&self) -> Vec<(usize, f64, f64)> {
         let v = self
             .ends
             .as_ref()
-            .map(|c| c.eval::<f64>(params, &[], &[], &[], &[]))
+            .map(|c| c.eval::<f64>(&[], &[], &[], &[]))
             .unwrap_or_default();
         let at = |i: Option<usize>, inf: f64| i.map_or(inf, |i| v[i]);
         self.limits
@@ -73,13 +78,7 @@ impl GaitTapes {
         self.swing.is_some()
     }
 
-    pub(super) fn swing_angle<D: Scalar>(
-        &self,
-        params: &[(String, f64)],
-        q: &[D],
-        dq: &[D],
-    ) -> Option<[D; 2]> {
-        let v = self.swing.as_ref()?.eval(params, q, dq, &[], &[]);
-        Some([v[0], v[1]])
+    pub(super) fn swing_angle<D: Scalar>(&self, q: &[D], dq: &[D]) -> Option<[D; 2]> {
+        Some(self.swing.as_ref()?.eval_n::<D, 2>(q, dq, &[], &[]))
     }
 }

@@ -49,7 +49,7 @@ pub enum Command {
     /// Find the passive periodic gait of a model by Newton shooting (from `--guess`, or
     /// searched: a grid of post-impact starts, continuation in the slope); Floquet multipliers.
     LimitCycle(limit_cycle::LimitCycleArgs),
-    /// Floquet multipliers of a planned gait, open loop or under flat tracking.
+    /// Floquet multipliers of a planned gait (any model), open loop or under a controller.
     Stability(stability::StabilityArgs),
     /// Plan over a grid of model parameters and plan settings (parallel, resumable, sharded);
     /// exit 0 when every point verified or ended locally infeasible, 3 otherwise.
