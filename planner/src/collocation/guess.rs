@@ -531,9 +531,7 @@ mod tests {
         // pose holds it at its limit and is on the surface, inside every box.
         let limits = m.joint_limits();
         assert!(
-            limits
-                .iter()
-                .any(|&(i, lo, hi)| !(lo..=hi).contains(&q[i])),
+            limits.iter().any(|&(i, lo, hi)| !(lo..=hi).contains(&q[i])),
             "{q:?}"
         );
         let within = pre_impact_configuration(&m, step).unwrap();

@@ -15,11 +15,14 @@ use planner::{GaitProblem, PlanSettings, Stage};
 use solver::{EvalError, HessianApprox, Nlp};
 use std::sync::Mutex;
 
+/// One Hessian request: `(x, σ, λ)`.
+type HessianCall = (Vec<f64>, f64, Vec<f64>);
+
 /// An [`Nlp`] that records every `(x, σ, λ)` the solver evaluates the
 /// Hessian of the Lagrangian at.
 struct Recorder<N> {
     inner: N,
-    calls: Mutex<Vec<(Vec<f64>, f64, Vec<f64>)>>,
+    calls: Mutex<Vec<HessianCall>>,
 }
 
 impl<N: Nlp> Nlp for Recorder<N> {

@@ -33,8 +33,14 @@ fn joint_limits_are_rows_at_every_point_and_checked_between_them() {
         .collect();
     // Two boxes (stance knee q2 ≥ 0, swing knee q5 ≤ 0) at every point, from stage 0.
     assert_eq!(limits.len(), 2 * l.points());
-    assert_eq!(limits.iter().filter(|b| **b == (0.0, 2.5)).count(), l.points());
-    assert_eq!(limits.iter().filter(|b| **b == (-2.5, 0.0)).count(), l.points());
+    assert_eq!(
+        limits.iter().filter(|b| **b == (0.0, 2.5)).count(),
+        l.points()
+    );
+    assert_eq!(
+        limits.iter().filter(|b| **b == (-2.5, 0.0)).count(),
+        l.points()
+    );
     // The straight-legged start holds them; a swing knee bent backwards at one node
     // fails the dense check by the amount, named with its coordinate and box.
     let (v, _) = collocation::verify::verify(&m, &s, l, 0, &x).unwrap();
