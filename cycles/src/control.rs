@@ -111,6 +111,28 @@ impl JointGains {
         Self::from_pole(8.0 / period)
     }
 
+    /// The default of virtual constraints for a gait of period `T`: both
+    /// poles at `−40/T`. Under virtual constraints the closed loop's dominant
+    /// multiplier tends to the zero dynamics' `δ_zero²` as the output
+    /// dynamics get faster; slow outputs leave the transverse error of one
+    /// step to the next impact, and the impact can amplify it. Measured on the
+    /// shipped five-link `kneed_biped` gait (T = 0.648): poles −8 → |μ| 6699,
+    /// −20 → 4.32, −40 → 0.841, −80 → 0.806 against δ_zero² = 0.804; on
+    /// biped2 every pole from −2 to −100 gives δ_zero².
+    pub fn virtual_constraints_default(period: f64) -> Self {
+        Self::from_pole(40.0 / period)
+    }
+
+    /// The default of `kind` for a gait of period `T`:
+    /// [`JointGains::virtual_constraints_default`] for virtual constraints,
+    /// [`JointGains::default_for`] otherwise.
+    pub fn default_of(kind: crate::ControllerKind, period: f64) -> Self {
+        match kind {
+            crate::ControllerKind::VirtualConstraints => Self::virtual_constraints_default(period),
+            _ => Self::default_for(period),
+        }
+    }
+
     /// Both poles at `−p`: `(s + p)² = s² + 2p s + p²`.
     pub fn from_pole(p: f64) -> Self {
         Self {

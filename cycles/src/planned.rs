@@ -178,7 +178,7 @@ pub fn summary<M: Model>(
         kind,
         data,
         Gains::default(),
-        JointGains::default_for(r.period()),
+        JointGains::default_of(kind, r.period()),
     )?;
     let x0 = r.start();
     Ok(find_limit_cycle(model, &c, &x0, &ShootingOptions::default()).into())

@@ -72,7 +72,7 @@ fn radius(s: &Summary) -> String {
 /// The printed table.
 pub fn table(rows: &[StageStability]) -> String {
     let mut t = String::from(
-        "stability (largest |Floquet multiplier|; flat tracking: poles at -4; joint tracking and virtual constraints: poles at -8/T; `flatwalk stability`):\n",
+        "stability (largest |Floquet multiplier|; flat tracking: poles at -4; joint tracking: poles at -8/T; virtual constraints: poles at -40/T; `flatwalk stability`):\n",
     );
     for r in rows {
         let flat = r

@@ -42,7 +42,7 @@ impl From<PlannedController> for ControllerKind {
 #[derive(Debug, Clone, clap::Args)]
 pub struct GainArgs {
     /// Every error pole at −P: flat tracking `(s + P)⁴` (default P = 4),
-    /// joint tracking and virtual constraints `(s + P)²` (default P = 8/T, T
+    /// joint tracking and virtual constraints `(s + P)²` (default P = 8/T and 40/T, T
     /// the planned period).
     #[arg(long, value_name = "P", conflicts_with = "gains")]
     pub pole: Option<f64>,
@@ -83,11 +83,11 @@ impl GainArgs {
     }
 
     /// The joint-tracking gains asked for, for a gait of period `period`.
-    pub fn joint(&self, period: f64) -> Result<JointGains, CliError> {
+    pub fn joint(&self, kind: ControllerKind, period: f64) -> Result<JointGains, CliError> {
         match &self.gains {
             None => Ok(match self.pole()? {
                 Some(p) => JointGains::from_pole(p),
-                None => JointGains::default_for(period),
+                None => JointGains::default_of(kind, period),
             }),
             Some(s) => {
                 let [kp, kd] = Self::numbers::<2>(s, "two numbers kp,kd (joint tracking)")?;
@@ -111,7 +111,7 @@ impl GainArgs {
         let (g, j) = match kind {
             ControllerKind::FlatTracking => (self.gains()?, JointGains::default_for(period)),
             ControllerKind::JointTracking | ControllerKind::VirtualConstraints => {
-                (Gains::default(), self.joint(period)?)
+                (Gains::default(), self.joint(kind, period)?)
             }
             _ => (Gains::default(), JointGains::default_for(period)),
         };
