@@ -127,58 +127,62 @@ pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
         );
         return Ok(Outcome::Done);
     }
-    let m = match &args.model {
-        None => None,
-        Some(p) => Some(
+    // A built-in name (no file of that name) is the compiled model, as in
+    // `plan`; otherwise a model file, interpreted. Without `--model`: biped2.
+    let mut loaded = match &args.model {
+        None => super::walker::Loaded::Biped2(Default::default()),
+        Some(p) if !p.exists() && super::walker::is_builtin(p) => super::walker::load(p)?,
+        Some(p) => super::walker::Loaded::File(Box::new(
             model_dsl::Interpreted::from_file(p)
                 .map_err(|e| format!("--model {}: {e}", p.display()))?,
+        )),
+    };
+    let (src, source) = match &args.model {
+        None => (
+            Source::embedded("biped2").ok_or_else(|| failed("no biped2 source"))?,
+            planner::ModelSource::Builtin {
+                name: "biped2".into(),
+            },
         ),
-    };
-    // A model that is not flat is swept by collocation (as `plan` plans it),
-    // with the `[collocation]` table of the config.
-    let flat = m.as_ref().is_none_or(|m| m.is_flat());
-    let (settings, collocation) = match &args.config {
-        Some(p) if !flat => {
-            let text = super::input::read_config(p)?;
-            let c = planner::PlanConfig::from_toml(&text)
-                .map_err(|e| e.in_file(p.display()).to_string())?;
-            (c.flat, Some(c.collocation))
-        }
         Some(p) => {
-            let text = super::input::read_config(p)?;
-            let s =
-                PlanSettings::from_toml(&text).map_err(|e| e.in_file(p.display()).to_string())?;
-            (s, None)
-        }
-        None if !flat => (PlanSettings::default(), Some(Default::default())),
-        None => (PlanSettings::default(), None),
-    };
-    match (&args.model, m) {
-        (Some(p), Some(m)) => {
-            let src = Source::file(p)?;
-            let r = super::gaitfile::model_ref(
-                &m,
-                planner::ModelSource::File {
+            let src = super::walker::source(p, &loaded)?;
+            let source = match &loaded {
+                super::walker::Loaded::File(_) => planner::ModelSource::File {
                     path: p.display().to_string(),
                 },
-                &src,
-            );
-            go(m, &src, r, settings, collocation, args)
-        }
-        _ => {
-            let src = Source::embedded("biped2").ok_or_else(|| failed("no biped2 source"))?;
-            let m = models::Biped2::default();
-            let r = super::gaitfile::model_ref(
-                &m,
-                planner::ModelSource::Builtin {
-                    name: "biped2".into(),
+                _ => planner::ModelSource::Builtin {
+                    name: p.display().to_string(),
                 },
-                &src,
-            );
-            go(m, &src, r, settings, None, args)
+            };
+            (src, source)
         }
-    }
+    };
+    crate::with_model!(&mut loaded, m => {
+        let m = m.clone();
+        // A model that is not flat is swept by collocation (as `plan` plans
+        // it), with the `[collocation]` table of the config.
+        let flat = m.is_flat();
+        let (settings, collocation) = match &args.config {
+            Some(p) if !flat => {
+                let text = super::input::read_config(p)?;
+                let c = planner::PlanConfig::from_toml(&text)
+                    .map_err(|e| e.in_file(p.display()).to_string())?;
+                (c.flat, Some(c.collocation))
+            }
+            Some(p) => {
+                let text = super::input::read_config(p)?;
+                let s = PlanSettings::from_toml(&text)
+                    .map_err(|e| e.in_file(p.display()).to_string())?;
+                (s, None)
+            }
+            None if !flat => (PlanSettings::default(), Some(Default::default())),
+            None => (PlanSettings::default(), None),
+        };
+        let r = super::gaitfile::model_ref(&m, source, &src);
+        go(m, &src, r, settings, collocation, args)
+    })
 }
+
 
 /// The model parameters of the base (`--set`) and of every point (the
 /// varied ones), checked by the model's own rules as `plan` checks them:
