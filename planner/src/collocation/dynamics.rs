@@ -6,6 +6,7 @@
 use crate::linalg;
 use model_dsl::runtime::{Model, Scalar};
 use num_dual::Dual;
+use serde::Serialize;
 
 /// `q̈` from `D q̈ + h = B u`; `None` where `D` is singular.
 pub fn accelerations<M: Model, D: Scalar>(model: &M, q: &[D], dq: &[D], u: &[D]) -> Option<Vec<D>> {
@@ -53,6 +54,50 @@ pub fn time_scale<M: Model>(model: &M, q: &[f64]) -> Option<f64> {
     (vpp.abs() > 1e-12 && d00 > 0.0).then(|| (d00 / vpp.abs()).sqrt())
 }
 
+/// The model's units that make verification dimensionless: the weight
+/// `W = M g` (the static normal reaction, `N` at `q̇ = q̈ = 0`, which is the
+/// total mass times gravity at any configuration), the leg length `ℓ` (half
+/// the contact point's reach, [`super::guess::reach`]) and the time scale `τ`
+/// ([`time_scale`] at the mid-step configuration). The dynamics residual is
+/// divided by `W ℓ` (a torque for angular coordinates), a state's rates are
+/// multiplied by `τ`. A scale that comes out non-positive or non-finite (a
+/// model without gravity or contact) is `1`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Scales {
+    /// `W = M g`.
+    pub weight: f64,
+    /// `ℓ`.
+    pub length: f64,
+    /// `τ`.
+    pub time: f64,
+}
+
+impl Scales {
+    /// The scales of `model` on a step from `q_plus` to `q_minus`.
+    pub fn of<M: Model>(model: &M, q_plus: &[f64], q_minus: &[f64]) -> Self {
+        let n = q_plus.len();
+        let or_one = |v: f64| if v > 0.0 && v.is_finite() { v } else { 1.0 };
+        let zero = vec![0.0; n];
+        Self {
+            weight: or_one(model.ground_reaction(q_plus, &zero, &zero)[1]),
+            length: or_one(0.5 * super::guess::reach(model)),
+            time: or_one(super::guess::time_scale(model, q_plus, q_minus)),
+        }
+    }
+
+    /// `W ℓ`, the unit of the dynamics residual.
+    pub fn force(&self) -> f64 {
+        self.weight * self.length
+    }
+
+    /// Per state component `(q, q̇)` of `n` coordinates: `1` for `q`, `τ` for `q̇`.
+    pub fn state(&self, n: usize) -> Vec<f64> {
+        (0..2 * n)
+            .map(|i| if i < n { 1.0 } else { self.time })
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -84,6 +129,17 @@ mod tests {
             assert!((v[i] - (a[i] - b[i]) / (2.0 * e)).abs() < 1e-8);
         }
         assert_eq!(p, m.swing_foot(&q));
+    }
+
+    #[test]
+    fn compass_scales_are_its_weight_and_leg_length() {
+        // mh = 10, m = 5 per leg, g = 9.81, legs of length a + b = 1.
+        let m = models::Compass::default();
+        let s = Scales::of(&m, &[0.15, 2.84], &[-0.15, 3.44]);
+        assert!((s.weight - 20.0 * 9.81).abs() < 1e-9, "{s:?}");
+        assert!((s.length - 1.0).abs() < 1e-9, "{s:?}");
+        assert!(s.time > 0.0 && s.time < 1.0, "{s:?}");
+        assert_eq!(s.state(2), vec![1.0, 1.0, s.time, s.time]);
     }
 
     #[test]

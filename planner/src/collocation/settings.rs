@@ -198,14 +198,19 @@ impl Default for CollocationSolver {
 #[serde(deny_unknown_fields, default)]
 pub struct CollocationVerify {
     /// Tolerance of the path and point rows (absolute; at most
-    /// [`crate::settings::MAX_VERIFY_TOL`]). An active path row is violated
-    /// between the points by the interpolant's `O(h⁴)` error: `1e-5` at the
-    /// default grid, smaller on refined grids.
+    /// [`crate::settings::MAX_VERIFY_TOL`]) and of the `dynamics_residual`
+    /// row (the residual of the equations of motion on every dense sample of
+    /// the written trajectory, divided by the model's weight × leg length).
+    /// An active path row is violated between the points by the
+    /// interpolant's error, smaller on refined grids.
     pub tol: f64,
     /// Dense verification points per interval, between the nodes (10 … 100).
     pub factor: usize,
-    /// Re-simulation: max state deviation, `|t_impact − T|` and periodicity
-    /// error (at most [`MAX_SIM_TOL`]).
+    /// Re-simulation of every interval from its planned start: max deviation
+    /// of the scaled state `(q, τ q̇)` from the written trajectory, and the
+    /// periodicity error (at most [`MAX_SIM_TOL`]). The default `1e-5` is
+    /// `tol`: the re-simulated and the written trajectory agree as closely
+    /// as the written one satisfies the dynamics.
     pub sim_tol: f64,
 }
 
@@ -214,7 +219,7 @@ impl Default for CollocationVerify {
         Self {
             tol: 1e-5,
             factor: 20,
-            sim_tol: 1e-3,
+            sim_tol: 1e-5,
         }
     }
 }

@@ -17,21 +17,24 @@ use crate::dopri::dp_step;
 use model_dsl::runtime::Model;
 use serde::Serialize;
 
-/// What the per-interval re-simulation found.
+/// What the per-interval re-simulation found. Deviations are of the state
+/// `z = (q, q̇)` weighted per component (`w`, the caller's scales: `1` for
+/// `q`, the time scale `τ` for `q̇` in verification).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ShootingReport {
-    /// `max |z_sim(t) − z_plan(t)|∞` over every interval, each started on the plan.
+    /// `max_i w_i |z_sim,i(t) − z_plan,i(t)|` over every interval, each started on the plan.
     pub max_deviation: f64,
     /// The interval where it is largest.
     pub worst_interval: usize,
-    /// `|Δ(z_sim(T)) − z(0)|∞`, `z_sim(T)` from the last interval.
+    /// `max_i w_i |Δ(z_sim(T)) − z(0)|_i`, `z_sim(T)` from the last interval.
     pub periodicity_error: f64,
     /// Why an integration stopped early, if one did.
     pub stopped: Option<String>,
 }
 
-/// Re-simulate every interval of `ip` (of `intervals` intervals) on `model`.
-pub fn shoot<M: Model>(model: &M, ip: &Interpolant, intervals: usize) -> ShootingReport {
+/// Re-simulate every interval of `ip` (of `intervals` intervals) on `model`,
+/// deviations weighted by `w` (`2n` values).
+pub fn shoot<M: Model>(model: &M, ip: &Interpolant, intervals: usize, w: &[f64]) -> ShootingReport {
     let n = model.dof();
     let f = |t: f64, z: &[f64]| -> Option<Vec<f64>> {
         let (_, u) = ip.eval(t);
@@ -77,7 +80,9 @@ pub fn shoot<M: Model>(model: &M, ip: &Interpolant, intervals: usize) -> Shootin
             t = if end - t <= h { end } else { t + h };
             z = zn;
             let zp = ip.eval(t).0;
-            let d = (0..2 * n).map(|i| (z[i] - zp[i]).abs()).fold(0.0, f64::max);
+            let d = (0..2 * n)
+                .map(|i| w[i] * (z[i] - zp[i]).abs())
+                .fold(0.0, f64::max);
             if d > rep.max_deviation {
                 rep.max_deviation = d;
                 rep.worst_interval = k;
@@ -98,7 +103,8 @@ pub fn shoot<M: Model>(model: &M, ip: &Interpolant, intervals: usize) -> Shootin
             .iter()
             .chain(&imp.dq_plus)
             .zip(&z0)
-            .map(|(a, b)| (a - b).abs())
+            .zip(w)
+            .map(|((a, b), w)| w * (a - b).abs())
             .fold(0.0, f64::max);
     }
     rep

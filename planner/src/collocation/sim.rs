@@ -10,16 +10,18 @@ use crate::dopri::dp_step;
 use model_dsl::runtime::Model;
 use serde::Serialize;
 
-/// What the re-simulation found.
+/// What the re-simulation found. State deviations are weighted per
+/// component (`w`, the caller's scales: `1` for `q`, `τ` for `q̇` in
+/// verification).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SimReport {
     /// Time of the impact event (`None`: none before `1.5 T`).
     pub impact_time: Option<f64>,
-    /// `max |z_sim(t) − z_plan(t)|∞` over accepted steps up to `min(t_impact, T)`.
+    /// `max_i w_i |z_sim,i(t) − z_plan,i(t)|` over accepted steps up to `min(t_impact, T)`.
     pub max_deviation: f64,
     /// `|t_impact − T|`.
     pub period_error: f64,
-    /// `|Δ(z_sim(t_impact)) − z(0)|∞`.
+    /// `max_i w_i |Δ(z_sim(t_impact)) − z(0)|_i`.
     pub periodicity_error: f64,
     /// Touch-downs ahead of the stance foot before `0.98 T`.
     pub early_contacts: Vec<f64>,
@@ -28,8 +30,9 @@ pub struct SimReport {
 }
 
 /// Re-simulate the step of `ip` on `model`; an impact counts only with the
-/// contact point at least `ahead` in front of the stance foot.
-pub fn simulate<M: Model>(model: &M, ip: &Interpolant, ahead: f64) -> SimReport {
+/// contact point at least `ahead` in front of the stance foot; deviations
+/// weighted by `w` (`2n` values).
+pub fn simulate<M: Model>(model: &M, ip: &Interpolant, ahead: f64, w: &[f64]) -> SimReport {
     let n = model.dof();
     let period = ip.period();
     let f = |t: f64, z: &[f64]| -> Option<Vec<f64>> {
@@ -102,7 +105,9 @@ pub fn simulate<M: Model>(model: &M, ip: &Interpolant, ahead: f64) -> SimReport 
         z = zn;
         if t <= period {
             let zp = ip.eval(t).0;
-            let d = (0..2 * n).map(|i| (z[i] - zp[i]).abs()).fold(0.0, f64::max);
+            let d = (0..2 * n)
+                .map(|i| w[i] * (z[i] - zp[i]).abs())
+                .fold(0.0, f64::max);
             rep.max_deviation = rep.max_deviation.max(d);
         }
         h *= (0.9 * (scale / err.max(1e-300)).powf(0.2)).clamp(0.2, 5.0);
@@ -116,7 +121,8 @@ pub fn simulate<M: Model>(model: &M, ip: &Interpolant, ahead: f64) -> SimReport 
             .iter()
             .chain(&imp.dq_plus)
             .zip(&z0)
-            .map(|(a, b)| (a - b).abs())
+            .zip(w)
+            .map(|((a, b), w)| w * (a - b).abs())
             .fold(0.0, f64::max);
     }
     rep

@@ -38,6 +38,9 @@ pub enum Where {
     BeforeReversal,
     /// Points from the swing reversal on, `t ∈ [t_r, T]` (with the reversal only).
     AfterReversal,
+    /// Every dense sample of the interpolant and nowhere in the NLP (whose
+    /// defects stand for the row at the points): a check of verification only.
+    Dense,
 }
 
 /// How verification checks a row.
@@ -95,6 +98,11 @@ pub enum Func {
     LiftOff,
     /// `μ I_N − I_T`, `μ I_N + I_T`.
     ImpactFriction,
+    /// The equations of motion's residual `D(q) q̈ + h(q, q̇) − B u` (`n`
+    /// values) with the point's own `q̈` (on the dense grid the
+    /// interpolant's `d²q/dt²`), in the model's units; verification divides
+    /// it by the model's weight × length ([`super::dynamics::Scales`]).
+    DynamicsResidual,
 }
 
 /// One constraint of the table.
@@ -195,6 +203,8 @@ pub fn table(s: &CollocationSettings, decl: &ModelRows) -> Vec<RowSpec> {
         (on(true), row("mid_fraction", None, 0, Where::Global, Func::MidFraction, (0.15, 0.85), Solution, t)),
         (on(true), row("defects", None, 0, Where::Intervals, Func::Defect, (0.0, 0.0), Simulation, sim)),
         (on(true), row("periodic", None, 0, Where::Boundary, Func::Periodic, (0.0, 0.0), Simulation, sim)),
+        // The written trajectory satisfies the dynamics between the points too.
+        (on(true), row("dynamics_residual", None, 0, Where::Dense, Func::DynamicsResidual, (0.0, 0.0), Dense, t)),
         (on(true), row("switching_surface", None, 0, Where::Impact, Func::Surface, (0.0, 0.0), Solution, t)),
         (!s.constraints.free_step, row("step_length", Some("35"), 0, Where::Impact, Func::Step, (0.0, 0.0), Solution, t)),
         (s.constraints.free_step, row("contact_ahead", Some("35"), 0, Where::Impact, Func::Step, (s.constraints.min_step, INF), Solution, t)),
@@ -265,6 +275,7 @@ impl Func {
             Func::Defect if midpoints => 4 * n,
             Func::Defect => 2 * n,
             Func::Periodic => 2 * n,
+            Func::DynamicsResidual => n,
             Func::Friction | Func::PassRate | Func::ImpactFriction => 2,
             _ => 1,
         }
@@ -288,6 +299,25 @@ impl Func {
                 out.push(f[1] * mu + f[0]);
             }
             Func::StanceRate => out.push(p.dq[0]),
+            Func::DynamicsResidual => {
+                let n = p.q.len();
+                let (d, h, b) = (
+                    model.mass_matrix(&p.q),
+                    model.bias(&p.q, &p.dq),
+                    model.input_map(),
+                );
+                let nu = p.u.len();
+                for i in 0..n {
+                    let mut r = h[i];
+                    for j in 0..n {
+                        r += d[i * n + j] * p.ddq[j];
+                    }
+                    for (j, &uj) in p.u.iter().enumerate() {
+                        r -= uj * b[i * nu + j];
+                    }
+                    out.push(r);
+                }
+            }
             Func::SwingForward => out.push(dynamics::contact_motion(model, &p.q, &p.dq).1[0]),
             Func::SwingRate => {
                 let phi = model.swing_angle(&p.q, &p.dq).ok_or_else(|| {

@@ -1,19 +1,25 @@
 //! Verification of a collocation gait, reading the same table as the NLP:
 //! every `Check::Dense` row on a grid `dense_factor ×` finer than the
-//! collocation grid, *between* the points, on the interpolant (state from
-//! the cubic, input from the quadratic, `q̈` from the dynamics); every
+//! collocation grid, on the one interpolant ([`super::interp`]: `q` the
+//! quintic through the nodes' `q, q̇, q̈`, `q̇` and `q̈` its derivatives, `u`
+//! the scheme's polynomial) whose samples are also what is written; among
+//! them the dynamics residual `D(q) q̈ + h(q, q̇) − B u` of every sample,
+//! divided by the model's weight × leg length ([`Scales`]); every
 //! `Check::Solution` row at the solution; the defects and the periodic
 //! boundary condition by re-simulating the nonlinear dynamics under the
 //! interpolated input over every interval from its planned start state
-//! ([`super::shooting`]) and mapping the last one's end through the derived
-//! impact map. A gait is feasible only if all of it passes.
+//! ([`super::shooting`], deviations of the scaled state `(q, τ q̇)`) and
+//! mapping the last one's end through the derived impact map. A gait is
+//! feasible only if all of it passes.
 //!
 //! The open-loop replay of the whole step ([`super::sim`]) is reported too;
 //! it decides nothing when it leaves the plan, because an open-loop unstable
 //! gait (a walker with knees and a torso) amplifies any local error by the
-//! flow's `‖∂z(T)/∂z(0)‖` (a note says so). When it tracks the plan, its
-//! early touch-downs are failures.
+//! flow's `‖∂z(T)/∂z(0)‖` (a note says so). When it tracks the plan (scaled
+//! deviation within `max(sim_tol, REPLAY_TRACKS)`), its early touch-downs are
+//! failures.
 
+use super::dynamics::Scales;
 use super::interp::Interpolant;
 use super::layout::Layout;
 use super::nlp::CollocationNlp;
@@ -25,6 +31,11 @@ use crate::verify::extreme;
 use model_dsl::runtime::Model;
 use serde::Serialize;
 use solver::Nlp;
+
+/// The open-loop replay of the whole step counts as tracking the plan (its
+/// early touch-downs are then failures) within this scaled deviation, or
+/// within `sim_tol` if that is larger.
+pub const REPLAY_TRACKS: f64 = 1e-3;
 
 /// One table row's verification.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -52,9 +63,10 @@ pub struct DenseSample {
     pub t: f64,
     /// Coordinates.
     pub q: Vec<f64>,
-    /// Velocities.
+    /// Velocities `dq/dt` of the interpolant.
     pub dq: Vec<f64>,
-    /// Accelerations (dynamics at the interpolated state and input).
+    /// Accelerations `d²q/dt²` of the interpolant (the dynamics' at the
+    /// points; between them within the `dynamics_residual` row).
     pub ddq: Vec<f64>,
     /// Inputs.
     pub u: Vec<f64>,
@@ -115,6 +127,8 @@ pub struct CollocationVerification {
     pub shooting: ShootingReport,
     /// Measured numbers.
     pub metrics: CollocationMetrics,
+    /// The model's units the dynamics residual and the re-simulated states are scaled by.
+    pub scales: Scales,
 }
 
 /// Verify `x` as a gait of `stage` (rows with `from_stage ≤ stage`).
@@ -131,11 +145,17 @@ pub fn verify<M: Model>(
     let (period, t_mid, t_rev) = (ip.period(), ip.t_mid(), ip.t_rev());
     let declared = table::ModelRows::of(model);
     let tab = table::table(settings, &declared);
+    let scales = Scales::of(model, &ip.start()[..n], &nlp_point(&layout, x, layout.last()));
     let mut dense = Vec::new();
     let mut states = Vec::new();
     for t in ip.dense_times(settings.verify.factor) {
-        let (z, u) = ip.eval(t);
-        let p = PointState::new(model, z[..n].to_vec(), z[n..].to_vec(), u).map_err(|e| e.0)?;
+        let j = ip.jet(t);
+        let p = PointState {
+            q: j.q,
+            dq: j.dq,
+            u: j.u,
+            ddq: j.ddq,
+        };
         let c = model.swing_foot(&p.q);
         let f = model.ground_reaction(&p.q, &p.dq, &p.ddq);
         dense.push(DenseSample {
@@ -153,8 +173,9 @@ pub fn verify<M: Model>(
     let mut g = vec![0.0; nlp.n_cons()];
     nlp.eval_g(x, &mut g).map_err(|e| e.0)?;
     let l_step = -model.swing_foot(&nlp_point(&layout, x, layout.last()))[0];
-    let sim = sim::simulate(model, &ip, 0.25 * l_step.abs());
-    let shots = shooting::shoot(model, &ip, layout.intervals);
+    let weights = scales.state(n);
+    let sim = sim::simulate(model, &ip, 0.25 * l_step.abs(), &weights);
+    let shots = shooting::shoot(model, &ip, layout.intervals, &weights);
     let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * period.max(1.0);
     let mut rows = Vec::new();
     let mut failures = Vec::new();
@@ -162,13 +183,19 @@ pub fn verify<M: Model>(
         if spec.from_stage > stage {
             continue;
         }
+        // Where a dense row is worst.
+        let mut worst_t = f64::NAN;
         let (worst, active) = match spec.check {
             Check::Dense => {
                 let mut worst = f64::NEG_INFINITY;
                 let mut slack = f64::INFINITY;
+                let unit = match spec.func {
+                    table::Func::DynamicsResidual => scales.force(),
+                    _ => 1.0,
+                };
                 for (t, p) in &states {
                     let inside = match spec.at {
-                        Where::Grid => true,
+                        Where::Grid | Where::Dense => true,
                         Where::Interior => !near(*t, 0.0) && !near(*t, period),
                         Where::AfterPass => *t > t_mid && !near(*t, t_mid),
                         Where::BeforeReversal => *t <= t_rev || near(*t, t_rev),
@@ -183,9 +210,14 @@ pub fn verify<M: Model>(
                         .eval_point(model, settings, p, &mut v)
                         .map_err(|e| e.0)?;
                     for (k, val) in v.iter().enumerate() {
+                        let val = val / unit;
                         let (lo, hi) = table::bounds_of(spec, k);
                         let viol = (lo - val).max(val - hi);
-                        worst = worst.max(if val.is_nan() { f64::INFINITY } else { viol });
+                        let viol = if val.is_nan() { f64::INFINITY } else { viol };
+                        if viol > worst {
+                            worst = viol;
+                            worst_t = *t;
+                        }
                         slack = slack.min(-viol);
                     }
                 }
@@ -205,18 +237,30 @@ pub fn verify<M: Model>(
                 }
                 (worst, slack <= spec.tol)
             }
-            Check::Simulation => (shots.max_deviation.max(shots.periodicity_error), true),
+            Check::Simulation if spec.func == table::Func::Periodic => {
+                (shots.periodicity_error, true)
+            }
+            Check::Simulation => (shots.max_deviation, true),
         };
         let passed = worst <= spec.tol;
         if !passed {
-            failures.push(match spec.check {
-                Check::Simulation => format!(
-                    "{}: per-interval re-simulation deviation {:.2e} (interval {}), periodicity \
-                     {:.2e} (limit {:.0e})",
+            failures.push(match (spec.check, spec.func) {
+                (Check::Simulation, table::Func::Periodic) => format!(
+                    "{}: periodicity of the last interval's re-simulation through the impact \
+                     map {:.2e} (scaled state (q, τ q̇), τ = {:.3}; limit {:.0e})",
+                    spec.name, shots.periodicity_error, scales.time, spec.tol
+                ),
+                (Check::Simulation, _) => format!(
+                    "{}: per-interval re-simulation deviation {:.2e} (interval {}; scaled state \
+                     (q, τ q̇), τ = {:.3}; limit {:.0e})",
+                    spec.name, shots.max_deviation, shots.worst_interval, scales.time, spec.tol
+                ),
+                (_, table::Func::DynamicsResidual) => format!(
+                    "{}: |D(q) q̈ + h(q, q̇) − B u| / (W ℓ) = {worst:.2e} at t = {worst_t:.4} on \
+                     the written trajectory (W ℓ = {:.4e}; limit {:.0e}): the interpolant \
+                     between the points misses the dynamics",
                     spec.name,
-                    shots.max_deviation,
-                    shots.worst_interval,
-                    shots.periodicity_error,
+                    scales.force(),
                     spec.tol
                 ),
                 _ => format!(
@@ -244,7 +288,8 @@ pub fn verify<M: Model>(
     }
     let mut notes = table::notes(settings, &declared, model.name());
     // The open-loop replay decides only while it tracks the plan.
-    let tracks = sim.max_deviation <= settings.verify.sim_tol && sim.stopped.is_none();
+    let tracks =
+        sim.max_deviation <= settings.verify.sim_tol.max(REPLAY_TRACKS) && sim.stopped.is_none();
     if tracks && stage >= 1 && !sim.early_contacts.is_empty() {
         failures.push(format!(
             "re-simulated contact point touches down early at t = {:?}",
@@ -308,6 +353,7 @@ pub fn verify<M: Model>(
             sim,
             shooting: shots,
             metrics,
+            scales,
         },
         dense,
     ))
