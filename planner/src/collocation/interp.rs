@@ -20,11 +20,14 @@
 //! The Hermite–Simpson midpoint state does not enter `q`. It is the cubic
 //! Hermite interpolant of the nodes' `(z, ż)` (the midpoint defect), accurate
 //! to `O(h⁴)` only, while the nodes are accurate to the scheme's local
-//! `O(h⁵)`; a degree-8 polynomial forced through it as well turns that
-//! `O(h⁴)` into an `O(h²)` error of `q̈`. Measured on the default compass
-//! plan (N = 20): max scaled dynamics residual between the points 1.9e-3
-//! through the midpoints against 2.4e-4 without them (see the unit tests and
-//! `docs/results.md`, "Collocation accuracy").
+//! `O(h⁵)`; a degree-8 polynomial forced through the midpoint's `q, q̇, q̈`
+//! as well turns that `O(h⁴)` into an `O(h²)` error of `q̈`. The quintic's
+//! `q̈` error is `O(h³)` (the `O(h⁵)` mismatch of the node values over
+//! `h²`). Measured on the default compass plan, the scaled dynamics residual
+//! (`dynamics_residual`) at N = 20, 40, 80: 3.7e-4, 4.7e-5, 5.5e-6 with the
+//! quintic, 4.3e-3, 1.1e-3, 2.7e-4 through the midpoints (whose per-interval
+//! re-simulation deviation is also 10 to 100 times larger); see
+//! `docs/results.md`, "Collocation accuracy".
 
 use super::dynamics;
 use super::layout::{Layout, PointVars, Scheme};
