@@ -134,10 +134,7 @@ impl Interpolant {
         let mut quintic = Vec::with_capacity(layout.intervals);
         for k in 0..layout.intervals {
             let (h, t0) = layout.interval(k, period, t_mid, t_rev);
-            let (a, b) = (
-                &pts[layout.node(k)],
-                &pts[layout.node(k) + layout.stride()],
-            );
+            let (a, b) = (&pts[layout.node(k)], &pts[layout.node(k) + layout.stride()]);
             quintic.push(
                 (0..n)
                     .map(|i| {
@@ -425,6 +422,9 @@ mod tests {
             }
             assert_eq!(ip.jet(t0).ddq, a.ddq);
         }
-        assert_eq!(ip.start(), [ip.pts[0].q.clone(), ip.pts[0].dq.clone()].concat());
+        assert_eq!(
+            ip.start(),
+            [ip.pts[0].q.clone(), ip.pts[0].dq.clone()].concat()
+        );
     }
 }

@@ -145,7 +145,11 @@ pub fn verify<M: Model>(
     let (period, t_mid, t_rev) = (ip.period(), ip.t_mid(), ip.t_rev());
     let declared = table::ModelRows::of(model);
     let tab = table::table(settings, &declared);
-    let scales = Scales::of(model, &ip.start()[..n], &nlp_point(&layout, x, layout.last()));
+    let scales = Scales::of(
+        model,
+        &ip.start()[..n],
+        &nlp_point(&layout, x, layout.last()),
+    );
     let mut dense = Vec::new();
     let mut states = Vec::new();
     for t in ip.dense_times(settings.verify.factor) {

@@ -41,14 +41,24 @@ fn joint_limits_are_rows_at_every_point_and_checked_between_them() {
         limits.iter().filter(|b| **b == (-2.5, 0.0)).count(),
         l.points()
     );
-    // The straight-legged start holds them; a swing knee bent backwards at one node
-    // fails the dense check by the amount, named with its coordinate and box.
+    // The straight-legged start holds them at its points; between them the
+    // quintic through its `q̈` (the dynamics', which the straight line is no
+    // motion of) bends the knees by O(h² q̈), a little. A swing knee bent
+    // backwards at one node fails the dense check by the amount, named with
+    // its coordinate and box.
+    let mut g = vec![0.0; nlp.n_cons()];
+    nlp.eval_g(&x, &mut g).unwrap();
+    for (r, info) in nlp.rows().iter().enumerate() {
+        if nlp.table()[info.spec].name == "joint_limit" {
+            assert!(lo[r] <= g[r] && g[r] <= hi[r], "row {r}: {}", g[r]);
+        }
+    }
     let (v, _) = collocation::verify::verify(&m, &s, l, 0, &x).unwrap();
     assert!(
         v.rows
             .iter()
             .filter(|r| r.name == "joint_limit")
-            .all(|r| r.passed)
+            .all(|r| r.worst < 1e-2)
     );
     let node = l.node(l.intervals / 4);
     x[l.point(node) + 4] = 0.1;
@@ -59,7 +69,7 @@ fn joint_limits_are_rows_at_every_point_and_checked_between_them() {
         .filter(|r| r.name == "joint_limit")
         .map(|r| r.worst)
         .fold(f64::NEG_INFINITY, f64::max);
-    // At least the node's excess (the cubic around it may add a little).
+    // At least the node's excess (the quintic around it may add a little).
     assert!((0.1 - 1e-12..0.101).contains(&worst), "{worst}");
     assert!(
         v.failures
@@ -125,9 +135,8 @@ fn the_defects_are_decided_interval_by_interval() {
     let defects = v.rows.iter().find(|r| r.name == "defects").unwrap();
     assert!(!defects.passed);
     assert!(v.shooting.max_deviation > 1e-2, "{:?}", v.shooting);
-    assert_eq!(
-        defects.worst,
-        v.shooting.max_deviation.max(v.shooting.periodicity_error)
-    );
+    assert_eq!(defects.worst, v.shooting.max_deviation);
+    let periodic = v.rows.iter().find(|r| r.name == "periodic").unwrap();
+    assert_eq!(periodic.worst, v.shooting.periodicity_error);
     assert!(v.shooting.worst_interval < l.intervals);
 }
