@@ -50,8 +50,8 @@ fn a_collocation_record_round_trips_and_its_trajectory_is_one_interpolant() {
             assert!((j.q[i] - d.q[i]).abs() < 1e-12, "t = {}", d.t);
         }
     }
-    // q̈ = dq̇/dt exactly; q̇ = dq/dt to the scheme's order; at the points q̈
-    // is the dynamics'.
+    // q̇ = dq/dt and q̈ = dq̇/dt exactly (one quintic); at the points q̈ is
+    // the dynamics'.
     let h = 1e-6;
     let mut worst = 0.0f64;
     for k in 1..40 {
@@ -66,7 +66,7 @@ fn a_collocation_record_round_trips_and_its_trajectory_is_one_interpolant() {
             assert!(((c.dq[i] - a.dq[i]) / (2.0 * h) - b.ddq[i]).abs() < 1e-5);
         }
     }
-    assert!(worst < 1e-2, "|dq/dt − q̇| = {worst}");
+    assert!(worst < 1e-6, "|dq/dt − q̇| = {worst}");
     let j = tr.jet(&m, 0.0).unwrap();
     let ddq = collocation::dynamics::accelerations(&m, &j.q, &j.dq, &j.u).unwrap();
     assert!((ddq[0] - j.ddq[0]).abs() < 1e-9 && (ddq[1] - j.ddq[1]).abs() < 1e-9);
