@@ -4,7 +4,7 @@
 
 use super::guess::{self, GuessError};
 use super::interp::Interpolant;
-use super::layout::{Layout, PERIOD, T_MID, T_REV};
+use super::layout::{Layout, PERIOD, Scheme, T_MID, T_REV};
 use super::nlp::CollocationNlp;
 use super::settings::CollocationSettings;
 use super::table::{Check, STAGES};
@@ -70,7 +70,8 @@ pub struct CollocationStageResult {
     /// a mesh refinement).
     #[serde(skip)]
     pub layout: Layout,
-    /// How many times the grid was doubled for this stage.
+    /// How many times the grid was doubled for this stage (one refinement
+    /// may double it more than once).
     pub refinements: usize,
 }
 
@@ -276,13 +277,22 @@ pub fn plan_from<M: Model>(
     for k in 0..STAGES.len() {
         let mut r = solve_stage(model, settings, layout, period, k, &x, warm.as_ref())?;
         // Mesh refinement: a converged stage whose every row holds at the
-        // NLP's points but fails between them (dense rows, re-simulation)
-        // has a discretisation error, not an infeasibility: double the
-        // grid, carry the solution onto it and solve again.
-        while needs_refinement(&r) && 2 * layout.intervals <= settings.max_intervals {
+        // NLP's points but fails between them (dense rows, the dynamics
+        // residual, re-simulation) has a discretisation error, not an
+        // infeasibility: refine the grid by the doublings the errors' orders
+        // predict (at least one, within `max_intervals`), carry the solution
+        // onto it and solve again.
+        while needs_refinement(&r) {
+            let mut d = doublings_needed(&r.verification, layout.scheme);
+            while d > 0 && layout.intervals << d > settings.max_intervals {
+                d -= 1;
+            }
+            if d == 0 {
+                break;
+            }
             let finer = Layout {
-                intervals: 2 * layout.intervals,
-                reversal: 2 * layout.reversal,
+                intervals: layout.intervals << d,
+                reversal: layout.reversal << d,
                 ..layout
             };
             let Some(xr) = refine(model, layout, &r.x, finer) else {
@@ -291,7 +301,7 @@ pub fn plan_from<M: Model>(
             let (iterations, time, refinements) = (r.iterations, r.solve_time, r.refinements);
             layout = finer;
             r = solve_stage(model, settings, layout, period, k, &xr, None)?;
-            r.refinements = refinements + 1;
+            r.refinements = refinements + d;
             r.iterations += iterations;
             r.solve_time += time;
         }
@@ -321,6 +331,32 @@ fn needs_refinement(r: &CollocationStageResult) -> bool {
             .iter()
             .all(|row| row.passed || row.check != Check::Solution)
         && v.rows.iter().any(|row| !row.passed)
+}
+
+/// The grid doublings that bring every failing check between the points
+/// within its tolerance if its error falls as `h^p`: the smallest `d ≥ 1`
+/// with `worst / 2^(p d) ≤ tol` over the failing rows. Orders `p`
+/// (Hermite–Simpson, trapezoid): the dynamics residual 3, 1 (the quintic's
+/// `q̈` error, see [`super::interp`]); the re-simulation and the path rows 4, 2.
+fn doublings_needed(v: &CollocationVerification, scheme: Scheme) -> usize {
+    let hs = scheme == Scheme::HermiteSimpson;
+    let mut d = 1;
+    for row in v.rows.iter().filter(|r| !r.passed && r.check != Check::Solution) {
+        let p = match (row.name, hs) {
+            ("dynamics_residual", true) => 3.0,
+            ("dynamics_residual", false) => 1.0,
+            (_, true) => 4.0,
+            (_, false) => 2.0,
+        };
+        let ratio = row.worst / row.tol;
+        let need = if ratio.is_finite() {
+            (ratio.log2() / p).ceil().max(1.0) as usize
+        } else {
+            usize::MAX / 2
+        };
+        d = d.max(need.min(16));
+    }
+    d
 }
 
 /// Solve stage `k` on `layout` from `x` (with the multipliers of `warm`

@@ -49,9 +49,10 @@ pub struct CollocationSettings {
     /// Intervals `N` (even; half before the feet pass, half after).
     pub intervals: usize,
     /// Mesh refinement: a converged stage whose rows hold at the points but
-    /// not between them (dense rows, re-simulation) is solved again on a
-    /// grid twice as fine, while the intervals stay ≤ `max_intervals`
-    /// (below `2 × intervals`: no refinement).
+    /// not between them (dense rows, the dynamics residual, re-simulation)
+    /// is solved again on a grid `2^d` times as fine (`d ≥ 1` the doublings
+    /// the failing errors' orders predict), while the intervals stay
+    /// ≤ `max_intervals` (below `2 × intervals`: no refinement).
     pub max_intervals: usize,
     /// Objective.
     pub objective: CollocationObjective,
