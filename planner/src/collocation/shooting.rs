@@ -13,6 +13,7 @@
 
 use super::dynamics;
 use super::interp::Interpolant;
+use super::sim::weight;
 use crate::dopri::dp_step;
 use model_dsl::runtime::Model;
 use serde::Serialize;
@@ -33,7 +34,7 @@ pub struct ShootingReport {
 }
 
 /// Re-simulate every interval of `ip` (of `intervals` intervals) on `model`,
-/// deviations weighted by `w` (`2n` values).
+/// deviations weighted by `w` (`2n` values; a missing one is `1`).
 pub fn shoot<M: Model>(model: &M, ip: &Interpolant, intervals: usize, w: &[f64]) -> ShootingReport {
     let n = model.dof();
     let f = |t: f64, z: &[f64]| -> Option<Vec<f64>> {
@@ -81,7 +82,7 @@ pub fn shoot<M: Model>(model: &M, ip: &Interpolant, intervals: usize, w: &[f64])
             z = zn;
             let zp = ip.eval(t).0;
             let d = (0..2 * n)
-                .map(|i| w[i] * (z[i] - zp[i]).abs())
+                .map(|i| weight(w, i) * (z[i] - zp[i]).abs())
                 .fold(0.0, f64::max);
             if d > rep.max_deviation {
                 rep.max_deviation = d;
@@ -103,8 +104,8 @@ pub fn shoot<M: Model>(model: &M, ip: &Interpolant, intervals: usize, w: &[f64])
             .iter()
             .chain(&imp.dq_plus)
             .zip(&z0)
-            .zip(w)
-            .map(|((a, b), w)| w * (a - b).abs())
+            .enumerate()
+            .map(|(i, (a, b))| weight(w, i) * (a - b).abs())
             .fold(0.0, f64::max);
     }
     rep

@@ -31,7 +31,7 @@ pub struct SimReport {
 
 /// Re-simulate the step of `ip` on `model`; an impact counts only with the
 /// contact point at least `ahead` in front of the stance foot; deviations
-/// weighted by `w` (`2n` values).
+/// weighted by `w` (`2n` values; a missing one is `1`).
 pub fn simulate<M: Model>(model: &M, ip: &Interpolant, ahead: f64, w: &[f64]) -> SimReport {
     let n = model.dof();
     let period = ip.period();
@@ -106,7 +106,7 @@ pub fn simulate<M: Model>(model: &M, ip: &Interpolant, ahead: f64, w: &[f64]) ->
         if t <= period {
             let zp = ip.eval(t).0;
             let d = (0..2 * n)
-                .map(|i| w[i] * (z[i] - zp[i]).abs())
+                .map(|i| weight(w, i) * (z[i] - zp[i]).abs())
                 .fold(0.0, f64::max);
             rep.max_deviation = rep.max_deviation.max(d);
         }
@@ -121,9 +121,14 @@ pub fn simulate<M: Model>(model: &M, ip: &Interpolant, ahead: f64, w: &[f64]) ->
             .iter()
             .chain(&imp.dq_plus)
             .zip(&z0)
-            .zip(w)
-            .map(|((a, b), w)| w * (a - b).abs())
+            .enumerate()
+            .map(|(i, (a, b))| weight(w, i) * (a - b).abs())
             .fold(0.0, f64::max);
     }
     rep
+}
+
+/// Weight `i` of `w`, `1` where `w` has none.
+pub(super) fn weight(w: &[f64], i: usize) -> f64 {
+    w.get(i).copied().unwrap_or(1.0)
 }
