@@ -341,7 +341,11 @@ fn needs_refinement(r: &CollocationStageResult) -> bool {
 fn doublings_needed(v: &CollocationVerification, scheme: Scheme) -> usize {
     let hs = scheme == Scheme::HermiteSimpson;
     let mut d = 1;
-    for row in v.rows.iter().filter(|r| !r.passed && r.check != Check::Solution) {
+    for row in v
+        .rows
+        .iter()
+        .filter(|r| !r.passed && r.check != Check::Solution)
+    {
         let p = match (row.name, hs) {
             ("dynamics_residual", true) => 3.0,
             ("dynamics_residual", false) => 1.0,
