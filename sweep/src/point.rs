@@ -239,9 +239,32 @@ pub fn run_point<M: Model>(
     })
 }
 
+/// A neighbour's final decision vector `x` carried onto the grid of
+/// `settings`: as it is if it has that grid's size, else its interpolant
+/// sampled at that grid's points if it is of that grid refined `2^d`-fold
+/// (mesh refinement, `d ≤ 4`, found by the vector's size), else `None`.
+fn on_grid<M: Model>(model: &M, settings: &CollocationSettings, x: &[f64]) -> Option<Vec<f64>> {
+    let base = collocation::plan::layout(model, settings);
+    (0..=4).find_map(|d| {
+        let finer = collocation::Layout {
+            intervals: base.intervals << d,
+            reversal: base.reversal << d,
+            ..base
+        };
+        (finer.n_vars() == x.len()).then(|| {
+            if d == 0 {
+                Some(x.to_vec())
+            } else {
+                collocation::plan::refine(model, finer, x, base)
+            }
+        })?
+    })
+}
+
 /// Plan one point by collocation: from `seed`'s gait if given and of this
-/// grid (the neighbour's final decision vector), else (or if that does not
-/// end verified) from the model's straight-line start. `settings` and
+/// grid or a refinement of it (the neighbour's final decision vector,
+/// carried onto this grid), else (or if that does not end verified) from
+/// the model's straight-line start. `settings` and
 /// `model` hold this point's values.
 pub fn run_point_collocation<M: Model>(
     model: &M,
@@ -254,9 +277,9 @@ pub fn run_point_collocation<M: Model>(
     let mut iterations = 0;
     let mut warm_tried = false;
     if let Some(s) = seed
-        && s.x.len() == x0.len()
+        && let Some(xs) = on_grid(model, &resolved, &s.x)
     {
-        let p = collocation::plan_from(model, &resolved, s.x.clone(), period)?;
+        let p = collocation::plan_from(model, &resolved, xs, period)?;
         iterations += p.stages.iter().map(|r| r.iterations).sum::<usize>();
         if p.stages.last().is_some_and(|r| r.feasible()) {
             return Ok(PointResult {
