@@ -303,7 +303,7 @@ pub fn run_point_collocation<M: Model>(
         } else {
             Start::Cold
         },
-        seed_from: seed.map(|s| s.from),
+        seed_from: seed.filter(|_| warm_tried).map(|s| s.from),
         iterations,
         time: t0.elapsed(),
     })
