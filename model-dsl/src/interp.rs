@@ -158,6 +158,7 @@ pub struct Interpreted {
     flat: Result<FlatTapes, String>,
     pose: Option<Compiled>,
     gait: gait::GaitTapes,
+    figure: Option<Compiled>,
 }
 
 impl Interpreted {
@@ -198,8 +199,11 @@ impl Interpreted {
             .pose
             .as_ref()
             .map(|(ids, _)| Compiled::new(&d, ids));
+        let figure_roots: Vec<Id> = d.figure.nodes.iter().flatten().copied().collect();
+        let figure = (!figure_roots.is_empty()).then(|| Compiled::new(&d, &figure_roots));
         Interpreted {
             pose,
+            figure,
             gait: gait::GaitTapes::new(&d),
             params: d.mechanism.params.clone(),
             mass: Compiled::new(&d, &dy.mass),
@@ -226,6 +230,7 @@ impl Interpreted {
         all.extend(self.swing_foot.as_mut());
         all.extend(self.impact.as_mut());
         all.extend(self.pose.as_mut());
+        all.extend(self.figure.as_mut());
         all.extend(self.gait.compiled_mut());
         if let Ok(t) = &mut self.flat {
             all.extend([&mut t.output, &mut t.derivatives, &mut t.inverse]);
@@ -302,6 +307,19 @@ impl Model for Interpreted {
         assert_len("q", q, self.n());
         assert_len("dq", dq, self.n());
         self.gait.swing_angle(q, dq)
+    }
+    fn figure_layout(&self) -> crate::runtime::FigureLayout {
+        self.derivation.figure.layout.clone()
+    }
+    fn figure_nodes(&self, q: &[f64]) -> Result<Vec<[f64; 2]>, ModelError> {
+        check_len("q", q, self.n())?;
+        let v = match &self.figure {
+            Some(c) => c.eval::<f64>(q, &[], &[], &[]),
+            None => Vec::new(),
+        };
+        let mut out = vec![[0.0, 0.0]];
+        out.extend(v.chunks_exact(2).map(|p| [p[0], p[1]]));
+        Ok(out)
     }
     fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D> {
         assert_len("q", q, self.n());

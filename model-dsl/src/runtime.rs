@@ -18,6 +18,10 @@
 
 use num_dual::DualNum;
 
+#[path = "runtime_figure.rs"]
+mod figure;
+pub use figure::{FigureLayout, FigureSegment, Limb, StickFigure};
+
 /// Scalars every model function accepts: `f64` and all num-dual types.
 pub trait Scalar: DualNum<Primitive = f64> + Copy {}
 impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
@@ -99,6 +103,49 @@ pub trait Model: Sync {
     fn swing_angle<D: Scalar>(&self, q: &[D], dq: &[D]) -> Option<[D; 2]> {
         let _ = (q, dq);
         None
+    }
+
+    /// The structure of the model's stick figure (see [`FigureLayout`]), derived
+    /// from the declarations: every `point` is joined to the point its expression is
+    /// built on (`point hip = knee + …` to `knee`; without one, to the stance foot),
+    /// and every `body` adds what its `com` shows (see `model_dsl::derive::figure`).
+    /// The default, for a model that declares no geometry, joins the stance foot to
+    /// the contact point ([`FigureLayout::contact_only`]).
+    fn figure_layout(&self) -> FigureLayout {
+        FigureLayout::contact_only(self.has_contact())
+    }
+
+    /// The positions `[x, z]` of the nodes of [`Model::figure_layout`] at `q`, in the
+    /// stance-foot frame (node 0, the stance foot, at `[0, 0]`). The default gives the
+    /// stance foot and, with a contact, [`Model::swing_foot`].
+    fn figure_nodes(&self, q: &[f64]) -> Result<Vec<[f64; 2]>, ModelError> {
+        crate::numeric::check_len("q", q, self.dof())?;
+        let mut v = vec![[0.0, 0.0]];
+        if self.has_contact() {
+            v.push(self.swing_foot(q));
+        }
+        Ok(v)
+    }
+
+    /// The stick figure at `q`: [`Model::figure_layout`] with the positions of
+    /// [`Model::figure_nodes`]. An error for a `q` of the wrong length, or a layout
+    /// and positions that do not fit together.
+    fn stick_figure(&self, q: &[f64]) -> Result<StickFigure, ModelError> {
+        let layout = self.figure_layout();
+        let positions = self.figure_nodes(q)?;
+        let n = layout.nodes.len();
+        let bad = positions.len() != n
+            || layout.segments.iter().any(|s| s.from >= n || s.to >= n)
+            || layout.masses.iter().any(|(_, i)| *i >= n)
+            || layout.contact.is_some_and(|i| i >= n);
+        if bad {
+            return Err(ModelError::Arity {
+                what: format!("the stick figure of `{}` (layout nodes)", self.name()),
+                expected: n,
+                got: positions.len(),
+            });
+        }
+        Ok(StickFigure { layout, positions })
     }
 
     /// Mass matrix `D(q)`, row-major `n × n`.

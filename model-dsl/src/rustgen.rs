@@ -97,7 +97,7 @@ fn block(d: &Derivation, roots: &[Id]) -> String {
 ///
 /// The steps, in output order: the module header and parameter struct
 /// (`struct_items`), the `Model` impl's identity methods (`identity_fns`), the joint
-/// limits and swing angle (`gait_fns`), the swing dynamics (`dynamics_fns`), the
+/// limits and swing angle (`gait_fns`), the stick figure (`figure_fns`), the swing dynamics (`dynamics_fns`), the
 /// contact quantities (`contact_fns`), the impact map (`impact_fn`), the flat output
 /// and inverse (`flat_fns`) and the closing lines.
 pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
@@ -109,6 +109,7 @@ pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
     let _ = writeln!(w, "impl Model for {sname} {{");
     identity_fns(w, d);
     gait_fns(w, d);
+    figure_fns(w, d);
     dynamics_fns(w, d);
     contact_fns(w, d);
     impact_fn(w, d);
@@ -404,6 +405,10 @@ fn rust_f64(c: f64) -> String {
 #[path = "rustgen_impact.rs"]
 mod impact;
 use impact::impact_fn;
+
+#[path = "rustgen_figure.rs"]
+mod figure;
+use figure::figure_fns;
 
 #[path = "rustgen_gait.rs"]
 mod gait;

@@ -20,7 +20,10 @@ pub mod walk;
 pub use atomic::{Drawing, write, write_figure};
 pub use stage::{Extra, write_stage};
 pub use table::{collocation_table, table};
-pub use walk::{walk_frames, write_animation};
+pub use walk::{
+    FigureDrawer, collocation_frames, trajectory_frames, walk_frames, write_animation,
+    write_collocation_animation,
+};
 
 use std::path::PathBuf;
 
@@ -38,6 +41,9 @@ pub enum OutputError {
     /// Figure or animation.
     #[error("figure: {0}")]
     Viz(#[from] viz::VizError),
+    /// A gait that cannot be drawn (it does not fit the model, or has no samples).
+    #[error("drawing the gait: {0}")]
+    Gait(String),
     /// A table or document could not be encoded.
     #[error("encoding {what}: {reason}")]
     Encode {

@@ -300,6 +300,23 @@ fn run_collocation<M: Model + Sync>(
     out!("{}", super::plan_stability::table(&stab));
     let text = serde_json::to_string_pretty(&stab).map_err(|e| e.to_string())?;
     output::write(&out.join("stability.json"), text.as_bytes()).map_err(|e| e.to_string())?;
+    // As for the flat transcription: the last verified stage, drawn with the
+    // model's own stick figure.
+    match plan.stages.iter().rev().find(|r| r.feasible()) {
+        None => super::term::note("no stage verified: no animation written"),
+        Some(r) => {
+            let gif = output::write_collocation_animation(&out, model, r, 4)
+                .map_err(|e| e.to_string())?;
+            let m = &r.verification.metrics;
+            outln!(
+                "gait shown: stage c{} — T = {:.4}, L = {:.4}",
+                r.stage,
+                m.period,
+                m.step_length
+            );
+            outln!("animation: {}/{gif}", staged.target().display());
+        }
+    }
     outln!(
         "wrote {}/stage*.{{csv,json,svg,png}}",
         staged.target().display()

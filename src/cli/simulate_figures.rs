@@ -1,10 +1,11 @@
 //! Figures of `flatwalk simulate`: phase portraits (`qᵢ` against `q̇ᵢ`, one curve
 //! per step, the first and the last few) and a stick-figure animation.
 //!
-//! The animation draws the legs with the compass kinematics of every model here
-//! (both legs of length `l` from the hip, the hip at `l (sin q1, cos q1)` from the
-//! stance foot); `l` is recovered from the swing foot's position. It is drawn in the
-//! ground's frame (a slope shows as level ground), walking to the right.
+//! The animation draws the model's own stick figure (`Model::stick_figure`: its
+//! declared points, the links between them, its bodies; see
+//! `output::walk::FigureDrawer`), each step from where the previous one's swing foot
+//! landed. It is drawn in the ground's frame (a slope shows as level ground),
+//! walking to the right.
 
 use super::CliError;
 use cycles::Simulation;
@@ -53,7 +54,7 @@ pub fn write<M: Model>(dir: &Path, m: &M, sim: &Simulation) -> Result<(), CliErr
         );
         output::write_figure(dir, "phase", &fig).map_err(|e| CliError::Failed(e.to_string()))?;
     }
-    let frames = frames(m, sim);
+    let frames = frames(m, sim)?;
     if frames.len() >= 2 {
         let total = frames.last().map_or(0.0, |f| f.t);
         let mut opts = AnimationOptions {
@@ -69,8 +70,9 @@ pub fn write<M: Model>(dir: &Path, m: &M, sim: &Simulation) -> Result<(), CliErr
     Ok(())
 }
 
-fn frames<M: Model>(m: &M, sim: &Simulation) -> Vec<StickFrame> {
+fn frames<M: Model>(m: &M, sim: &Simulation) -> Result<Vec<StickFrame>, CliError> {
     let n = m.dof();
+    let drawer = output::FigureDrawer::new(m);
     let mut out = Vec::new();
     let mut stance_x = 0.0;
     let mut t0 = 0.0;
@@ -82,30 +84,17 @@ fn frames<M: Model>(m: &M, sim: &Simulation) -> Vec<StickFrame> {
         let pts: Vec<&(usize, f64, Vec<f64>)> = sim.path.iter().filter(|p| p.0 == k - 1).collect();
         let every = pts.len().div_ceil(80).max(1);
         for p in pts.iter().step_by(every) {
-            let q = &p.2[..n];
-            let foot = m.swing_foot(q);
-            let dir = [
-                q[0].sin() + (q[0] + q.get(1).copied().unwrap_or(0.0)).sin(),
-                q[0].cos() + (q[0] + q.get(1).copied().unwrap_or(0.0)).cos(),
-            ];
-            let len = dir[0].hypot(dir[1]);
-            let l = if len > 1e-6 {
-                foot[0].hypot(foot[1]) / len
-            } else {
-                1.0
-            };
-            let hip = [l * q[0].sin(), l * q[0].cos()];
-            out.push(StickFrame {
-                t: t0 + p.1,
-                stance_foot: [-stance_x, 0.0],
-                hip: [-(stance_x + hip[0]), hip[1]],
-                swing_foot: [-(stance_x + foot[0]), foot[1].max(0.0)],
-            });
+            let q = p.2.get(..n).ok_or_else(|| fail("a simulated state is too short"))?;
+            out.push(drawer.frame(t0 + p.1, q, stance_x).map_err(fail)?);
         }
         if let Some(s) = step {
-            stance_x += m.swing_foot(&s.pre_impact[..n])[0];
+            let q = s
+                .pre_impact
+                .get(..n)
+                .ok_or_else(|| fail("a pre-impact state is too short"))?;
+            stance_x += m.swing_foot(q)[0];
             t0 += s.duration;
         }
     }
-    out
+    Ok(out)
 }

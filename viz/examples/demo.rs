@@ -41,12 +41,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 hip[0] + leg * (-th).sin(),
                 hip[1] - leg * th.cos() + 0.05 * (PI * s).sin(),
             ];
-            frames.push(StickFrame {
-                t: step as f64 * 0.7 + s * 0.7,
-                stance_foot: [foot, 0.0],
+            frames.push(StickFrame::biped(
+                step as f64 * 0.7 + s * 0.7,
+                [foot, 0.0],
                 hip,
-                swing_foot: sw,
-            });
+                sw,
+            ));
         }
     }
     let opts = AnimationOptions {

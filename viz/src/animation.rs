@@ -8,17 +8,80 @@ use crate::raster::rasterise;
 use crate::scene::{Anchor, Color, Scene, Shape};
 use crate::ticks::{format_tick, nice_step};
 
-/// One instant of the biped in world coordinates (x forward, z up, ground at z = 0).
+/// Which part of a walker a segment draws: its colour, and the drawing order
+/// (swing parts first, then the others, the stance parts on top).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Part {
+    /// The stance leg (from the stance foot).
+    Stance,
+    /// The swing leg (to the swing foot).
+    Swing,
+    /// Anything else: a torso, a counterweight's arm.
+    Other,
+}
+
+/// One straight segment of a stick figure, in world coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StickSegment {
+    /// One end (x, z).
+    pub from: [f64; 2],
+    /// The other end (x, z).
+    pub to: [f64; 2],
+    /// What it draws.
+    pub part: Part,
+}
+
+/// One instant of a walker in world coordinates (x forward, z up, ground at z = 0):
+/// any number of segments, mass dots and feet.
+#[derive(Debug, Clone, PartialEq)]
 pub struct StickFrame {
     /// Time in seconds.
     pub t: f64,
-    /// Stance foot (x, z).
-    pub stance_foot: [f64; 2],
-    /// Hip (x, z).
-    pub hip: [f64; 2],
-    /// Swing foot (x, z).
-    pub swing_foot: [f64; 2],
+    /// The segments (links) to draw.
+    pub segments: Vec<StickSegment>,
+    /// Mass dots (x, z): point masses, centres of mass drawn as dots.
+    pub masses: Vec<[f64; 2]>,
+    /// Foot markers (x, z): the first is the stance foot (drawn in the stance
+    /// colour), the others (the swing foot, the contact point) in the swing colour.
+    pub feet: Vec<[f64; 2]>,
+    /// The point [`Camera::FollowHip`] keeps in the middle column (a biped's hip, or
+    /// any point that moves with the walker).
+    pub focus: [f64; 2],
+}
+
+impl StickFrame {
+    /// The two-leg biped of the seed: stance foot – hip – swing foot, a mass dot at
+    /// the hip, feet at both ends, the camera on the hip.
+    pub fn biped(t: f64, stance_foot: [f64; 2], hip: [f64; 2], swing_foot: [f64; 2]) -> Self {
+        StickFrame {
+            t,
+            segments: vec![
+                StickSegment {
+                    from: hip,
+                    to: swing_foot,
+                    part: Part::Swing,
+                },
+                StickSegment {
+                    from: hip,
+                    to: stance_foot,
+                    part: Part::Stance,
+                },
+            ],
+            masses: vec![hip],
+            feet: vec![stance_foot, swing_foot],
+            focus: hip,
+        }
+    }
+
+    /// Every point of the frame: segment ends, mass dots, feet, the focus.
+    fn points(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.segments
+            .iter()
+            .flat_map(|s| [s.from, s.to])
+            .chain(self.masses.iter().copied())
+            .chain(self.feet.iter().copied())
+            .chain(std::iter::once(self.focus))
+    }
 }
 
 /// How the view window is chosen.
@@ -26,7 +89,8 @@ pub struct StickFrame {
 pub enum Camera {
     /// One fixed window containing every frame.
     FitAll,
-    /// The window follows the hip horizontally; `width` is the visible width in metres
+    /// The window follows the frame's [`StickFrame::focus`] (the hip) horizontally;
+    /// `width` is the visible width in metres
     /// (`0.0` = automatic: as wide as the height fit allows).
     FollowHip {
         /// Visible width in metres, or 0 for automatic.
@@ -105,6 +169,7 @@ const GROUND: Color = Color(228, 224, 214);
 const STANCE: Color = Color(31, 90, 180);
 const SWING: Color = Color(210, 60, 40);
 const INK: Color = Color(40, 40, 40);
+const OTHER: Color = Color(60, 130, 70);
 
 /// Input frame indices shown in the GIF, in order.
 fn schedule(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec<usize>, VizError> {
@@ -146,16 +211,7 @@ fn check_frames(frames: &[StickFrame]) -> Result<(), VizError> {
         return Err(invalid("no frames to animate"));
     }
     for (i, f) in frames.iter().enumerate() {
-        let vals = [
-            f.t,
-            f.stance_foot[0],
-            f.stance_foot[1],
-            f.hip[0],
-            f.hip[1],
-            f.swing_foot[0],
-            f.swing_foot[1],
-        ];
-        if vals.iter().any(|v| !v.is_finite()) {
+        if !f.t.is_finite() || f.points().flatten().any(|v| !v.is_finite()) {
             return Err(invalid(format!(
                 "frame {i} (t = {}) has a position that is not a finite number",
                 f.t
@@ -180,15 +236,18 @@ struct View {
 }
 
 fn view(frames: &[StickFrame], opts: &AnimationOptions) -> View {
-    let pts = || {
-        frames
-            .iter()
-            .flat_map(|f| [f.stance_foot, f.hip, f.swing_foot])
-    };
+    let pts = || frames.iter().flat_map(StickFrame::points);
+    // The figure's size: its tallest extent above the ground (or the longest segment).
     let leg = frames
         .iter()
-        .flat_map(|f| {
-            [f.stance_foot, f.swing_foot].map(|p| (p[0] - f.hip[0]).hypot(p[1] - f.hip[1]))
+        .map(|f| {
+            let z = f.points().map(|p| p[1]).fold(0.0, f64::max);
+            let long = f
+                .segments
+                .iter()
+                .map(|s| (s.to[0] - s.from[0]).hypot(s.to[1] - s.from[1]))
+                .fold(0.0, f64::max);
+            z.max(long)
         })
         .fold(0.0, f64::max);
     let leg = if leg > 1e-9 { leg } else { 1.0 };
@@ -225,7 +284,7 @@ fn view(frames: &[StickFrame], opts: &AnimationOptions) -> View {
 /// The scene of one frame.
 fn frame_scene(f: &StickFrame, v: &View, opts: &AnimationOptions) -> Scene {
     let (w, h) = (opts.width as f32, opts.height as f32);
-    let cx = v.fixed_cx.unwrap_or(f.hip[0]);
+    let cx = v.fixed_cx.unwrap_or(f.focus[0]);
     let px = |x: f64| (f64::from(opts.width) / 2.0 + (x - cx) * v.scale) as f32;
     let pz = |z: f64| (f64::from(opts.height) - (z - v.z_lo) * v.scale) as f32;
     let p = |q: [f64; 2]| (px(q[0]), pz(q[1]));
@@ -258,26 +317,36 @@ fn frame_scene(f: &StickFrame, v: &View, opts: &AnimationOptions) -> Scene {
         let label = format_tick(x, step, 1.0f64.max(x.abs()));
         s.text(gx, g + fs * 1.6, fs * 0.8, Anchor::Middle, &label, INK);
     }
-    // Legs (swing first, so the stance leg is on top), feet and hip.
+    // Links (swing first, so the stance leg is on top), feet and mass dots.
     let lw = (0.03 * v.scale as f32).clamp(2.0, fs * 0.6);
-    s.line(vec![p(f.hip), p(f.swing_foot)], SWING, lw, false);
-    s.line(vec![p(f.hip), p(f.stance_foot)], STANCE, lw, false);
-    for (q, c) in [(f.swing_foot, SWING), (f.stance_foot, STANCE)] {
-        let (x, y) = p(q);
+    let colour = |p: Part| match p {
+        Part::Stance => STANCE,
+        Part::Swing => SWING,
+        Part::Other => OTHER,
+    };
+    for part in [Part::Swing, Part::Other, Part::Stance] {
+        for seg in f.segments.iter().filter(|seg| seg.part == part) {
+            s.line(vec![p(seg.from), p(seg.to)], colour(part), lw, false);
+        }
+    }
+    for (k, q) in f.feet.iter().enumerate().rev() {
+        let (x, y) = p(*q);
         s.shapes.push(Shape::Circle {
             cx: x,
             cy: y,
             r: lw * 0.9,
-            fill: c,
+            fill: if k == 0 { STANCE } else { SWING },
         });
     }
-    let (hx, hy) = p(f.hip);
-    s.shapes.push(Shape::Circle {
-        cx: hx,
-        cy: hy,
-        r: lw * 1.8,
-        fill: INK,
-    });
+    for q in &f.masses {
+        let (hx, hy) = p(*q);
+        s.shapes.push(Shape::Circle {
+            cx: hx,
+            cy: hy,
+            r: lw * 1.8,
+            fill: INK,
+        });
+    }
     // Captions.
     s.text(
         fs * 0.6,
@@ -310,11 +379,24 @@ fn frame_scene(f: &StickFrame, v: &View, opts: &AnimationOptions) -> Scene {
 /// Encodes the frames as a looping animated GIF (see [`AnimationOptions`]).
 ///
 /// ```
-/// use viz::{AnimationOptions, StickFrame, animate_gif};
+/// use viz::{AnimationOptions, Part, StickFrame, StickSegment, animate_gif};
 /// let frames: Vec<StickFrame> = (0..10)
 ///     .map(|i| {
 ///         let x = 0.05 * i as f64;
-///         StickFrame { t: 0.1 * i as f64, stance_foot: [0.3, 0.0], hip: [x, 0.9], swing_foot: [2.0 * x - 0.3, 0.05] }
+///         let (hip, foot) = ([x, 0.9], [2.0 * x - 0.3, 0.05]);
+///         // A biped with a torso: three links, a mass dot at the hip.
+///         let link = |from, to, part| StickSegment { from, to, part };
+///         StickFrame {
+///             t: 0.1 * i as f64,
+///             segments: vec![
+///                 link([0.3, 0.0], hip, Part::Stance),
+///                 link(hip, foot, Part::Swing),
+///                 link(hip, [x, 1.5], Part::Other),
+///             ],
+///             masses: vec![hip],
+///             feet: vec![[0.3, 0.0], foot],
+///             focus: hip,
+///         }
 ///     })
 ///     .collect();
 /// let gif = animate_gif(&frames, &AnimationOptions { fps: 10, ..AnimationOptions::default() }).unwrap();
@@ -325,7 +407,7 @@ pub fn animate_gif(frames: &[StickFrame], opts: &AnimationOptions) -> Result<Vec
     check_frames(frames)?;
     let order = schedule(frames, opts)?;
     let v = view(frames, opts);
-    let pal = palette(&[STANCE, SWING, INK], GROUND);
+    let pal = palette(&[STANCE, SWING, INK, OTHER], GROUND);
     let flat: Vec<u8> = pal.iter().flat_map(|c| [c.0, c.1, c.2]).collect();
     let (w16, h16) = (opts.width as u16, opts.height as u16);
     let enc_err = |e: ::gif::EncodingError| VizError::Encode(e.to_string());
@@ -357,12 +439,12 @@ mod tests {
                 let s = (i % 30) as f64 / 30.0;
                 let th = 0.3 - 0.6 * s;
                 let hip = [0.6 * k - th.sin(), th.cos()];
-                StickFrame {
-                    t: i as f64 * 0.02,
-                    stance_foot: [0.6 * k, 0.0],
+                StickFrame::biped(
+                    i as f64 * 0.02,
+                    [0.6 * k, 0.0],
                     hip,
-                    swing_foot: [hip[0] + th.sin(), 0.02],
-                }
+                    [hip[0] + th.sin(), 0.02],
+                )
             })
             .collect()
     }
@@ -420,7 +502,8 @@ mod tests {
         let v = view(&frames, &opts);
         let s = frame_scene(&frames[0], &v, &opts);
         let pts = leg_points(&s);
-        let f = frames[0];
+        let f = &frames[0];
+        let (stance_foot, hip) = (f.feet[0], f.focus);
         // Stance foot is on the ground line: its pixel row equals the ground line's row.
         let ground_y = s
             .shapes
@@ -437,7 +520,7 @@ mod tests {
         assert!((pts[3].1 - ground_y).abs() < 1e-3);
         // Leg length in pixels equals leg length in metres times the scale.
         let (dx, dy) = (pts[3].0 - pts[2].0, pts[3].1 - pts[2].1);
-        let leg = (f.stance_foot[0] - f.hip[0]).hypot(f.stance_foot[1] - f.hip[1]);
+        let leg = (stance_foot[0] - hip[0]).hypot(stance_foot[1] - hip[1]);
         assert!(((dx.hypot(dy) as f64) - leg * v.scale).abs() < 1e-2);
     }
 

@@ -4,7 +4,8 @@
 //!   dashed reference lines; written as SVG ([`Figure::to_svg`]) and PNG
 //!   ([`Figure::to_png`], rasterised with tiny-skia and a built-in stroke font, so no
 //!   system fonts are needed).
-//! * [`animate_gif`] — a stick-figure biped walking over a ticked ground line (GIF bytes).
+//! * [`animate_gif`] — a stick figure (any number of links, mass dots and feet) walking
+//!   over a ticked ground line (GIF bytes).
 //! * [`Heatmap`] — one coloured cell per point of a 2-D grid, colour bar or legend, marks.
 //!
 //! Everything returns bytes or text; nothing here writes files (the
@@ -34,7 +35,7 @@ mod scene;
 mod svg;
 pub mod ticks;
 
-pub use animation::{AnimationOptions, Camera, StickFrame, animate_gif};
+pub use animation::{AnimationOptions, Camera, Part, StickFrame, StickSegment, animate_gif};
 pub use error::VizError;
 pub use heatmap::{ColorScale, Heatmap};
 pub use plot::{Figure, Plot, Series};

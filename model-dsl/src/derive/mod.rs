@@ -12,6 +12,9 @@ pub mod contact;
 pub mod euler_lagrange;
 #[cfg(test)]
 mod feature_tests;
+pub mod figure;
+#[cfg(test)]
+mod figure_tests;
 pub mod flat;
 pub mod impact;
 mod impact_checks;
@@ -43,6 +46,8 @@ pub struct Derivation {
     pub contact: Contact,
     /// The flat inverse, or why the declared output is not flat.
     pub flat: Result<FlatMap, String>,
+    /// The stick figure.
+    pub figure: figure::FigureMap,
 }
 
 impl Derivation {
@@ -57,7 +62,9 @@ impl Derivation {
         };
         let contact = contact::contact(&mut arena, &mechanism);
         let flat = flat::flat(&mut arena, &mechanism, &dynamics);
+        let figure = figure::figure(&mut arena, &mechanism);
         Ok(Derivation {
+            figure,
             arena,
             mechanism,
             dynamics,

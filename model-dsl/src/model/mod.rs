@@ -11,7 +11,7 @@ pub use diag::{Diagnostic, Span};
 pub use parse::parse;
 pub use validate::{
     LetDef, Mechanism, PI_NAME, ResolvedBody, ResolvedDamper, ResolvedInput, ResolvedLimit,
-    ResolvedSwing, eval_const, validate,
+    ResolvedSwing, FigureDecl, VecShape, eval_const, validate,
 };
 
 use crate::expr::Arena;

@@ -76,6 +76,8 @@ pub struct Mechanism {
     pub limits: Vec<ResolvedLimit>,
     /// Declared swing angle and its rate; `None` if the file has none.
     pub swing_angle: Option<ResolvedSwing>,
+    /// How the points and centres of mass are written (for the stick figure).
+    pub figure: FigureDecl,
 }
 
 /// A `let` as declared: what the user wrote and what it stands for.
@@ -427,8 +429,13 @@ impl Validator<'_> {
         };
         let geo = [Coordinate, Param, Let, Shorthand];
         let mut points: Vec<(String, [Id; 2])> = Vec::new();
+        let mut figure = FigureDecl::default();
+        let point_names: Vec<String> = m.points.iter().map(|p| p.name.text.clone()).collect();
         for p in &m.points {
             let pos = self.vec(arena, &p.position, &points, &names, &mut expand)?;
+            figure
+                .points
+                .push(figure::vec_shape(&p.position, &point_names[..points.len()]));
             self.declare(&mut names, &p.name, Point)?;
             points.push((p.name.text.clone(), pos));
         }
@@ -450,6 +457,10 @@ impl Validator<'_> {
                 Some(a) => expand(arena, a, &geo, "an angle", &names)?,
                 None => arena.int(0),
             };
+            figure.bodies.push((
+                figure::vec_shape(&b.com, &point_names),
+                b.inertia.is_some(),
+            ));
             bodies.push(ResolvedBody {
                 name: b.name.text.clone(),
                 mass,
@@ -544,6 +555,7 @@ impl Validator<'_> {
             pose,
             limits,
             swing_angle,
+            figure,
         })
     }
 
@@ -681,6 +693,10 @@ pub fn eval_const(arena: &Arena, e: Id) -> Option<f64> {
 #[path = "validate_ext.rs"]
 mod ext;
 pub use ext::{ResolvedDamper, ResolvedInput};
+
+#[path = "validate_figure.rs"]
+mod figure;
+pub use figure::{FigureDecl, VecShape};
 
 #[path = "validate_gait.rs"]
 mod gait;

@@ -2,5 +2,6 @@
 //! module (one binary links once; a binary per file cost a link and a copy of
 //! the monomorphised code each). Add a test file here and name it below.
 
+mod figure;
 mod new_designs;
 mod spring_compass;

@@ -1,6 +1,9 @@
 //! End-to-end checks of the three outputs: SVG structure, PNG decoding, GIF frame counts.
 
-use viz::{AnimationOptions, Camera, Figure, Plot, Series, StickFrame, VizError, animate_gif};
+use viz::{
+    AnimationOptions, Camera, Figure, Part, Plot, Series, StickFrame, StickSegment, VizError,
+    animate_gif,
+};
 
 fn figure() -> Figure {
     let t: Vec<f64> = (0..=100).map(|i| i as f64 * 0.007).collect();
@@ -183,12 +186,12 @@ fn walk(steps: usize, per_step: usize, period: f64) -> Vec<StickFrame> {
             let s = i as f64 / per_step as f64;
             let th = 0.3 - 0.6 * s;
             let hip = [foot - th.sin(), th.cos()];
-            v.push(StickFrame {
-                t: (k as f64 + s) * period,
-                stance_foot: [foot, 0.0],
+            v.push(StickFrame::biped(
+                (k as f64 + s) * period,
+                [foot, 0.0],
                 hip,
-                swing_foot: [hip[0] + th.sin(), hip[1] - th.cos() + 0.05],
-            });
+                [hip[0] + th.sin(), hip[1] - th.cos() + 0.05],
+            ));
         }
     }
     v
@@ -250,7 +253,7 @@ fn bad_animations_are_errors() {
     let opts = AnimationOptions::default();
     assert!(animate_gif(&[], &opts).is_err());
     let mut bad = frames.clone();
-    bad[3].hip[1] = f64::NAN;
+    bad[3].segments[1].to[1] = f64::NAN;
     assert!(
         animate_gif(&bad, &opts)
             .unwrap_err()
@@ -287,4 +290,57 @@ fn bad_animations_are_errors() {
             "{o:?}"
         );
     }
+}
+
+/// A chain of `n` links from the stance foot, folding as it goes, with a dot at each
+/// joint and the swing foot at the chain's end.
+fn chain(n: usize, frames: usize) -> Vec<StickFrame> {
+    (0..frames)
+        .map(|i| {
+            let s = i as f64 / frames as f64;
+            let mut at = [0.2 * s, 0.0];
+            let mut segments = Vec::new();
+            let mut joints = Vec::new();
+            for k in 0..n {
+                let a = 0.3 - 0.6 * s + 2.8 * k as f64 / n as f64;
+                let to = [at[0] + 0.4 * a.sin(), at[1] + 0.4 * a.cos()];
+                let part = if 2 * k < n { Part::Stance } else { Part::Swing };
+                segments.push(StickSegment { from: at, to, part });
+                joints.push(to);
+                at = to;
+            }
+            let focus = joints[n / 2];
+            StickFrame {
+                t: 0.04 * i as f64,
+                segments,
+                masses: joints,
+                feet: vec![[0.2 * s, 0.0], at],
+                focus,
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn gifs_of_any_number_of_segments() {
+    for n in [1, 3, 6] {
+        let frames = chain(n, 25); // t from 0 to 0.96 s
+        for camera in [Camera::FitAll, Camera::FollowHip { width: 0.0 }] {
+            let opts = AnimationOptions {
+                width: 160,
+                height: 100,
+                fps: 25,
+                camera,
+                ..AnimationOptions::default()
+            };
+            let (w, h, delays) = decode(&animate_gif(&frames, &opts).unwrap());
+            assert_eq!((w, h), (160, 100));
+            assert_eq!(delays.len(), 25, "{n} segments: 0.96 s at 25 fps");
+        }
+    }
+    // A non-finite mass dot is an error naming the frame.
+    let mut bad = chain(3, 5);
+    bad[2].masses[1][0] = f64::INFINITY;
+    let e = animate_gif(&bad, &AnimationOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("frame 2"), "{e}");
 }
