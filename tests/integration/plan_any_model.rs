@@ -41,6 +41,16 @@ fn compass_by_collocation_ends_verified() {
         "{}",
         &csv[..80]
     );
+    // The collocation gait is animated with the model's stick figure, and the
+    // run's manifest lists the animation.
+    assert!(stdout.contains("animation: "), "{stdout}");
+    let gif = std::fs::read(out.join("walk.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("flatwalk-run.json")).unwrap())
+            .unwrap();
+    let files = manifest["files"].as_array().unwrap();
+    assert!(files.iter().any(|f| f == "walk.gif"), "{manifest}");
 }
 
 /// plan → stability (open loop, joint tracking) → simulate on a model that is
