@@ -142,7 +142,9 @@ impl<'m, M: Model> FigureDrawer<'m, M> {
             }));
         }
         if !(period.is_finite() && period > 0.0) {
-            return Err(gait_error(format!("the gait's period {period} is not positive")));
+            return Err(gait_error(format!(
+                "the gait's period {period} is not positive"
+            )));
         }
         let step = if self.model.has_contact() {
             self.model.swing_foot(q_end)[0]

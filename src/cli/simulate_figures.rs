@@ -84,7 +84,9 @@ fn frames<M: Model>(m: &M, sim: &Simulation) -> Result<Vec<StickFrame>, CliError
         let pts: Vec<&(usize, f64, Vec<f64>)> = sim.path.iter().filter(|p| p.0 == k - 1).collect();
         let every = pts.len().div_ceil(80).max(1);
         for p in pts.iter().step_by(every) {
-            let q = p.2.get(..n).ok_or_else(|| fail("a simulated state is too short"))?;
+            let q =
+                p.2.get(..n)
+                    .ok_or_else(|| fail("a simulated state is too short"))?;
             out.push(drawer.frame(t0 + p.1, q, stance_x).map_err(fail)?);
         }
         if let Some(s) = step {

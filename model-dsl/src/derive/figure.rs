@@ -191,12 +191,19 @@ pub fn figure(arena: &mut Arena, m: &Mechanism) -> FigureMap {
         }
         let com = probes.eval(arena, m, Some(b.com));
         if !rigid {
-            let covered = segments
-                .iter()
-                .any(|s: &FigureSegment| {
-                    holds(&[&vals[s.from], &vals[s.to], &com], |v| on_segment(v[0], v[1], v[2]))
-                });
-            let c = add_node(&mut names, &mut nodes, &mut vals, format!("{}.com", b.name), b.com, com);
+            let covered = segments.iter().any(|s: &FigureSegment| {
+                holds(&[&vals[s.from], &vals[s.to], &com], |v| {
+                    on_segment(v[0], v[1], v[2])
+                })
+            });
+            let c = add_node(
+                &mut names,
+                &mut nodes,
+                &mut vals,
+                format!("{}.com", b.name),
+                b.com,
+                com,
+            );
             if !covered {
                 segments.push(FigureSegment {
                     from: base,
@@ -211,10 +218,14 @@ pub fn figure(arena: &mut Arena, m: &Mechanism) -> FigureMap {
         let along = (0..points).find(|&j| {
             node_of(m.figure.points[j].base) == base
                 && j + 1 != base
-                && holds(&[&vals[base], &com, &vals[j + 1]], |v| beyond(v[0], v[1], v[2]))
+                && holds(&[&vals[base], &com, &vals[j + 1]], |v| {
+                    beyond(v[0], v[1], v[2])
+                })
         });
         if let Some(j) = along {
-            if let Some(s) = segments.iter_mut().find(|s| s.to == j + 1 && s.from == base)
+            if let Some(s) = segments
+                .iter_mut()
+                .find(|s| s.to == j + 1 && s.from == base)
                 && s.body.is_none()
             {
                 s.body = Some(b.name.clone());
@@ -223,7 +234,14 @@ pub fn figure(arena: &mut Arena, m: &Mechanism) -> FigureMap {
         }
         if shape.offset_uses_points {
             // 3. No far end: base to com, and a dot.
-            let c = add_node(&mut names, &mut nodes, &mut vals, format!("{}.com", b.name), b.com, com);
+            let c = add_node(
+                &mut names,
+                &mut nodes,
+                &mut vals,
+                format!("{}.com", b.name),
+                b.com,
+                com,
+            );
             segments.push(FigureSegment {
                 from: base,
                 to: c,
@@ -249,7 +267,14 @@ pub fn figure(arena: &mut Arena, m: &Mechanism) -> FigureMap {
             .find(|&j| j != base && holds(&[&vals[j], &end_vals], |v| same(v[0], v[1])));
         let to = match existing {
             Some(j) => j,
-            None => add_node(&mut names, &mut nodes, &mut vals, format!("{}.end", b.name), end, end_vals),
+            None => add_node(
+                &mut names,
+                &mut nodes,
+                &mut vals,
+                format!("{}.end", b.name),
+                end,
+                end_vals,
+            ),
         };
         match segments
             .iter_mut()

@@ -31,7 +31,10 @@ fn biped2_hip_and_swing_foot() {
     assert!(close(f.contact().unwrap(), m.swing_foot(&q)));
     assert_eq!(
         links(&m),
-        [("origin".into(), "hip".into()), ("hip".into(), "swing_foot".into())]
+        [
+            ("origin".into(), "hip".into()),
+            ("hip".into(), "swing_foot".into())
+        ]
     );
     // Both legs' centres of mass are the hip: two mass dots there, no other node.
     assert_eq!(f.masses(), vec![hip, hip]);
@@ -77,9 +80,15 @@ fn kneed_biped_chain_and_torso() {
     let hip = f.position("hip").unwrap();
     let a3 = q[0] + q[1] + q[2];
     let end = f.position("torso.end").unwrap();
-    assert!(close(end, [hip[0] + 0.625 * a3.sin(), hip[1] + 0.625 * a3.cos()]));
+    assert!(close(
+        end,
+        [hip[0] + 0.625 * a3.sin(), hip[1] + 0.625 * a3.cos()]
+    ));
     // The knee at ls (sin q1, cos q1), ls = 0.4; the contact is the swing foot.
-    assert!(close(f.position("knee").unwrap(), [0.4 * q[0].sin(), 0.4 * q[0].cos()]));
+    assert!(close(
+        f.position("knee").unwrap(),
+        [0.4 * q[0].sin(), 0.4 * q[0].cos()]
+    ));
     assert!(close(f.contact().unwrap(), m.swing_foot(&q)));
     use Limb::*;
     assert_eq!(f.layout.limbs(), [Stance, Stance, Swing, Swing, Other]);
@@ -99,7 +108,10 @@ fn compass_masses_sit_on_the_legs() {
     // The stance leg's mass at a = 0.5 from the foot, the swing leg's b = 0.5 below the hip.
     assert!(close(masses[1], [0.5 * q[0].sin(), 0.5 * q[0].cos()]));
     let a2 = q[0] + q[1];
-    assert!(close(masses[2], [hip[0] + 0.5 * a2.sin(), hip[1] + 0.5 * a2.cos()]));
+    assert!(close(
+        masses[2],
+        [hip[0] + 0.5 * a2.sin(), hip[1] + 0.5 * a2.cos()]
+    ));
 }
 
 #[test]
@@ -130,7 +142,10 @@ fn rod_far_end_and_collinear_links() {
     let f = m.stick_figure(&q).unwrap();
     let hip = f.position("hip").unwrap();
     let end = f.position("arm.end").unwrap();
-    assert!(close(end, [hip[0] + 0.6 * q[1].cos(), hip[1] + 0.6 * q[1].sin()]));
+    assert!(close(
+        end,
+        [hip[0] + 0.6 * q[1].cos(), hip[1] + 0.6 * q[1].sin()]
+    ));
     assert_eq!(f.masses(), vec![[hip[0], hip[1] + 0.3]]);
     // A parameter change moves the nodes (the programs are re-lowered).
     let mut m = m;

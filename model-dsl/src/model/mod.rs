@@ -10,8 +10,8 @@ mod validate;
 pub use diag::{Diagnostic, Span};
 pub use parse::parse;
 pub use validate::{
-    LetDef, Mechanism, PI_NAME, ResolvedBody, ResolvedDamper, ResolvedInput, ResolvedLimit,
-    ResolvedSwing, FigureDecl, VecShape, eval_const, validate,
+    FigureDecl, LetDef, Mechanism, PI_NAME, ResolvedBody, ResolvedDamper, ResolvedInput,
+    ResolvedLimit, ResolvedSwing, VecShape, eval_const, validate,
 };
 
 use crate::expr::Arena;

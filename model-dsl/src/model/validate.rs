@@ -457,10 +457,9 @@ impl Validator<'_> {
                 Some(a) => expand(arena, a, &geo, "an angle", &names)?,
                 None => arena.int(0),
             };
-            figure.bodies.push((
-                figure::vec_shape(&b.com, &point_names),
-                b.inertia.is_some(),
-            ));
+            figure
+                .bodies
+                .push((figure::vec_shape(&b.com, &point_names), b.inertia.is_some()));
             bodies.push(ResolvedBody {
                 name: b.name.text.clone(),
                 mass,

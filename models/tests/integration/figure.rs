@@ -49,7 +49,10 @@ fn compiled_figures_agree_with_the_interpreter() {
         &models::SimplestWalker::default(),
         &interp("simplest_walker.model"),
     );
-    same_figure(&models::CompassSlope::default(), &interp("compass_slope.model"));
+    same_figure(
+        &models::CompassSlope::default(),
+        &interp("compass_slope.model"),
+    );
     same_figure(&models::TorsoBiped::default(), &interp("torso_biped.model"));
     same_figure(&models::KneedBiped::default(), &interp("kneed_biped.model"));
     same_figure(&models::Acrobot::default(), &interp("acrobot.model"));

@@ -46,7 +46,10 @@ fn each_step_ends_with_the_swing_foot_on_the_ground_a_step_ahead() {
         assert!((first.t - 0.8 * k as f64).abs() < 1e-12);
         assert!((last.t - 0.8 * (k + 1) as f64).abs() < 1e-12);
         // The stance foot where the previous step's swing foot landed.
-        assert!((first.feet[0][0] - step * k as f64).abs() < 1e-9, "{first:?}");
+        assert!(
+            (first.feet[0][0] - step * k as f64).abs() < 1e-9,
+            "{first:?}"
+        );
         let [x, z] = last.feet[1];
         assert!((x - step * (k + 1) as f64).abs() < 1e-9, "step {k}: {x}");
         assert!(z.abs() < 1e-9, "step {k}: swing foot at height {z}");
@@ -60,7 +63,10 @@ fn each_step_ends_with_the_swing_foot_on_the_ground_a_step_ahead() {
     // Mid-step (q = (0, pi)) the hip is straight above the stance foot.
     let mid = &frames[per_step / 2];
     let hip = mid.masses[0];
-    assert!((hip[0] - 0.0).abs() < 1e-9 && (hip[1] - LEG).abs() < 1e-9, "{hip:?}");
+    assert!(
+        (hip[0] - 0.0).abs() < 1e-9 && (hip[1] - LEG).abs() < 1e-9,
+        "{hip:?}"
+    );
     // The figure renders.
     let gif = viz::animate_gif(&frames, &AnimationOptions::default()).unwrap();
     assert_eq!(&gif[..6], b"GIF89a");
@@ -92,7 +98,9 @@ fn a_kneed_gait_draws_five_links_and_bad_input_is_an_error() {
     assert_eq!(parts, [Stance, Stance, Swing, Swing, Other]);
     // The stance knee at ls (sin q1, cos q1), mirrored.
     let knee = f.segments[0].to;
-    assert!((knee[0] + 0.4 * q[0].sin()).abs() < 1e-12 && (knee[1] - 0.4 * q[0].cos()).abs() < 1e-12);
+    assert!(
+        (knee[0] + 0.4 * q[0].sin()).abs() < 1e-12 && (knee[1] - 0.4 * q[0].cos()).abs() < 1e-12
+    );
     // The second step starts at the first one's swing foot.
     let foot = m.swing_foot(&q);
     assert!((frames[5].feet[0][0] + foot[0]).abs() < 1e-12);
