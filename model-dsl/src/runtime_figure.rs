@@ -176,12 +176,13 @@ impl StickFigure {
         self.positions.get(self.layout.node(name)?).copied()
     }
 
-    /// The end points of every segment, in layout order.
+    /// The end points of every segment, in layout order (a segment naming a node
+    /// without a position is left out).
     pub fn segments(&self) -> Vec<[[f64; 2]; 2]> {
         self.layout
             .segments
             .iter()
-            .map(|s| [self.positions[s.from], self.positions[s.to]])
+            .filter_map(|s| Some([*self.positions.get(s.from)?, *self.positions.get(s.to)?]))
             .collect()
     }
 
@@ -190,12 +191,12 @@ impl StickFigure {
         self.layout
             .masses
             .iter()
-            .map(|(_, i)| self.positions[*i])
+            .filter_map(|(_, i)| self.positions.get(*i).copied())
             .collect()
     }
 
     /// The contact point's position (`None` without a contact).
     pub fn contact(&self) -> Option<[f64; 2]> {
-        self.layout.contact.map(|i| self.positions[i])
+        self.positions.get(self.layout.contact?).copied()
     }
 }
