@@ -45,10 +45,13 @@ pub struct FigureMap {
 /// Relative tolerance of the numerical comparisons.
 const TOL: f64 = 1e-9;
 
+/// One configuration and the parameter values to evaluate at.
+type Probe = (Vec<f64>, Vec<(String, f64)>);
+
 /// The configurations and parameter sets the geometric facts are checked at.
 struct Probes {
     /// `(q, parameter values)`.
-    sets: Vec<(Vec<f64>, Vec<(String, f64)>)>,
+    sets: Vec<Probe>,
 }
 
 impl Probes {
