@@ -1,6 +1,6 @@
 //! Controllers of the continuous phase, all generic over the scalar type so that
 //! the stride map's Jacobian differentiates through them. Every planned
-//! controller takes its reference from a [`GaitRecord`] of any transcription
+//! controller takes its reference from a [`planner::GaitRecord`] of any transcription
 //! (flat or collocation), through [`GaitTrajectory`].
 //!
 //! * `none`: `u = 0` (passive walkers).

@@ -183,7 +183,6 @@ pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
     })
 }
 
-
 /// The model parameters of the base (`--set`) and of every point (the
 /// varied ones), checked by the model's own rules as `plan` checks them:
 /// once per distinct set of values, before anything runs.

@@ -21,7 +21,7 @@ pub enum TrajectoryError {
     Model(#[from] ModelError),
 }
 
-/// The evaluable trajectory of a [`GaitRecord`].
+/// The evaluable trajectory of a [`GaitRecord`](super::GaitRecord).
 #[derive(Clone, Debug)]
 pub enum GaitTrajectory<D> {
     /// A flat output `y(t)` (its five derivatives at `T` for the continuation).
