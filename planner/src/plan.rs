@@ -115,6 +115,9 @@ pub fn run_stage<M: Model>(
     warm: Option<&WarmStart>,
     relax: f64,
 ) -> Result<StageResult, PlanError> {
+    // In the model's units (a no-op on settings already resolved).
+    let resolved = settings.for_model(model)?;
+    let settings = &resolved;
     let mut problem = GaitProblem::new(model, settings, stage, x0.to_vec(), guess.to_vec())
         .map_err(|e| PlanError::Setup(e.to_string()))?;
     if stage.contact() {
@@ -143,9 +146,9 @@ pub fn run_stage<M: Model>(
         solve_time,
         eval_time: sol.stats.eval_time,
         linalg_time: sol.stats.linalg_time,
-        // Reported unscaled (the solver saw `objective_scale ×` it).
+        // Reported unscaled (the solver saw `objective_factor() ×` it).
         objective: if stage.has_objective() {
-            sol.objective / settings.stages.objective_scale
+            sol.objective / settings.objective_factor()
         } else {
             sol.objective
         },
@@ -168,7 +171,7 @@ fn keeps_earlier_rows(stage: Stage, r: &StageResult, s: &PlanSettings, relax: f6
     let m = &r.verification.metrics;
     let tol = s.verify.tol;
     let base = r.samples.iter().all(|p| p.u.is_finite())
-        && m.max_ydd <= 1.0 - s.constraints.ydd_margin + tol
+        && m.max_ydd <= s.ydd_limit(1.0) + tol
         && m.max_dq1 <= tol
         && m.sim_max_deviation <= verify::SIM_TOL
         && m.node_residual <= tol
@@ -366,6 +369,10 @@ pub fn plan_with<M: Model>(
     stages: &[Stage],
     mut progress: impl FnMut(&StageResult),
 ) -> Result<Vec<StageResult>, PlanError> {
+    settings.validate()?;
+    // The defaults are biped2's nondimensional values: read in the model's units.
+    let resolved = settings.for_model(model)?;
+    let settings = &resolved;
     settings.validate()?;
     let mut fine = settings.clone();
     let guess = start_vector(model, settings)?;

@@ -225,9 +225,9 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         let n = self.grid();
         // Stage 0 keeps twice the margin: the dense grid then stays inside.
         let lim = if self.stage == Stage::Feasibility {
-            1.0 - 2.0 * st.constraints.ydd_margin
+            st.ydd_limit(2.0)
         } else {
-            1.0 - st.constraints.ydd_margin
+            st.ydd_limit(1.0)
         };
         out.push(
             Row::MidFraction,
@@ -334,7 +334,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             d * d * 1e-6
         };
         if self.stage.has_objective() {
-            let scale = self.settings.stages.objective_scale;
+            let scale = self.settings.objective_factor();
             let factor = match self.settings.stages.objective {
                 Objective::SampleSum => D::from(scale),
                 Objective::Energy => x[gait::PERIOD] * scale,

@@ -21,6 +21,7 @@ use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 pub mod source;
+pub mod units;
 pub mod validate;
 
 pub use source::{ConfigError, Location};
@@ -134,8 +135,21 @@ pub struct ConstraintSettings {
     pub q1_minus_fixed: Option<f64>,
     /// Fix the average speed `L/T` in the stages after the first; `None` leaves it free.
     pub speed: Option<f64>,
-    /// (40): `|ÿ| ≤ 1 − ydd_margin` (the flat inverse is singular at 1).
+    /// (40): `|ÿ| ≤ (1 − ydd_margin) ÿ_max` (the flat inverse is singular
+    /// at the edge of its domain `|ÿ| < ÿ_max`).
     pub ydd_margin: f64,
+    /// (40): the flat inverse's domain `|ÿ| < ydd_max` (in the model's
+    /// units); `None`: from the model, the largest `|ÿ|` at rest over a
+    /// full turn of each coordinate (`ÿ = −(∂V/∂q₁)/D₁₁` depends on one
+    /// coordinate; biped2: 1). See [`PlanSettings::for_model`].
+    pub ydd_max: Option<f64>,
+    /// The unit of every time in `[guess]` and `[constraints]` (the period
+    /// bounds and guess, `t_mid`; rates are per this unit), in the model's
+    /// seconds; `None`: the flat output's time scale `τ = 1/sqrt(ydd_max)`
+    /// (biped2: 1; `biped2_dim`: `sqrt((I + m l²)/(m g l))` = 0.319 s), so
+    /// the defaults fit any units. `time_scale = 1` reads them as absolute.
+    /// See [`PlanSettings::for_model`].
+    pub time_scale: Option<f64>,
     /// (39): `|q_m1| ≤ q1_mid_max`.
     pub q1_mid_max: f64,
     /// Friction coefficient imposed in the final stage (ground and impact); `None`: only reported.
@@ -162,6 +176,8 @@ impl Default for ConstraintSettings {
             q1_minus_fixed: Some(-0.1),
             speed: None,
             ydd_margin: 0.02,
+            ydd_max: None,
+            time_scale: None,
             q1_mid_max: 0.08,
             friction: None,
             pass_margin: 0.02,
@@ -181,6 +197,12 @@ pub struct StageSettings {
     /// Constant factor on the objective of stages 1 and later (the solver's
     /// view only; reported objectives are unscaled).
     pub objective_scale: f64,
+    /// The unit the solver measures the objective in (it sees
+    /// `objective_scale × objective / energy_unit`); `None`: `(D₁₁ ÿ_max)² τ`,
+    /// the largest gravity torque on the flat output squared times the time
+    /// scale (biped2: 1), so an energy in any units starts near 1. See
+    /// [`PlanSettings::for_model`].
+    pub energy_unit: Option<f64>,
     /// Grid intervals of the optimiser (even; points = intervals + 1).
     pub grid: usize,
     /// Grid refinement: a stage that converges but fails verification
@@ -210,6 +232,7 @@ impl Default for StageSettings {
         Self {
             objective: Objective::Energy,
             objective_scale: 1.0,
+            energy_unit: None,
             grid: 40,
             max_grid: 160,
             swing_homotopy: 0,

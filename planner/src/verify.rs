@@ -264,16 +264,20 @@ fn check_every_stage(
         .all(|s| s.q.iter().chain(&s.dq).chain([&s.u]).all(|v| v.is_finite()));
     checks.check(
         yes_no("real_states", Some("40"), "dense", finite),
-        "states are not real (|ÿ| ≥ 1 somewhere)".into(),
+        "states are not real (|ÿ| outside the flat inverse's domain somewhere)".into(),
     );
     checks.check(
         dense_row(
             "ydd_bound",
             Some("40"),
-            m.max_ydd - (1.0 - c.ydd_margin),
+            m.max_ydd - settings.ydd_limit(1.0),
             tol,
         ),
-        format!("(40) max|ÿ| = {:.6} > {:.6}", m.max_ydd, 1.0 - c.ydd_margin),
+        format!(
+            "(40) max|ÿ| = {:.6} > {:.6}",
+            m.max_ydd,
+            settings.ydd_limit(1.0)
+        ),
     );
     checks.check(
         solution_row("node_conditions", None, m.node_residual, tol),

@@ -336,6 +336,9 @@ fn run_flat<M: Model + Sync>(
     settings: &PlanSettings,
     out_dir: &Path,
 ) -> Result<Outcome, CliError> {
+    // The settings in the model's units (the defaults are biped2's nondimensional values).
+    let tau = settings.constraints.time_scale;
+    let settings = &settings.for_model(model).map_err(|e| e.to_string())?;
     // Check and lock the output folder before any work.
     let staged = Staged::begin(out_dir)?;
     let out = staged.path().to_path_buf();
@@ -355,6 +358,14 @@ fn run_flat<M: Model + Sync>(
         settings.stages.objective
     );
     outln!("{}", describe_defaults(settings));
+    outln!(
+        "  units: times of [guess] and [constraints] in {} (resolved above), (40) as a fraction of the flat inverse's domain |ydd| < {:.6}",
+        match tau {
+            Some(t) => format!("units of the given time_scale {t}"),
+            None => "units of the flat output's time scale tau = 1/sqrt(max|ydd|)".to_string(),
+        },
+        settings.constraints.ydd_max.unwrap_or(1.0)
+    );
     let t0 = std::time::Instant::now();
     let results = planner::plan::plan_with(model, settings, &Stage::ALL, |r| {
         super::term::note(&format!(
@@ -459,9 +470,9 @@ fn describe_defaults(settings: &PlanSettings) -> String {
         }
     };
     format!(
-        "  {step}; T <= {}; |ydd| <= {}; swing: back until t_r, then forward (t_r {}); scuffing: q_m pinned to (0, pi) in the final stage, 2 dq1 + dq2 >= {} at t_m, h >= 0 elsewhere (dense tolerance {:.0e})",
+        "  {step}; T <= {:.4}; |ydd| <= {:.4}; swing: back until t_r, then forward (t_r {}); scuffing: q_m pinned to (0, pi) in the final stage, 2 dq1 + dq2 >= {:.4} at t_m, h >= 0 elsewhere (dense tolerance {:.0e})",
         s.period_max,
-        1.0 - s.ydd_margin,
+        settings.ydd_limit(1.0),
         if settings.stages.swing_reversal_free {
             "a variable"
         } else {

@@ -201,6 +201,9 @@ pub fn run_point<M: Model>(
     seed: Option<&Seed>,
 ) -> Result<PointResult, PlanError> {
     let t0 = Instant::now();
+    // In the model's units, as the planner reads them.
+    let resolved = settings.for_model(model)?;
+    let settings = &resolved;
     let mut iterations = 0;
     let mut warm_tried = false;
     if let Some(s) = seed

@@ -103,6 +103,16 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
         }
     }
 
+    /// The flat settings in `model`'s units, as the planner reads them
+    /// ([`planner::PlanSettings::for_model`]); unchanged for collocation or
+    /// a model that is not flat (whose plan then fails with its reason).
+    fn in_model_units(&self, model: &M, settings: planner::PlanSettings) -> planner::PlanSettings {
+        if self.spec.collocation.is_some() {
+            return settings;
+        }
+        settings.for_model(model).unwrap_or(settings)
+    }
+
     /// The gait record of every kept stage (none without a model reference).
     fn records(
         &self,
@@ -149,30 +159,35 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
                 None,
                 seed.cloned(),
             ),
-            Ok((model, settings)) => match self.plan(&model, &settings, seed) {
-                Ok(mut r) => {
-                    let t0 = Instant::now();
-                    let stab = stability::of_point(&model, &settings, &r);
-                    r.time += t0.elapsed();
-                    let row = Row::new(k, values, dir, &r, stab.row_figures());
-                    let s = r.seed_out(k, seed);
-                    let records = self.records(&model, &settings, &r);
-                    let saved = Saved {
-                        result: r,
-                        stability: stab,
-                        parameters: model.parameters(),
-                        names: (model.coordinates(), model.inputs()),
-                        records,
-                    };
-                    (row, Some(saved), Some(settings), s)
+            // The flat settings in this point's model units, as the planner reads
+            // them (a model that is not flat fails in the plan with its reason).
+            Ok((model, settings)) => {
+                let settings = self.in_model_units(&model, settings);
+                match self.plan(&model, &settings, seed) {
+                    Ok(mut r) => {
+                        let t0 = Instant::now();
+                        let stab = stability::of_point(&model, &settings, &r);
+                        r.time += t0.elapsed();
+                        let row = Row::new(k, values, dir, &r, stab.row_figures());
+                        let s = r.seed_out(k, seed);
+                        let records = self.records(&model, &settings, &r);
+                        let saved = Saved {
+                            result: r,
+                            stability: stab,
+                            parameters: model.parameters(),
+                            names: (model.coordinates(), model.inputs()),
+                            records,
+                        };
+                        (row, Some(saved), Some(settings), s)
+                    }
+                    Err(e) => (
+                        Row::error(k, values, dir, &e.to_string()),
+                        None,
+                        Some(settings),
+                        seed.cloned(),
+                    ),
                 }
-                Err(e) => (
-                    Row::error(k, values, dir, &e.to_string()),
-                    None,
-                    Some(settings),
-                    seed.cloned(),
-                ),
-            },
+            }
         };
         let file = PointFile {
             spec_id: self.id.clone(),

@@ -270,3 +270,58 @@ fn numbers_in_messages_stay_short() {
     let e = err("[guess]\nperiod = 1e-300\nt_mid = 1e-301");
     assert!(e.contains("got 1e-300\n"), "{e}");
 }
+
+#[test]
+fn flat_settings_resolve_to_the_models_units() {
+    // biped2 is nondimensional: τ = ÿ_max = energy unit = 1, nothing moves.
+    let d = PlanSettings::default();
+    let r = d.for_model(&models::Biped2::default()).unwrap();
+    let c = &r.constraints;
+    assert!((c.ydd_max.unwrap() - 1.0).abs() < 1e-12, "{c:?}");
+    assert!((c.period_max - 3.0).abs() < 1e-9 && (r.guess.period - 2.0).abs() < 1e-9);
+    assert!(
+        (r.stages.energy_unit.unwrap() - 1.0).abs() < 1e-9,
+        "{:?}",
+        r.stages
+    );
+    // biped2_dim in SI: D₁₁ = 2 (I + m l²), ∂V/∂q₁ = −2 m g l sin q₁, so
+    // ÿ_max = m g l / (I + m l²) and τ = sqrt((I + m l²) / (m g l)).
+    let (m, l, i, g): (f64, f64, f64, f64) = (5.0, 1.0, 0.5, 9.81);
+    let ydd = m * g * l / (i + m * l * l);
+    let tau = 1.0 / ydd.sqrt();
+    let r = d.for_model(&models::Biped2Dim::default()).unwrap();
+    let c = &r.constraints;
+    assert!((c.ydd_max.unwrap() - ydd).abs() < 1e-9 * ydd, "{c:?}");
+    assert!((c.period_max - 3.0 * tau).abs() < 1e-9, "{c:?}");
+    assert!((c.period_min - 0.5 * tau).abs() < 1e-9, "{c:?}");
+    assert!((c.rate_max - 10.0 / tau).abs() < 1e-9, "{c:?}");
+    assert!(
+        (r.guess.q_minus[1] + 0.4 / tau).abs() < 1e-9,
+        "{:?}",
+        r.guess
+    );
+    assert!((r.guess.q_minus[2] - d.guess.q_minus[2]).abs() == 0.0);
+    let torque = 2.0 * m * g * l;
+    let unit = r.stages.energy_unit.unwrap();
+    assert!((unit - torque * torque * tau).abs() < 1e-9 * unit, "{unit}");
+    assert!((r.ydd_limit(1.0) - 0.98 * ydd).abs() < 1e-9);
+    // Resolving again changes nothing; a given time scale is used once.
+    assert_eq!(r.for_model(&models::Biped2Dim::default()).unwrap(), r);
+    let mut abs = d.clone();
+    abs.constraints.time_scale = Some(1.0);
+    let a = abs.for_model(&models::Biped2Dim::default()).unwrap();
+    assert_eq!(a.constraints.period_max, 3.0);
+    assert_eq!(a.constraints.time_scale, Some(1.0));
+}
+
+#[test]
+fn a_zero_or_negative_unit_is_an_error() {
+    for (text, name) in [
+        ("[constraints]\ntime_scale = 0", "constraints.time_scale"),
+        ("[constraints]\nydd_max = -1", "constraints.ydd_max"),
+        ("[stages]\nenergy_unit = 0", "stages.energy_unit"),
+    ] {
+        let e = err(text);
+        assert!(e.contains(&format!("`{name}`")), "{text}: {e}");
+    }
+}

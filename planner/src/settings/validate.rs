@@ -135,6 +135,9 @@ impl PlanSettings {
         ];
         named.extend(c.q1_minus_fixed.map(|v| ("constraints.q1_minus_fixed", v)));
         named.extend(c.speed.map(|v| ("constraints.speed", v)));
+        named.extend(c.ydd_max.map(|v| ("constraints.ydd_max", v)));
+        named.extend(c.time_scale.map(|v| ("constraints.time_scale", v)));
+        named.extend(self.stages.energy_unit.map(|v| ("stages.energy_unit", v)));
         named.extend(c.friction.map(|v| ("constraints.friction", v)));
         const Q_MINUS: [&str; 4] = [
             "guess.q_minus[0]",
@@ -284,6 +287,15 @@ impl PlanSettings {
             "constraints.coefficient_max",
             || format!("must be > 0, got {}", Num(c.coefficient_max)),
         )?;
+        for (name, v) in [
+            ("constraints.ydd_max", c.ydd_max),
+            ("constraints.time_scale", c.time_scale),
+            ("stages.energy_unit", self.stages.energy_unit),
+        ] {
+            if let Some(v) = v {
+                need(v > 0.0, name, || format!("must be > 0, got {}", Num(v)))?;
+            }
+        }
         need(c.rate_max > 0.0, "constraints.rate_max", || {
             format!("must be > 0, got {}", Num(c.rate_max))
         })
