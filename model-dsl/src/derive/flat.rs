@@ -104,9 +104,10 @@ pub fn flat(arena: &mut Arena, m: &Mechanism, dynamics: &Dynamics) -> Result<Fla
     }
     if n != 2 {
         return Err(format!(
-            "the flatness check covers models with two coordinates and one input; this one has \
-             {n} coordinates and {nu} inputs, and a flat output of a model with {nu} independent \
-             inputs has {nu} components, while `flat` declares one"
+            "the flat inverse is built for models with two coordinates and one input; this \
+             one has {n} coordinates and {nu} inputs, so its flat output has {nu} components \
+             while `flat` declares one (the flatness class that `flatwalk derive` prints \
+             checks n coordinates)"
         ));
     }
     let k = unact[0];

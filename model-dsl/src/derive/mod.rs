@@ -16,6 +16,9 @@ pub mod figure;
 #[cfg(test)]
 mod figure_tests;
 pub mod flat;
+pub mod flat_class;
+#[cfg(test)]
+mod flat_class_tests;
 pub mod impact;
 mod impact_checks;
 pub mod regular;
@@ -26,6 +29,7 @@ mod slope_tests;
 pub use contact::Contact;
 pub use euler_lagrange::Dynamics;
 pub use flat::FlatMap;
+pub use flat_class::{FlatClass, Reason};
 pub use impact::ImpactMap;
 
 use crate::expr::{Arena, Id, PrintMode, PrintOptions};
@@ -97,6 +101,20 @@ impl Derivation {
         self.arena.display(e, o).to_string()
     }
 
+    /// The model's flatness class for any number of coordinates (`models/README.md`,
+    /// "Flatness class"): the flat output found, or the condition that puts the model
+    /// outside the checked class. Computed on demand (the n = 2 flat inverse in
+    /// [`Derivation::flat`] does not need it).
+    pub fn flat_class(&mut self) -> FlatClass {
+        flat_class::classify(&mut self.arena, &self.mechanism, &self.dynamics)
+    }
+
+    /// [`Derivation::flat_class`] in words, one statement a line.
+    pub fn flat_class_lines(&mut self) -> Vec<String> {
+        let c = self.flat_class();
+        c.lines(&self.arena, &self.mechanism)
+    }
+
     /// The diagnostic for a failed flatness check, pointing at the `flat` statement.
     pub fn flat_error(&self) -> Option<Diagnostic> {
         // `flat` is optional: a model that declares none has nothing to report.
@@ -108,10 +126,12 @@ impl Derivation {
             .as_ref()
             .map(|f| f.2)
             .unwrap_or_default();
-        Some(
-            self.mechanism
-                .diag(span, format!("the declared output is not flat: {reason}")),
-        )
+        let what = if self.mechanism.coords.len() == 2 {
+            "the declared output is outside the checked class"
+        } else {
+            "the declared output's flat inverse is not built"
+        };
+        Some(self.mechanism.diag(span, format!("{what}: {reason}")))
     }
 }
 

@@ -441,11 +441,16 @@ fn flat_items(d: &Derivation, m: &crate::model::Mechanism) -> Vec<Item> {
             "flatness check",
             "flat",
             "flat",
-            Value::Note(format!(
-                "not flat: {reason} (checked class: two coordinates, one of them unactuated, \
-                 with a constant unactuated row of D, its gravity term a function of one \
-                 coordinate and the output proportional to that row times q; see models/README.md)"
-            )),
+            Value::Note(if m.coords.len() == 2 {
+                format!(
+                    "outside the checked class: {reason} (checked class: two coordinates, one \
+                     of them unactuated, with a constant unactuated row of D, its gravity term a \
+                     function of one coordinate and the output proportional to that row times \
+                     q; see models/README.md)"
+                )
+            } else {
+                format!("flat inverse not built: {reason}")
+            }),
         )],
     }
 }

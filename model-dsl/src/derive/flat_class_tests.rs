@@ -1,0 +1,301 @@
+//! The flatness class: every shipped model's class and reason, the exactness test on
+//! hand-built rows of D, and numerical checks of the output found, against the model's
+//! mass matrix and potential evaluated numerically (dual numbers give exact derivatives).
+
+use super::flat_class::{FlatClass, Reason, exactness};
+use super::{Derivation, probe_configuration};
+use crate::interp::Interpreted;
+use crate::runtime::Model;
+use num_dual::{Dual2_64, Dual64};
+
+fn shipped() -> Vec<(String, String)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "model"))
+        .map(|p| {
+            let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
+            (stem, std::fs::read_to_string(&p).unwrap())
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// What a shipped model must classify as.
+enum Expect {
+    /// In the class: `φ` as printed, the coordinate paired with `q1`, the other outputs.
+    Flat(&'static str, &'static str, &'static [&'static str]),
+    /// Outside: the reason and words the explanation must contain.
+    Outside(Reason, &'static [&'static str]),
+}
+
+fn expected(stem: &str) -> Expect {
+    use Expect::*;
+    match stem {
+        "acrobot" => Outside(Reason::NoContact, &["no `contact`"]),
+        "biped2" => Flat("q1 + eps*q2", "q2", &[]),
+        "biped2_dim" => Flat("", "q2", &[]),
+        "compass" | "compass_slope" | "spring_compass" => Outside(
+            Reason::DiagonalNotConstant,
+            &["D_11 = ", "depends on q2", "∂D_11/∂q2 ≠ ∂D_12/∂q1 = 0"],
+        ),
+        "counterweight_biped" => Flat("", "q2", &[]),
+        "hipmass" => Flat("", "q2", &[]),
+        "kneed_biped" => Outside(Reason::DiagonalNotConstant, &["D_11 = ", "depends on q2"]),
+        "simplest_walker" => Outside(Reason::NoInput, &["no input"]),
+        "torso_biped" => Outside(
+            Reason::NoUnactuated,
+            &["th1 + th2 + th3", "does not change coordinates"],
+        ),
+        "torso_counterweight" => Flat("", "q2", &["q3"]),
+        "torso_offset" => Outside(
+            Reason::DiagonalNotConstant,
+            &["D_11 = ", "depends on q3", "∂D_11/∂q3 ≠ ∂D_13/∂q1 = 0"],
+        ),
+        other => panic!("models/{other}.model has no expected flatness class in this test"),
+    }
+}
+
+#[test]
+fn every_shipped_model_is_classified_with_its_reason() {
+    let models = shipped();
+    assert!(models.len() >= 13, "{}", models.len());
+    for (stem, src) in models {
+        let mut d = Derivation::from_source(&format!("{stem}.model"), &src).unwrap();
+        let class = d.flat_class();
+        let text = class.lines(&d.arena, &d.mechanism).join("\n");
+        assert!(!text.contains("not flat:"), "{stem}: {text}");
+        match (expected(&stem), &class) {
+            (Expect::Flat(phi, pair, others), FlatClass::Flat(f)) => {
+                let c = &d.mechanism.coords;
+                if !phi.is_empty() {
+                    assert_eq!(d.text(f.phi), phi, "{stem}");
+                }
+                assert_eq!(c[f.pair], pair, "{stem}: {text}");
+                let o: Vec<&str> = f.others.iter().map(|&k| c[k].as_str()).collect();
+                assert_eq!(o, others, "{stem}");
+                // Every shipped flat model declares its output, and it is verified.
+                let decl = f.declared.as_ref().expect("declared output");
+                assert!(decl.verdict.is_ok(), "{stem}: {text}");
+                assert!(text.contains("verified"), "{stem}: {text}");
+            }
+            (Expect::Outside(reason, words), FlatClass::Outside { reason: r, why }) => {
+                assert_eq!(*r, reason, "{stem}: {why}");
+                for w in words {
+                    assert!(why.contains(w), "{stem}: `{w}` not in `{why}`");
+                }
+                assert!(text.starts_with("outside the checked class: "), "{text}");
+            }
+            (_, _) => panic!("{stem}: classified as {text}"),
+        }
+    }
+}
+
+#[test]
+fn for_two_coordinates_the_class_is_the_flat_inverse_class() {
+    for (stem, src) in shipped() {
+        let mut d = Derivation::from_source(&format!("{stem}.model"), &src).unwrap();
+        if d.mechanism.coords.len() != 2 || d.mechanism.flat.is_none() {
+            continue;
+        }
+        let class = d.flat_class();
+        assert_eq!(d.flat.is_ok(), class.output().is_some(), "{stem}");
+        if let (Ok(f), Some(c)) = (&d.flat, class.output()) {
+            // The same output (up to the declared scale) and the same ÿ.
+            let k = c.declared.as_ref().unwrap().verdict.clone().unwrap();
+            let scaled = d.arena.mul(k, c.ydd);
+            let diff = d.arena.sub(f.derivatives[2], scaled);
+            assert!(d.arena.is_identically_zero(diff), "{stem}");
+        }
+    }
+}
+
+fn three(row: &str) -> (Derivation, Vec<crate::expr::Id>) {
+    let src = "model t\ncoordinates q1, q2, q3\n\
+               point p1 = [sin(q1), cos(q1)]\n\
+               body a { mass = 1, com = p1, inertia = 1, angle = q1 }\n\
+               body b { mass = 1, com = p1, inertia = 1, angle = q1 + q2 }\n\
+               body c { mass = 1, com = p1, inertia = 1, angle = q1 + q3 }\n";
+    let mut d = Derivation::from_source("t.model", src).unwrap();
+    let row = row
+        .split(';')
+        .map(|e| crate::expr::parse_expr(e, &mut d.arena).unwrap())
+        .collect();
+    (d, row)
+}
+
+#[test]
+fn exactness_names_the_offending_entries() {
+    // ∂D_12/∂q3 = −sin(q3), ∂D_13/∂q2 = 0: not exact.
+    let (mut d, row) = three("5; cos(q3); 2");
+    let (r, why) = exactness(&mut d.arena, &d.mechanism, 0, &row).unwrap_err();
+    assert_eq!(r, Reason::NotExact);
+    assert!(why.contains("∂D_12/∂q3 ≠ ∂D_13/∂q2"), "{why}");
+    // D_11 not constant: the form cannot be exact with T independent of q1.
+    let (mut d, row) = three("2 + cos(q2); 1; 0");
+    let (r, why) = exactness(&mut d.arena, &d.mechanism, 0, &row).unwrap_err();
+    assert_eq!(r, Reason::DiagonalNotConstant);
+    assert!(
+        why.contains("D_11 = 2 + cos(q2)") && why.contains("depends on q2"),
+        "{why}"
+    );
+    // Exact but not constant (q3 dq2 + q2 dq3 = d(q2 q3)), and symmetric only after
+    // simplification.
+    let (mut d, row) = three("3; q3; q2");
+    assert!(exactness(&mut d.arena, &d.mechanism, 0, &row).is_ok());
+    let (mut d, row) = three("3; sin(q3)^2 + cos(q3)^2*q2; 1");
+    assert!(exactness(&mut d.arena, &d.mechanism, 0, &row).is_err());
+}
+
+/// `f(q)` with each `q_i` replaced by `q_i + t v_i`, `t` a dual number.
+fn env<'a, D: crate::runtime::Scalar>(
+    m: &'a crate::model::Mechanism,
+    q: &'a [D],
+) -> impl Fn(&str) -> Option<D> + 'a {
+    move |s: &str| {
+        if s == crate::model::PI_NAME {
+            return Some(D::from(std::f64::consts::PI));
+        }
+        if let Some((_, v)) = m.params.iter().find(|(n, _)| n == s) {
+            return Some(D::from(*v));
+        }
+        m.coords.iter().position(|c| c == s).map(|i| q[i])
+    }
+}
+
+/// Solve `a x = b` (row-major `n × n`) by Gaussian elimination with partial pivoting.
+fn solve(mut a: Vec<f64>, mut b: Vec<f64>) -> Vec<f64> {
+    let n = b.len();
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&x, &y| a[x * n + c].abs().total_cmp(&a[y * n + c].abs()))
+            .unwrap();
+        for j in 0..n {
+            a.swap(c * n + j, p * n + j);
+        }
+        b.swap(c, p);
+        for r in c + 1..n {
+            let f = a[r * n + c] / a[c * n + c];
+            for j in c..n {
+                a[r * n + j] -= f * a[c * n + j];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for r in (0..n).rev() {
+        let s: f64 = (r + 1..n).map(|j| a[r * n + j] * x[j]).sum();
+        x[r] = (b[r] - s) / a[r * n + r];
+    }
+    x
+}
+
+/// Deterministic pseudo-random numbers in [−1.5, 1.5].
+fn lcg(seed: &mut u64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 3.0 - 1.5
+}
+
+#[test]
+fn the_output_found_satisfies_its_defining_identities_numerically() {
+    for stem in [
+        "biped2",
+        "counterweight_biped",
+        "hipmass",
+        "torso_counterweight",
+    ] {
+        let src = shipped().into_iter().find(|(s, _)| s == stem).unwrap().1;
+        let model = Interpreted::from_source(&format!("{stem}.model"), &src).unwrap();
+        let mut d = model.derivation().clone();
+        let class = d.flat_class();
+        let f = class
+            .output()
+            .unwrap_or_else(|| panic!("{stem} in the class"));
+        let (u, phi) = (f.unactuated, f.phi);
+        let m = &d.mechanism;
+        let n = m.coords.len();
+        let nu = m.inputs.len();
+        let bmat = model.input_map();
+        let mut seed = 7 + n as u64;
+        for trial in 0..20 {
+            let q: Vec<f64> = (0..n).map(|_| lcg(&mut seed) * 2.0).collect();
+            let dq: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
+            let u_in: Vec<f64> = (0..nu).map(|_| 10.0 * lcg(&mut seed)).collect();
+            // The model's mass matrix, numerically.
+            let dm = model.mass_matrix(&q);
+            let scale = dm.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            // dφ · D_uu = Σ_j D_uj dq_j: the gradient of φ by dual numbers.
+            for j in 0..n {
+                let qd: Vec<Dual64> = (0..n)
+                    .map(|i| Dual64::new(q[i], if i == j { 1.0 } else { 0.0 }))
+                    .collect();
+                let g = d.arena.eval::<Dual64>(phi, &env(m, &qd)).unwrap().eps;
+                let err = (g * dm[u * n + u] - dm[u * n + j]).abs();
+                assert!(err <= 1e-12 * scale, "{stem} {trial} j={j}: {err}");
+            }
+            // Along the dynamics D q̈ = B u − h: d/dt p_u = −∂V/∂q_u and ÿ1 = −(∂V/∂q_u)/D_uu.
+            let h = model.bias(&q, &dq);
+            let rhs: Vec<f64> = (0..n)
+                .map(|i| (0..nu).map(|k| bmat[i * nu + k] * u_in[k]).sum::<f64>() - h[i])
+                .collect();
+            let ddq = solve(dm.clone(), rhs);
+            let qd: Vec<Dual64> = (0..n).map(|i| Dual64::new(q[i], dq[i])).collect();
+            let dm_dt = model.mass_matrix(&qd);
+            let p_dot: f64 = (0..n)
+                .map(|j| dm[u * n + j] * ddq[j] + dm_dt[u * n + j].eps * dq[j])
+                .sum();
+            let qv: Vec<Dual64> = (0..n)
+                .map(|i| Dual64::new(q[i], if i == u { 1.0 } else { 0.0 }))
+                .collect();
+            let dv = model.potential_energy(&qv).eps;
+            let tol = 1e-10 * (1.0 + dv.abs() + u_in.iter().map(|x| x.abs()).sum::<f64>());
+            assert!(
+                (p_dot + dv).abs() <= tol,
+                "{stem} {trial}: ṗ = {p_dot}, ∂V = {dv}"
+            );
+            // ÿ1 = ∇φ·q̈ + q̇ᵀ ∇²φ q̇ (second-order dual along q̇).
+            let q2: Vec<Dual2_64> = (0..n).map(|i| Dual2_64::new(q[i], dq[i], 0.0)).collect();
+            let along = d.arena.eval::<Dual2_64>(phi, &env(m, &q2)).unwrap();
+            let mut ydd = along.v2;
+            for j in 0..n {
+                let qd: Vec<Dual64> = (0..n)
+                    .map(|i| Dual64::new(q[i], if i == j { 1.0 } else { 0.0 }))
+                    .collect();
+                ydd += d.arena.eval::<Dual64>(phi, &env(m, &qd)).unwrap().eps * ddq[j];
+            }
+            let want = -dv / dm[u * n + u];
+            assert!(
+                (ydd - want).abs() <= tol,
+                "{stem} {trial}: ÿ1 = {ydd}, want {want}"
+            );
+        }
+    }
+}
+
+#[test]
+fn torso_counterweight_has_the_stated_mass_matrix_and_the_offset_torso_breaks_it() {
+    let src = |s: &str| shipped().into_iter().find(|(t, _)| t == s).unwrap().1;
+    let cw = Interpreted::from_source("tc.model", &src("torso_counterweight")).unwrap();
+    let (i1, i2, it, ml2) = (0.6, 0.6, 0.8, (15.0 + 2.0 * 5.0 + 10.0) * 1.0);
+    for k in 0..4 {
+        let q = probe_configuration(3, k);
+        let dm = cw.mass_matrix(&q);
+        // T = ½ M l² q̇1² + ½ I1 q̇1² + ½ I2 (q̇1 + q̇2)² + ½ It (q̇1 + q̇3)², by hand.
+        let want = [i1 + i2 + it + ml2, i2, it, i2, i2, 0.0, it, 0.0, it];
+        for (a, b) in dm.iter().zip(want) {
+            assert!((a - b).abs() < 1e-12, "{dm:?}");
+        }
+        // V = M g l cos(q1).
+        let v = cw.potential_energy(&q);
+        assert!((v - ml2 * 9.81 * q[0].cos()).abs() < 1e-10, "{v}");
+    }
+    // The offset torso: ∂D_11/∂q3 ≠ 0 numerically, so no φ with D_11 dφ = Σ D_1j dq_j.
+    let off = Interpreted::from_source("to.model", &src("torso_offset")).unwrap();
+    let q = [Dual64::from(0.1), Dual64::from(2.9), Dual64::new(0.4, 1.0)];
+    let d11_q3 = off.mass_matrix(&q)[0].eps;
+    assert!(d11_q3.abs() > 0.1, "{d11_q3}");
+}
