@@ -1,6 +1,7 @@
-//! `flatwalk derive MODEL [--format text|latex|json]`: print every derived
-//! quantity of a model file. JSON gives each expression as a string in the
-//! model language's infix syntax (parseable by `model_dsl::expr::parse_expr`).
+//! `flatwalk derive MODEL [--format text|latex|json] [--flatness]`: print every derived
+//! quantity of a model file, then its flatness class (`--flatness`: the class only).
+//! JSON gives each expression as a string in the model language's infix syntax
+//! (parseable by `model_dsl::expr::parse_expr`) and the class under `flatness`.
 
 use super::{CliError, Outcome};
 use crate::out;
@@ -37,6 +38,10 @@ pub struct DeriveArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = FormatArg::Text)]
     pub format: FormatArg,
+    /// Print only the flatness class (the flat output found, or why the model is outside
+    /// the checked class; see `models/README.md`, "Flatness class").
+    #[arg(long)]
+    pub flatness: bool,
     /// Override a free parameter's value (repeatable), as `plan --set` does.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -96,7 +101,28 @@ pub fn run(args: &DeriveArgs) -> Result<Outcome, CliError> {
         }
     }
     .map_err(|e| CliError::Failed(e.to_string()))?;
-    out!("{}", render(&mut d, args.format.into()));
+    let class = d.flat_class_lines();
+    if args.flatness {
+        out!("{}: {}\n", d.mechanism.name, class.join("\n  "));
+        return Ok(Outcome::Done);
+    }
+    let report = render(&mut d, args.format.into());
+    match args.format {
+        // The JSON report carries the class itself (key `flatness`).
+        FormatArg::Json => out!("{report}"),
+        FormatArg::Text => out!(
+            "{report}\n== Flatness class (models/README.md) ==\n{}\n",
+            class.join("\n")
+        ),
+        FormatArg::Latex => out!(
+            "{report}\n% Flatness class (models/README.md):\n{}\n",
+            class
+                .iter()
+                .map(|l| format!("% {l}"))
+                .collect::<Vec<_>>()
+                .join("\n")
+        ),
+    }
     if let Some(e) = d.flat_error() {
         super::term::note(&format!("note: {e}"));
     }

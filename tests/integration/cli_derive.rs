@@ -81,6 +81,33 @@ fn errors_are_one_message_and_the_documented_exit_code() {
     );
     // A non-flat model still derives; the flat failure is a located note.
     let (ok, out, err) = run(&["derive", "models/compass.model"]);
-    assert!(ok && out.contains("not flat: "), "{out}");
+    assert!(ok && out.contains("outside the checked class: "), "{out}");
+    assert!(!out.contains("not flat"), "{out}");
     assert!(err.starts_with("note: models/compass.model:"), "{err}");
+}
+
+#[test]
+fn the_flatness_class_is_printed_for_every_model() {
+    // After the report, and alone with `--flatness`.
+    let (ok, out, _) = run(&["derive", "models/biped2.model"]);
+    assert!(ok);
+    let tail = out.split("== Flatness class (models/README.md) ==").nth(1);
+    let tail = tail.unwrap_or_else(|| panic!("no flatness section in\n{out}"));
+    assert!(tail.contains("flat output y1 = φ = q1 + eps*q2"), "{tail}");
+    let (ok, out, _) = run(&["derive", "models/torso_counterweight.model", "--flatness"]);
+    assert!(ok);
+    assert!(out.starts_with("torso_counterweight: in the checked class"), "{out}");
+    assert!(out.contains("flat output (y1, y2) = (q1 + "), "{out}");
+    assert!(out.contains(", q3)") && out.contains("fix (q1, q2)"), "{out}");
+    let (ok, out, _) = run(&["derive", "models/torso_offset.model", "--flatness"]);
+    assert!(ok);
+    assert!(
+        out.contains("outside the checked class: D_11 = ") && out.contains("depends on q3"),
+        "{out}"
+    );
+    let (ok, out, _) = run(&["derive", "models/torso_offset.model", "--format", "json"]);
+    assert!(ok);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["flatness"]["in_class"], false);
+    assert_eq!(v["flatness"]["reason"], "diagonal_not_constant");
 }

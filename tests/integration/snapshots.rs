@@ -84,3 +84,15 @@ fn json_expressions_parse_back_in_the_model_language() {
         assert!(n > 20);
     }
 }
+
+/// The flatness class of every model, one block each (what `flatwalk derive --flatness`
+/// prints): the table a reviewer reads when the check or a model changes.
+#[test]
+fn flatness_classes() {
+    let mut table = String::new();
+    for p in model_files() {
+        let (stem, mut d) = derive(&p);
+        table.push_str(&format!("{stem}: {}\n", d.flat_class_lines().join("\n  ")));
+    }
+    insta::assert_snapshot!("flatness_classes", table);
+}

@@ -206,7 +206,7 @@ fn a_wrong_relabelling_names_the_failing_condition() {
 }
 
 #[test]
-fn the_flat_check_covers_two_coordinates_and_one_input_and_says_so() {
+fn the_flat_inverse_covers_two_coordinates_and_one_input_and_says_so() {
     use crate::derive::Derivation;
     // In the class: the report's biped.
     assert!(
@@ -237,5 +237,9 @@ fn the_flat_check_covers_two_coordinates_and_one_input_and_says_so() {
         &mut Derivation::from_source("three.model", src).unwrap(),
         crate::derive::report::Format::Text,
     );
-    assert!(note.contains("checked class: two coordinates"), "{note}");
+    assert!(note.contains("flat inverse not built: "), "{note}");
+    // The flatness class covers it: centres of mass at the joints, constant first row.
+    let mut d = Derivation::from_source("three.model", src).unwrap();
+    let class = d.flat_class_lines().join("\n");
+    assert!(class.starts_with("outside the checked class: "), "{class}");
 }

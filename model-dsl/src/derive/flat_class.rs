@@ -45,6 +45,24 @@ pub enum Reason {
     Singular,
 }
 
+impl Reason {
+    /// A stable machine key (JSON): `no_input`, `not_exact`, ….
+    pub fn key(self) -> &'static str {
+        match self {
+            Reason::NoInput => "no_input",
+            Reason::NoContact => "no_contact",
+            Reason::NoUnactuated => "no_unactuated",
+            Reason::InputForm => "input_form",
+            Reason::Damping => "damping",
+            Reason::KineticDependsOnUnactuated => "kinetic_depends_on_unactuated",
+            Reason::DiagonalNotConstant => "diagonal_not_constant",
+            Reason::NotExact => "not_exact",
+            Reason::RowNotConstant => "row_not_constant",
+            Reason::Singular => "singular",
+        }
+    }
+}
+
 /// How a declared `flat y = …` compares with the output the check found.
 #[derive(Clone, Debug)]
 pub struct Declared {

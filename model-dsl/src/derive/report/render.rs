@@ -35,7 +35,12 @@ pub fn render_with(d: &mut Derivation, format: Format, layout: Layout) -> String
     match format {
         Format::Text => text(d, &secs, &compact),
         Format::Latex => latex(d, &secs, &compact),
-        Format::Json => json(d, &secs, &compact),
+        Format::Json => {
+            let class = d.flat_class();
+            let reason = class.reason().map(|r| r.key());
+            let lines = class.lines(&d.arena, &d.mechanism);
+            json(d, &secs, &compact, (reason, &lines))
+        }
     }
 }
 
@@ -190,7 +195,10 @@ fn json_str(s: &str) -> String {
     o
 }
 
-fn json(d: &Derivation, secs: &[Section], c: &Compact) -> String {
+/// The flatness class for JSON: the reason's key (`None`: in the class) and the lines.
+type ClassJson<'a> = (Option<&'static str>, &'a [String]);
+
+fn json(d: &Derivation, secs: &[Section], c: &Compact, class: ClassJson) -> String {
     let m = &d.mechanism;
     let strs = |v: &[String]| v.iter().map(|x| json_str(x)).collect::<Vec<_>>().join(", ");
     let mut s = String::from("{\n");
@@ -205,6 +213,14 @@ fn json(d: &Derivation, secs: &[Section], c: &Compact) -> String {
         .collect();
     let _ = writeln!(s, "  \"parameters\": {{{}}},", params.join(", "));
     let _ = writeln!(s, "  \"flat\": {},", d.flat.is_ok());
+    let lines: Vec<String> = class.1.iter().map(|l| json_str(l)).collect();
+    let _ = writeln!(
+        s,
+        "  \"flatness\": {{\"in_class\": {}, \"reason\": {}, \"text\": [{}]}},",
+        class.0.is_none(),
+        class.0.map_or("null".into(), json_str),
+        lines.join(", ")
+    );
     let defs: Vec<String> = c
         .defs
         .iter()
