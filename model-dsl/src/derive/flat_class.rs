@@ -137,7 +137,7 @@ impl FlatClass {
                 if let Some((y, _, _)) = &m.flat {
                     v.push(format!(
                         "the declared output `{y}` is not verified (the class is a sufficient \
-                         condition: this does not say the model is not flat)"
+                         condition, not a necessary one)"
                     ));
                 }
                 return v;
