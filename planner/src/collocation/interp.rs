@@ -74,19 +74,20 @@ pub struct Interpolant {
 }
 
 /// The quintic's coefficients in `s ∈ [0, 1]` on an interval of length `h`
-/// from `(q, q̇, q̈)` at its ends (module docs).
-pub fn quintic_coefficients(h: f64, a: [f64; 3], b: [f64; 3]) -> [f64; 6] {
-    let (c0, c1, c2) = (a[0], h * a[1], 0.5 * h * h * a[2]);
+/// from `(q, q̇, q̈)` at its ends (module docs), in any scalar type (the NLP
+/// differentiates them in [`super::table::between`]).
+pub fn quintic_coefficients<D: Scalar>(h: D, a: [D; 3], b: [D; 3]) -> [D; 6] {
+    let (c0, c1, c2) = (a[0], h * a[1], h * h * a[2] * 0.5);
     let d0 = b[0] - c0 - c1 - c2;
-    let d1 = h * b[1] - c1 - 2.0 * c2;
-    let d2 = h * h * b[2] - 2.0 * c2;
+    let d1 = h * b[1] - c1 - c2 * 2.0;
+    let d2 = h * h * b[2] - c2 * 2.0;
     [
         c0,
         c1,
         c2,
-        10.0 * d0 - 4.0 * d1 + 0.5 * d2,
-        -15.0 * d0 + 7.0 * d1 - d2,
-        6.0 * d0 - 3.0 * d1 + 0.5 * d2,
+        d0 * 10.0 - d1 * 4.0 + d2 * 0.5,
+        d0 * (-15.0) + d1 * 7.0 - d2,
+        d0 * 6.0 - d1 * 3.0 + d2 * 0.5,
     ]
 }
 

@@ -259,8 +259,12 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
                     Scheme::HermiteSimpson => Some(self.point_state(b, local, l.node(k) + 1)?),
                     Scheme::Trapezoid => None,
                 };
-                if !b.specs.is_empty() {
-                    table::defects(h, &a, m.as_ref(), &e, &mut out);
+                for &i in &b.specs {
+                    match self.table[i].func {
+                        table::Func::Defect => table::defects(h, &a, m.as_ref(), &e, &mut out),
+                        table::Func::JointLimitBetween(c) => table::between(h, &a, &e, c, &mut out),
+                        f => return Err(RowError(format!("{f:?} is not an interval row"))),
+                    }
                 }
                 let u2 = |p: &PointState<D>| p.u.iter().fold(D::from(0.0), |s, &v| s + v * v);
                 obj = match &m {

@@ -275,7 +275,7 @@ pub fn plan_from<M: Model>(
     let mut warm: Option<WarmStart> = None;
     let mut stages = Vec::new();
     for k in 0..STAGES.len() {
-        let mut r = solve_stage(model, settings, layout, period, k, &x, warm.as_ref())?;
+        let mut r = solve_stage(model, settings, layout, period, k, &x, warm.as_ref(), false)?;
         // Mesh refinement: a converged stage whose every row holds at the
         // NLP's points but fails between them (dense rows, the dynamics
         // residual, re-simulation) has a discretisation error, not an
@@ -300,7 +300,10 @@ pub fn plan_from<M: Model>(
             };
             let (iterations, time, refinements) = (r.iterations, r.solve_time, r.refinements);
             layout = finer;
-            r = solve_stage(model, settings, layout, period, k, &xr, None)?;
+            // The carried solution is a converged point of the coarser grid:
+            // start the barrier small (as from a warm start), or the solver's
+            // first iterations leave it for another local optimum.
+            r = solve_stage(model, settings, layout, period, k, &xr, None, true)?;
             r.refinements = refinements + d;
             r.iterations += iterations;
             r.solve_time += time;
@@ -364,7 +367,9 @@ fn doublings_needed(v: &CollocationVerification, scheme: Scheme) -> usize {
 }
 
 /// Solve stage `k` on `layout` from `x` (with the multipliers of `warm`
-/// when they fit) and verify the result.
+/// when they fit; `near`: `x` is a converged point, start the barrier small
+/// even without multipliers) and verify the result.
+#[allow(clippy::too_many_arguments)] // the stage's whole context, once
 fn solve_stage<M: Model>(
     model: &M,
     settings: &CollocationSettings,
@@ -373,12 +378,13 @@ fn solve_stage<M: Model>(
     k: usize,
     x: &[f64],
     warm: Option<&WarmStart>,
+    near: bool,
 ) -> Result<CollocationStageResult, CollocationError> {
     let bounds = var_bounds(&layout, settings, period);
     let nlp = CollocationNlp::new(model, settings, layout, k, x.to_vec(), bounds);
     let warm_ok = warm.filter(|w| w.x.len() == nlp.n_vars() && w.lambda.len() == nlp.n_cons());
     let t0 = Instant::now();
-    let sol = solver::solve(&nlp, &options(settings, warm_ok.is_some()), warm_ok);
+    let sol = solver::solve(&nlp, &options(settings, warm_ok.is_some() || near), warm_ok);
     let solve_time = t0.elapsed();
     let xs = if sol.x.iter().all(|v| v.is_finite()) {
         sol.x.clone()

@@ -82,6 +82,12 @@ pub enum Func {
     SwingRate,
     /// Coordinate `i` (its `limit` box from [`Model::joint_limits`] is the row's bounds).
     JointLimit(usize),
+    /// Coordinate `i` on the interval's quintic ([`super::interp`], the
+    /// written trajectory) at the [`BETWEEN`] fractions of every interval: the
+    /// nodes and midpoints hold the box, and the quintic through the nodes'
+    /// `q, q̇, q̈` can still leave it in between (a node on the bound with a
+    /// rate across it, or an arc on the bound entered between two nodes).
+    JointLimitBetween(usize),
     /// Flat output's second derivative `ÿ`.
     Ydd,
     /// Contact point beside the stance foot: `x_c` (the feet pass).
@@ -151,6 +157,10 @@ pub const STAGES: [StageSpec; 2] = [
 
 const INF: f64 = f64::INFINITY;
 
+/// Fractions `s = (t − t_k)/h` of every interval at which
+/// [`Func::JointLimitBetween`] holds the joint limits on the quintic.
+pub const BETWEEN: [f64; 3] = [0.25, 0.5, 0.75];
+
 /// What of a model the table reads: whether it is flat, its joint limits and
 /// whether it declares a swing angle.
 #[derive(Clone, Debug, PartialEq)]
@@ -196,8 +206,13 @@ pub fn table(s: &CollocationSettings, decl: &ModelRows) -> Vec<RowSpec> {
     let (t, sim, m) = (s.verify.tol, s.verify.sim_tol, s.constraints.ydd_margin.unwrap_or(0.0));
     let on = |b: bool| b;
     let (flat, swing) = (decl.flat, decl.swing_angle);
-    let limits = decl.limits.iter().map(|&(i, lo, hi)| {
-        row("joint_limit", None, 0, Where::Grid, Func::JointLimit(i), (lo, hi), Dense, t)
+    // At the points (dense-checked on the written trajectory) and on the
+    // quintic between the nodes (checked at its own values).
+    let limits = decl.limits.iter().flat_map(|&(i, lo, hi)| {
+        [
+            row("joint_limit", None, 0, Where::Grid, Func::JointLimit(i), (lo, hi), Dense, t),
+            row("joint_limit_between", None, 0, Where::Intervals, Func::JointLimitBetween(i), (lo, hi), Solution, t),
+        ]
     });
     [
         (on(true), row("mid_fraction", None, 0, Where::Global, Func::MidFraction, (0.15, 0.85), Solution, t)),
@@ -276,6 +291,7 @@ impl Func {
             Func::Defect => 2 * n,
             Func::Periodic => 2 * n,
             Func::DynamicsResidual => n,
+            Func::JointLimitBetween(_) => BETWEEN.len(),
             Func::Friction | Func::PassRate | Func::ImpactFriction => 2,
             _ => 1,
         }
@@ -358,7 +374,11 @@ impl Func {
                     }
                 }
             }
-            Func::MidFraction | Func::ReversalFraction | Func::Defect | Func::Periodic => {
+            Func::MidFraction
+            | Func::ReversalFraction
+            | Func::Defect
+            | Func::Periodic
+            | Func::JointLimitBetween(_) => {
                 return Err(RowError(format!("{self:?} is not a point row")));
             }
         }
@@ -383,6 +403,24 @@ pub fn periodic<M: Model, D: Scalar>(
         out.push(*a - *b);
     }
     Ok(())
+}
+
+/// Coordinate `i` of the interval's quintic ([`super::interp`]: through
+/// `q, q̇, q̈` of the nodes `a` and `b`, interval length `h`) at every
+/// fraction of [`BETWEEN`].
+pub fn between<D: Scalar>(h: D, a: &PointState<D>, b: &PointState<D>, i: usize, out: &mut Vec<D>) {
+    let c = super::interp::quintic_coefficients(
+        h,
+        [a.q[i], a.dq[i], a.ddq[i]],
+        [b.q[i], b.dq[i], b.ddq[i]],
+    );
+    for s in BETWEEN {
+        let mut v = c[5];
+        for j in (0..5).rev() {
+            v = v * s + c[j];
+        }
+        out.push(v);
+    }
 }
 
 /// Hermite–Simpson defects of one interval of length `h`: the midpoint

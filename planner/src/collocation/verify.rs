@@ -365,7 +365,7 @@ pub fn verify<M: Model>(
 
 /// ` q5 in [-2.5, 0]` for a joint limit (the coordinate and its box), else nothing.
 fn subject<M: Model>(model: &M, f: table::Func) -> String {
-    let table::Func::JointLimit(i) = f else {
+    let (table::Func::JointLimit(i) | table::Func::JointLimitBetween(i)) = f else {
         return String::new();
     };
     let name = model.coordinates().get(i).cloned().unwrap_or_default();
