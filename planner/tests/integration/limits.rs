@@ -85,6 +85,94 @@ fn joint_limits_are_rows_at_every_point_and_checked_between_them() {
     assert!(t.iter().all(|r| r.name != "joint_limit"));
 }
 
+/// The `joint_limit_between` rows are the written trajectory (the quintic
+/// of [`collocation::interp`]) at the fractions [`table::BETWEEN`] of every
+/// interval, with exact derivatives; a node on the bound with a rate across
+/// it holds every point row and breaks the rows between.
+#[test]
+fn joint_limits_hold_on_the_quintic_between_the_nodes() {
+    let m = models::KneedBiped::default();
+    let (s, l, mut x) = start(&m, &CollocationSettings::default());
+    // Swing knee q5 (index 4) straight at node N/4 and at both neighbouring
+    // midpoints, moving at +1 rad/s across its bound `q5 ≤ 0`.
+    let k = l.intervals / 4;
+    for p in [l.node(k) - 1, l.node(k), l.node(k) + 1] {
+        x[l.point(p) + 4] = 0.0;
+    }
+    x[l.point(l.node(k)) + l.dof + 4] = 1.0;
+    let nlp = CollocationNlp::new(&m, &s, l, 0, x.clone(), (vec![], vec![]));
+    let (lo, hi) = nlp.con_bounds();
+    let mut g = vec![0.0; nlp.n_cons()];
+    nlp.eval_g(&x, &mut g).unwrap();
+    let ip = collocation::interp::Interpolant::new(&m, l, &x).unwrap();
+    let between: Vec<usize> = (0..nlp.n_cons())
+        .filter(|&r| nlp.table()[nlp.rows()[r].spec].name == "joint_limit_between")
+        .collect();
+    // Two limited coordinates, every interval, every fraction.
+    assert_eq!(between.len(), 2 * l.intervals * table::BETWEEN.len());
+    let mut broken = Vec::new();
+    for &r in &between {
+        let info = nlp.rows()[r];
+        let collocation::nlp::Loc::Interval(iv) = info.loc else {
+            panic!("{info:?} is not on an interval");
+        };
+        let Func::JointLimitBetween(c) = nlp.table()[info.spec].func else {
+            panic!("{info:?}");
+        };
+        let (t0, h) = ip.interval(iv);
+        let q = ip.jet(t0 + table::BETWEEN[info.value] * h).q[c];
+        assert!((g[r] - q).abs() < 1e-12, "row {r}: {} vs {q}", g[r]);
+        if g[r] > hi[r] || g[r] < lo[r] {
+            broken.push((iv, c));
+        }
+    }
+    // Every point row holds; only the rows beside the moving node break, on q5.
+    for (r, info) in nlp.rows().iter().enumerate() {
+        if nlp.table()[info.spec].name == "joint_limit" {
+            assert!(lo[r] <= g[r] && g[r] <= hi[r], "row {r}: {}", g[r]);
+        }
+    }
+    assert!(broken.contains(&(k, 4)), "{broken:?}");
+    assert!(
+        broken
+            .iter()
+            .all(|&(iv, c)| c == 4 && (iv == k || iv + 1 == k)),
+        "{broken:?}"
+    );
+    let (v, _) = collocation::verify::verify(&m, &s, l, 0, &x).unwrap();
+    assert!(
+        v.failures
+            .iter()
+            .any(|f| f.starts_with("joint_limit_between q5 in [-2.5, 0]: violated by")),
+        "{:?}",
+        v.failures
+    );
+    // The rows' Jacobian against central differences.
+    let jac_s = nlp.jacobian_structure();
+    let mut jv = vec![0.0; jac_s.len()];
+    nlp.eval_jac_g(&x, &mut jv).unwrap();
+    let mut checked = 0;
+    for (&(r, c), &d) in jac_s.iter().zip(&jv) {
+        if !between.contains(&r) || nlp.rows()[r].loc != collocation::nlp::Loc::Interval(k) {
+            continue;
+        }
+        let e = 1e-6;
+        let (mut xp, mut xm) = (x.clone(), x.clone());
+        xp[c] += e;
+        xm[c] -= e;
+        let (mut gp, mut gm) = (vec![0.0; nlp.n_cons()], vec![0.0; nlp.n_cons()]);
+        nlp.eval_g(&xp, &mut gp).unwrap();
+        nlp.eval_g(&xm, &mut gm).unwrap();
+        let fd = (gp[r] - gm[r]) / (2.0 * e);
+        assert!(
+            (fd - d).abs() < 1e-6 * (1.0 + fd.abs()),
+            "row {r} col {c}: {d} vs {fd}"
+        );
+        checked += 1;
+    }
+    assert!(checked > 0);
+}
+
 #[test]
 fn the_swing_rows_use_the_declared_swing_angle_or_are_not_imposed() {
     let mut s = CollocationSettings::default();
