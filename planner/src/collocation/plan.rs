@@ -283,7 +283,7 @@ pub fn plan_from<M: Model>(
         // predict (at least one, within `max_intervals`), carry the solution
         // onto it and solve again.
         while needs_refinement(&r) {
-            let mut d = doublings_needed(&r.verification, layout.scheme).min(MAX_DOUBLINGS);
+            let mut d = doublings_needed(&r.verification, layout.scheme);
             while d > 0 && layout.intervals << d > settings.max_intervals {
                 d -= 1;
             }
@@ -322,14 +322,6 @@ pub fn plan_from<M: Model>(
         stages,
     })
 }
-
-/// Most grid doublings of one refinement (×4): the orders of
-/// [`doublings_needed`] hold for a smooth trajectory; where a joint limit
-/// becomes active the input has a corner and the errors fall more slowly
-/// (kneed_biped: the dynamics residual as `h^1.4`), so a prediction from a
-/// coarse grid is checked on a grid at most four times finer, whose solution
-/// then starts the next refinement near the finer grid's optimum.
-pub const MAX_DOUBLINGS: usize = 2;
 
 /// Converged, and every row evaluated at the NLP's own points holds, but a
 /// check between the points (a dense row or the re-simulation) fails: the

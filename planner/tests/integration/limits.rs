@@ -92,52 +92,61 @@ fn joint_limits_are_rows_at_every_point_and_checked_between_them() {
 #[test]
 fn joint_limits_hold_on_the_quintic_between_the_nodes() {
     let m = models::KneedBiped::default();
-    let (s, l, mut x) = start(&m, &CollocationSettings::default());
+    let (s, l, x0) = start(&m, &CollocationSettings::default());
     // Swing knee q5 (index 4) straight at node N/4 and at both neighbouring
     // midpoints, moving at +1 rad/s across its bound `q5 ≤ 0`.
     let k = l.intervals / 4;
+    let mut x = x0.clone();
     for p in [l.node(k) - 1, l.node(k), l.node(k) + 1] {
         x[l.point(p) + 4] = 0.0;
     }
     x[l.point(l.node(k)) + l.dof + 4] = 1.0;
     let nlp = CollocationNlp::new(&m, &s, l, 0, x.clone(), (vec![], vec![]));
     let (lo, hi) = nlp.con_bounds();
-    let mut g = vec![0.0; nlp.n_cons()];
-    nlp.eval_g(&x, &mut g).unwrap();
-    let ip = collocation::interp::Interpolant::new(&m, l, &x).unwrap();
     let between: Vec<usize> = (0..nlp.n_cons())
         .filter(|&r| nlp.table()[nlp.rows()[r].spec].name == "joint_limit_between")
         .collect();
     // Two limited coordinates, every interval, every fraction.
     assert_eq!(between.len(), 2 * l.intervals * table::BETWEEN.len());
-    let mut broken = Vec::new();
-    for &r in &between {
-        let info = nlp.rows()[r];
-        let collocation::nlp::Loc::Interval(iv) = info.loc else {
-            panic!("{info:?} is not on an interval");
-        };
-        let Func::JointLimitBetween(c) = nlp.table()[info.spec].func else {
-            panic!("{info:?}");
-        };
-        let (t0, h) = ip.interval(iv);
-        let q = ip.jet(t0 + table::BETWEEN[info.value] * h).q[c];
-        assert!((g[r] - q).abs() < 1e-12, "row {r}: {} vs {q}", g[r]);
-        if g[r] > hi[r] || g[r] < lo[r] {
-            broken.push((iv, c));
+    // (interval, coordinate) of the broken rows between the nodes of `x`,
+    // each row checked against the interpolant.
+    let broken = |x: &[f64]| {
+        let mut g = vec![0.0; nlp.n_cons()];
+        nlp.eval_g(x, &mut g).unwrap();
+        let ip = collocation::interp::Interpolant::new(&m, l, x).unwrap();
+        let mut out = Vec::new();
+        for &r in &between {
+            let info = nlp.rows()[r];
+            let collocation::nlp::Loc::Interval(iv) = info.loc else {
+                panic!("{info:?} is not on an interval");
+            };
+            let Func::JointLimitBetween(c) = nlp.table()[info.spec].func else {
+                panic!("{info:?}");
+            };
+            let (t0, h) = ip.interval(iv);
+            let q = ip.jet(t0 + table::BETWEEN[info.value] * h).q[c];
+            assert!((g[r] - q).abs() < 1e-12, "row {r}: {} vs {q}", g[r]);
+            if g[r] > hi[r] || g[r] < lo[r] {
+                out.push((iv, c));
+            }
         }
-    }
-    // Every point row holds; only the rows beside the moving node break, on q5.
-    for (r, info) in nlp.rows().iter().enumerate() {
-        if nlp.table()[info.spec].name == "joint_limit" {
-            assert!(lo[r] <= g[r] && g[r] <= hi[r], "row {r}: {}", g[r]);
+        // Every point row holds.
+        for (r, info) in nlp.rows().iter().enumerate() {
+            if nlp.table()[info.spec].name == "joint_limit" {
+                assert!(lo[r] <= g[r] && g[r] <= hi[r], "row {r}: {}", g[r]);
+            }
         }
-    }
-    assert!(broken.contains(&(k, 4)), "{broken:?}");
+        out
+    };
+    // The straight-legged start already bends its knees between some nodes
+    // (O(h² q̈)); the moving node adds rows on q5 beside it, and only there.
+    let (before, after) = (broken(&x0), broken(&x));
+    let new: Vec<_> = after.iter().filter(|b| !before.contains(b)).collect();
+    assert!(new.contains(&&(k, 4)), "{new:?}");
     assert!(
-        broken
-            .iter()
-            .all(|&(iv, c)| c == 4 && (iv == k || iv + 1 == k)),
-        "{broken:?}"
+        new.iter()
+            .all(|&&(iv, c)| c == 4 && (iv == k || iv + 1 == k)),
+        "{new:?}"
     );
     let (v, _) = collocation::verify::verify(&m, &s, l, 0, &x).unwrap();
     assert!(
