@@ -284,6 +284,9 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
                     };
                     obj /= len;
                 }
+                if self.settings.input_rate > 0.0 {
+                    obj += input_rate(h, &a, m.as_ref(), &e) * self.settings.input_rate;
+                }
             }
             Loc::Boundary => {
                 let s = self.point_state(b, local, 0)?;
@@ -313,6 +316,30 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
     fn local<D: Scalar>(b: &Block, x: &[f64]) -> Vec<D> {
         b.vars.iter().map(|&v| D::from(x[v])).collect()
     }
+}
+
+/// `∫ |u̇|² dt` over one interval of length `h` of its input polynomial
+/// (Hermite–Simpson: the quadratic through `u_k, u_m, u_{k+1}`,
+/// `u = u_k + b s + c s²`, `∫₀¹ (b + 2cs)² ds = b² + 2bc + 4c²/3`; trapezoid:
+/// the line, `(u_{k+1} − u_k)²`), over `h` (`dt = h ds`, `u̇ = u'(s)/h`).
+pub fn input_rate<D: Scalar>(
+    h: D,
+    a: &PointState<D>,
+    m: Option<&PointState<D>>,
+    e: &PointState<D>,
+) -> D {
+    let mut sum = D::from(0.0);
+    for i in 0..a.u.len() {
+        sum += match m {
+            Some(m) => {
+                let b = a.u[i] * (-3.0) + m.u[i] * 4.0 - e.u[i];
+                let c = (a.u[i] - m.u[i] * 2.0 + e.u[i]) * 2.0;
+                b * b + b * c * 2.0 + c * c * (4.0 / 3.0)
+            }
+            None => (e.u[i] - a.u[i]) * (e.u[i] - a.u[i]),
+        };
+    }
+    sum / h
 }
 
 fn err(e: RowError) -> EvalError {

@@ -56,6 +56,12 @@ pub struct CollocationSettings {
     pub max_intervals: usize,
     /// Objective.
     pub objective: CollocationObjective,
+    /// Input-rate regularisation: `input_rate × ∫₀ᵀ |u̇|² dt` (a weight in
+    /// the time unit squared, `≥ 0`; `0`: none) is added to the objective,
+    /// `u̇` the derivative of each interval's input polynomial. It smooths
+    /// the input where a constraint becomes active (a corner in the
+    /// unregularised optimum, which the interpolants miss by `O(h)`).
+    pub input_rate: f64,
     /// `[collocation.guess]`.
     pub guess: CollocationGuess,
     /// `[collocation.constraints]`.
@@ -73,6 +79,7 @@ impl Default for CollocationSettings {
             intervals: 20,
             max_intervals: 160,
             objective: CollocationObjective::Energy,
+            input_rate: 0.0,
             guess: CollocationGuess::default(),
             constraints: CollocationConstraints::default(),
             solver: CollocationSolver::default(),

@@ -51,6 +51,11 @@ impl CollocationSettings {
             || format!("must be even, 4 ≤ N ≤ {MAX_INTERVALS}, got {n}"),
         )?;
         need(
+            self.input_rate >= 0.0 && self.input_rate.is_finite(),
+            "collocation.input_rate",
+            || format!("must be finite and ≥ 0, got {}", Num(self.input_rate)),
+        )?;
+        need(
             self.max_intervals <= MAX_INTERVALS,
             "collocation.max_intervals",
             || {
