@@ -132,7 +132,9 @@ pub struct CollocationConstraints {
     /// (a node of its own, a third time variable), then forward:
     /// `φ̇ ≤ 0` on `[0, t_r]`, `φ̇ ≥ 0` on `[t_r, T]`. Two-coordinate models only.
     pub swing_reversal: bool,
-    /// (40) for a flat model: `|ÿ| ≤ 1 − ydd_margin` (`ÿ` from the state); `None`: not imposed.
+    /// (40) for a flat model: `|ÿ| ≤ (1 − ydd_margin) ÿ_max` (`ÿ` from the
+    /// state, `ÿ_max` the flat inverse's domain in the model's units, 1 for
+    /// biped2); `None`: not imposed.
     pub ydd_margin: Option<f64>,
     /// Box on every velocity variable.
     pub rate_max: f64,

@@ -167,6 +167,10 @@ pub const BETWEEN: [f64; 3] = [0.25, 0.5, 0.75];
 pub struct ModelRows {
     /// It has a flat output (row (40)).
     pub flat: bool,
+    /// The flat inverse's domain `|ÿ| < ÿ_max` in the model's units
+    /// ([`crate::settings::units::flat_ydd_max`] at rest; biped2: 1), the
+    /// scale of row (40); 1 when the model is not flat.
+    pub ydd_max: f64,
     /// `(coordinate, lo, hi)`: one `joint_limit` row each.
     pub limits: Vec<(usize, f64, f64)>,
     /// It declares a `swing_angle` (the swing rows (41)).
@@ -176,8 +180,19 @@ pub struct ModelRows {
 impl ModelRows {
     /// What `model` declares.
     pub fn of<M: Model>(model: &M) -> Self {
+        let flat = model.is_flat();
+        let rest = vec![0.0; model.coordinates().len()];
+        let ydd_max = if flat {
+            crate::settings::units::flat_ydd_max(model, &rest)
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .unwrap_or(1.0)
+        } else {
+            1.0
+        };
         Self {
-            flat: model.is_flat(),
+            flat,
+            ydd_max,
             limits: model.joint_limits(),
             swing_angle: model.has_swing_angle(),
         }
@@ -233,7 +248,7 @@ pub fn table(s: &CollocationSettings, decl: &ModelRows) -> Vec<RowSpec> {
         (s.constraints.swing_reversal, row("reversal_fraction", Some("41"), 0, Where::Global, Func::ReversalFraction, (0.02, 0.9), Solution, t)),
         (s.constraints.swing_reversal && swing, row("swing_back", Some("41"), 1, Where::BeforeReversal, Func::SwingRate, (-INF, 0.0), Dense, t)),
         (s.constraints.swing_reversal && swing, row("swing_ahead", Some("41"), 1, Where::AfterReversal, Func::SwingRate, (0.0, INF), Dense, t)),
-        (flat && s.constraints.ydd_margin.is_some(), row("ydd_bound", Some("40"), 0, Where::Grid, Func::Ydd, (m - 1.0, 1.0 - m), Dense, t)),
+        (flat && s.constraints.ydd_margin.is_some(), row("ydd_bound", Some("40"), 0, Where::Grid, Func::Ydd, ((m - 1.0) * decl.ydd_max, (1.0 - m) * decl.ydd_max), Dense, t)),
         (on(true), row("normal_reaction", Some("36"), 1, Where::Grid, Func::Normal, (0.0, INF), Dense, t)),
         (on(true), row("impact_normal", None, 1, Where::Impact, Func::ImpactNormal, (0.0, INF), Solution, t)),
         (on(true), row("lift_off", None, 1, Where::Impact, Func::LiftOff, (0.0, INF), Solution, t)),
