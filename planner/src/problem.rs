@@ -22,6 +22,10 @@ use num_dual::DualNum;
 use solver::{EvalError, Problem};
 use std::f64::consts::PI;
 
+/// The bounds of [`Row::MidFraction`]: `t_m / T` inside `[0.15, 0.85]`
+/// (every stage; verification checks the same bounds).
+pub const MID_FRACTION: (f64, f64) = (0.15, 0.85);
+
 /// What a constraint row is (for reports and the "active or satisfied" tests).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Row {
@@ -232,8 +236,8 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         out.push(
             Row::MidFraction,
             x[gait::T_MID] / x[gait::PERIOD],
-            0.15,
-            0.85,
+            MID_FRACTION.0,
+            MID_FRACTION.1,
         );
         if self.basis.has_node_rows() {
             let at = [D::from(0.0), tr.s_mid(), D::from(1.0)];

@@ -2,14 +2,16 @@
 //! `verify_factor ×` finer than the optimiser's, plus a forward simulation.
 //! A stage counts as feasible only if this passes.
 
+use crate::collocation::guess::reach;
 use crate::gait;
-use crate::problem::step_length;
+use crate::problem::{MID_FRACTION, step_length};
 use crate::record::RowVerdict;
 use crate::samples::{self, Sample};
 use crate::settings::PlanSettings;
 use crate::simulate::{self, SimOptions, SimResult};
 use crate::stage::Stage;
 use model_dsl::runtime::{Model, ModelError};
+use num_dual::Dual2_64;
 use serde::Serialize;
 
 /// Simulation checks: deviation, period and periodicity errors must stay below this.
@@ -24,6 +26,8 @@ pub struct Metrics {
     pub period: f64,
     /// Mid time.
     pub t_mid: f64,
+    /// `t_m / T`.
+    pub mid_fraction: f64,
     /// Step length `−x_c(q⁻)` (`2 |sin q1⁻|` for biped2).
     pub step_length: f64,
     /// Average speed `L/T`.
@@ -48,6 +52,14 @@ pub struct Metrics {
     pub back_swing: f64,
     /// `q1` and `φ = q1 + q2 − π` at `t_m`.
     pub q_at_mid: [f64; 2],
+    /// The contact point at `t_m` on the written trajectory, relative to the
+    /// stance foot ([`contact_motion`]): position `[x_c, z_c]`, velocity
+    /// `[ẋ_c, ż_c]`, acceleration `[ẍ_c, z̈_c]`. The feet pass at
+    /// `x_c = z_c = 0`; forward is `ẋ_c < 0`.
+    pub contact_at_mid: [[f64; 2]; 3],
+    /// Leg length `ℓ`: half the contact point's reach
+    /// ([`crate::collocation::guess::reach`]); the pass margin's length unit.
+    pub leg_length: f64,
     /// `max |F_T| / N` over the step (required friction coefficient).
     pub required_friction: f64,
     /// Impact impulse `[tangential, normal]`.
@@ -132,9 +144,13 @@ pub fn verify<M: Model>(
     let basis = gait::Basis::from_settings(settings);
     let (g, dense) = samples::dense(model, &basis, x, n)?;
     let sim = simulate::simulate(model, &g, &SimOptions::default())?;
-    let m = metrics(model, stage, x, n, &g, &dense, &sim);
+    let mid = samples::sample_at(model, &g, g.trajectory.s_mid())?;
+    let mut m = metrics(model, stage, x, n, &g, &dense, &sim);
+    m.contact_at_mid = contact_motion(model, &mid);
+    m.leg_length = 0.5 * reach(model);
     let mut checks = Checks::default();
     check_every_stage(settings, stage, x, &m, &dense, &sim, &mut checks);
+    check_mid(settings, stage, &m, &mut checks);
     if stage.swing() {
         check_swing(settings, &m, &mut checks);
     }
@@ -151,6 +167,17 @@ pub fn verify<M: Model>(
             metrics: m,
         },
     ))
+}
+
+/// The contact point's motion at the sample `s`: the model's
+/// [`Model::swing_foot`] along `q, q̇, q̈` (second-order duals in time):
+/// `[p, ṗ, p̈]`, each `[x, z]` relative to the stance foot.
+pub fn contact_motion<M: Model>(model: &M, s: &Sample) -> [[f64; 2]; 3] {
+    let q: Vec<Dual2_64> = (0..2)
+        .map(|i| Dual2_64::new(s.q[i], s.dq[i], s.ddq[i]))
+        .collect();
+    let p = model.swing_foot(&q);
+    [[p[0].re, p[1].re], [p[0].v1, p[1].v1], [p[0].v2, p[1].v2]]
 }
 
 /// The largest (`max`) or smallest value of `it`; NaN if any value is NaN
@@ -217,6 +244,7 @@ fn metrics<M: Model>(
         dense_intervals: n,
         period,
         t_mid,
+        mid_fraction: t_mid / period,
         step_length: l,
         speed: l / period,
         q_minus: g.pre.0,
@@ -231,6 +259,8 @@ fn metrics<M: Model>(
         q_at_mid: mid
             .map(|s| [s.q[0], s.swing_angle()])
             .unwrap_or([f64::NAN; 2]),
+        contact_at_mid: [[f64::NAN; 2]; 3],
+        leg_length: f64::NAN,
         required_friction: max_of(dense.iter().map(|s| s.tangential.abs() / s.normal)),
         impulse: imp.impulse,
         impact_friction: imp.impulse[0].abs() / imp.impulse[1],
@@ -330,6 +360,58 @@ fn check_every_stage(
     }
 }
 
+/// The mid-step rows on model quantities at `t_m`: `t_m / T` inside
+/// [`MID_FRACTION`] (every stage); where the stage pins the mid state
+/// `q_m = (0, π)` (the final stage, or every stage with
+/// `stages.pin_mid_always`) the contact point beside the stance foot,
+/// `x_c = 0`; in the final stage the pass row `2 q̇1 + q̇2 ≥ margin`.
+///
+/// The pass row on model quantities (biped2, legs `ℓ`, at `q = (0, π)`):
+/// `ẋ_c = −ℓ q̇2` and `z̈_c = ℓ q̇2 (2 q̇1 + q̇2)` (`∂z_c/∂q = 0` there). So
+/// the row is `z̈_c / (−ẋ_c) ≥ margin` with the foot moving forward, and with
+/// (38) `q̇1 ≤ 0` it implies `−ẋ_c = ℓ q̇2 ≥ ℓ · margin`: rows
+/// `pass_forward` (the contact point passes the stance foot forward,
+/// `−ẋ_c ≥ ℓ · margin`) and `pass_clearance` (`z̈_c / (−ẋ_c) ≥ margin`,
+/// so `h ≥ 0` on both sides of its double zero at `t_m`).
+fn check_mid(settings: &PlanSettings, stage: Stage, m: &Metrics, checks: &mut Checks) {
+    let (c, tol) = (&settings.constraints, settings.verify.tol);
+    let (lo, hi) = MID_FRACTION;
+    let f = m.mid_fraction;
+    checks.check(
+        solution_row("mid_fraction", None, (lo - f).max(f - hi), tol),
+        format!("t_m/T = {f:.6} outside [{lo}, {hi}]"),
+    );
+    let [p, v, a] = m.contact_at_mid;
+    if stage.contact() || settings.stages.pin_mid_always {
+        checks.check(
+            dense_row("pass_foot", Some("39"), p[0].abs(), tol),
+            format!("contact point at t_m: x_c = {:.3e} ≠ 0", p[0]),
+        );
+    }
+    if stage.contact() {
+        let need = m.leg_length * c.pass_margin;
+        checks.check(
+            dense_row("pass_forward", Some("37"), need + v[0], tol),
+            format!(
+                "contact point at t_m: −ẋ_c = {:.3e} < ℓ · margin = {need:.3e}",
+                -v[0]
+            ),
+        );
+        let turn = if -v[0] > 0.0 {
+            a[1] / -v[0]
+        } else {
+            f64::NEG_INFINITY
+        };
+        checks.check(
+            dense_row("pass_clearance", Some("37"), c.pass_margin - turn, tol),
+            format!(
+                "contact point at t_m: z̈_c/(−ẋ_c) = {turn:.3e} < margin {:.3e}",
+                c.pass_margin
+            ),
+        );
+    }
+}
+
 /// (41) as meant: the swing leg moves back until `t_r`, then forward.
 fn check_swing(settings: &PlanSettings, m: &Metrics, checks: &mut Checks) {
     let tol = settings.verify.tol;
@@ -415,5 +497,54 @@ mod tests {
         assert!(min_of([f64::NAN, 1.0].into_iter()).is_nan());
         assert_eq!(max_of(std::iter::empty()), f64::NEG_INFINITY);
         assert_eq!(min_of(std::iter::empty()), f64::INFINITY);
+    }
+
+    fn sample(q: [f64; 2], dq: [f64; 2], ddq: [f64; 2]) -> Sample {
+        Sample {
+            t: 0.0,
+            y: [0.0; 5],
+            q,
+            dq,
+            ddq,
+            u: 0.0,
+            h: 0.0,
+            foot_x: 0.0,
+            normal: 0.0,
+            tangential: 0.0,
+        }
+    }
+
+    #[test]
+    fn contact_motion_is_the_swing_foot_differentiated_twice_along_the_motion() {
+        // biped2: p = (sin q1 + sin θ, cos q1 + cos θ), θ = q1 + q2.
+        let m = crate::ReferenceBiped2::default();
+        let (q, dq, ddq) = ([0.3, 2.6], [-0.7, 1.9], [0.4, -2.2]);
+        let th = q[0] + q[1];
+        let (dth, ddth) = (dq[0] + dq[1], ddq[0] + ddq[1]);
+        let [p, v, a] = contact_motion(&m, &sample(q, dq, ddq));
+        let want = [
+            [q[0].sin() + th.sin(), q[0].cos() + th.cos()],
+            [
+                q[0].cos() * dq[0] + th.cos() * dth,
+                -q[0].sin() * dq[0] - th.sin() * dth,
+            ],
+            [
+                q[0].cos() * ddq[0] - q[0].sin() * dq[0] * dq[0] + th.cos() * ddth
+                    - th.sin() * dth * dth,
+                -q[0].sin() * ddq[0] - q[0].cos() * dq[0] * dq[0] - th.sin() * ddth
+                    - th.cos() * dth * dth,
+            ],
+        ];
+        for (got, want) in [p, v, a].iter().zip(&want) {
+            for k in 0..2 {
+                assert!((got[k] - want[k]).abs() < 1e-12, "{got:?} vs {want:?}");
+            }
+        }
+        // The feet passing, q = (0, π): ẋ_c = −q̇2 and z̈_c = q̇2 (2 q̇1 + q̇2)
+        // whatever q̈ (the pass row `2 q̇1 + q̇2 ≥ margin` is z̈_c/(−ẋ_c)).
+        let [p, v, a] = contact_motion(&m, &sample([0.0, std::f64::consts::PI], dq, ddq));
+        assert!(p[0].abs() < 1e-15 && p[1].abs() < 1e-15, "{p:?}");
+        assert!((v[0] + dq[1]).abs() < 1e-15 && v[1].abs() < 1e-15, "{v:?}");
+        assert!((a[1] - dq[1] * (2.0 * dq[0] + dq[1])).abs() < 1e-12, "{a:?}");
     }
 }

@@ -6,6 +6,7 @@ mod bspline_basis;
 mod collocation;
 mod hessian_fd;
 mod limits;
+mod mid_rows;
 mod plan_stages;
 mod readme_config;
 mod reference_physics;
