@@ -531,7 +531,9 @@ mod tests {
             [
                 q[0].cos() * ddq[0] - q[0].sin() * dq[0] * dq[0] + th.cos() * ddth
                     - th.sin() * dth * dth,
-                -q[0].sin() * ddq[0] - q[0].cos() * dq[0] * dq[0] - th.sin() * ddth
+                -q[0].sin() * ddq[0]
+                    - q[0].cos() * dq[0] * dq[0]
+                    - th.sin() * ddth
                     - th.cos() * dth * dth,
             ],
         ];
@@ -545,6 +547,9 @@ mod tests {
         let [p, v, a] = contact_motion(&m, &sample([0.0, std::f64::consts::PI], dq, ddq));
         assert!(p[0].abs() < 1e-15 && p[1].abs() < 1e-15, "{p:?}");
         assert!((v[0] + dq[1]).abs() < 1e-15 && v[1].abs() < 1e-15, "{v:?}");
-        assert!((a[1] - dq[1] * (2.0 * dq[0] + dq[1])).abs() < 1e-12, "{a:?}");
+        assert!(
+            (a[1] - dq[1] * (2.0 * dq[0] + dq[1])).abs() < 1e-12,
+            "{a:?}"
+        );
     }
 }

@@ -6,11 +6,16 @@
 
 use planner::gait::{DQ1_MID, DQ2_MID, PERIOD, Q2_MID, T_MID};
 use planner::verify::{Verification, verify};
-use planner::{PlanSettings, StageResult, Stage};
+use planner::{PlanSettings, Stage, StageResult};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
-const MID_ROWS: [&str; 4] = ["mid_fraction", "pass_foot", "pass_forward", "pass_clearance"];
+const MID_ROWS: [&str; 4] = [
+    "mid_fraction",
+    "pass_foot",
+    "pass_forward",
+    "pass_clearance",
+];
 
 fn model() -> models::Biped2 {
     models::Biped2::default()
@@ -63,7 +68,11 @@ fn the_default_stages_verify_the_mid_rows_they_impose() {
         }
     }
     let final_ = &res[4];
-    assert!(final_.verification.passed, "{:?}", final_.verification.failures);
+    assert!(
+        final_.verification.passed,
+        "{:?}",
+        final_.verification.failures
+    );
     let m = &final_.verification.metrics;
     assert!(
         (m.mid_fraction - final_.x[T_MID] / final_.x[PERIOD]).abs() < 1e-15,
@@ -91,7 +100,11 @@ fn a_mid_time_at_nine_tenths_of_the_period_fails_mid_fraction() {
     let r = row(&v, "mid_fraction");
     assert!(!r.passed && (r.worst - 0.05).abs() < 1e-12, "{r:?}");
     assert!(!v.passed);
-    assert!(v.failures.iter().any(|f| f.contains("t_m/T = 0.9")), "{:?}", v.failures);
+    assert!(
+        v.failures.iter().any(|f| f.contains("t_m/T = 0.9")),
+        "{:?}",
+        v.failures
+    );
 }
 
 #[test]
