@@ -52,6 +52,12 @@ pub struct SweepArgs {
     /// Also write each point's report-style figures (off: CSV and JSON only).
     #[arg(long)]
     pub figures: bool,
+    /// Report a point the flat transcription does not verify as it is (by
+    /// default it is planned again by collocation, N = 40 with the swing
+    /// reversal, before it is reported; the `transcription` column says
+    /// which found the gait).
+    #[arg(long)]
+    pub no_retry: bool,
 }
 
 /// Subcommands of `flatwalk sweep`.
@@ -241,7 +247,9 @@ fn go<M: Model + Clone + Send>(
     };
     let spec = match collocation {
         Some(c) => spec.with_collocation(c).map_err(failed)?,
-        None => spec,
+        None => spec
+            .with_retry((!args.no_retry).then(sweep::point::default_retry))
+            .map_err(failed)?,
     };
     check_parameters(&spec, &defaults, &model, src)?;
     // More workers than the machine has threads only cost memory (each holds
@@ -259,12 +267,17 @@ fn go<M: Model + Clone + Send>(
         None => rayon::current_num_threads().min(threads),
     };
     outln!(
-        "flatwalk sweep: model {} ({}), {} point(s) ({}), chains along {}{}, {jobs} thread(s) → {}",
+        "flatwalk sweep: model {} ({}{}), {} point(s) ({}), chains along {}{}, {jobs} thread(s) → {}",
         spec.model,
         if spec.collocation.is_some() {
             "collocation"
         } else {
             "flat"
+        },
+        if spec.retry.is_some() {
+            ", collocation retry of failed points"
+        } else {
+            ""
         },
         spec.grid.len(),
         spec.grid

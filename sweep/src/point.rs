@@ -84,12 +84,47 @@ pub struct PointResult {
     pub iterations: usize,
     /// Wall time of the point.
     pub time: Duration,
+    /// The flat transcription did not verify this point and collocation was
+    /// tried after it ([`retry_by_collocation`]): how the flat plan ended
+    /// (and, when collocation failed too and the flat result is kept, how
+    /// collocation ended).
+    pub retried: Option<String>,
 }
 
 impl PointResult {
     /// The last stage (the point's gait).
     pub fn last(&self) -> Option<&StageResult> {
         self.stages.last()
+    }
+
+    /// The point's final stage verified (whichever transcription made it).
+    pub fn verified(&self) -> bool {
+        match self.last_collocation() {
+            Some(c) => c.feasible() && c.stage + 1 == collocation::STAGES.len(),
+            None => self
+                .last()
+                .is_some_and(|s| s.stage == Stage::Final && s.verification.passed),
+        }
+    }
+
+    /// How the kept final stage ended, in a few words (`MaxIterations`,
+    /// `not verified: …`).
+    pub fn outcome(&self) -> String {
+        let (status, failure) = match (self.last_collocation(), self.last()) {
+            (Some(c), _) => (
+                format!("{:?}", c.status),
+                c.verification.failures.first().cloned(),
+            ),
+            (None, Some(s)) => (
+                format!("stage {} {:?}", s.stage.index(), s.status),
+                s.verification.failures.first().cloned(),
+            ),
+            (None, None) => ("no stage".into(), None),
+        };
+        match failure {
+            Some(f) if !self.verified() => format!("{status}, not verified: {f}"),
+            _ => status,
+        }
     }
 
     /// The last collocation stage, if this is a collocation point.
@@ -220,6 +255,7 @@ pub fn run_point<M: Model>(
                 seed_from: Some(s.from),
                 iterations,
                 time: t0.elapsed(),
+                retried: None,
             });
         }
         warm_tried = true;
@@ -239,6 +275,7 @@ pub fn run_point<M: Model>(
         seed_from: seed.map(|s| s.from),
         iterations,
         time: t0.elapsed(),
+        retried: None,
     })
 }
 
@@ -292,6 +329,7 @@ pub fn run_point_collocation<M: Model>(
                 seed_from: Some(s.from),
                 iterations,
                 time: t0.elapsed(),
+                retried: None,
             });
         }
         warm_tried = true;
@@ -309,5 +347,182 @@ pub fn run_point_collocation<M: Model>(
         seed_from: seed.filter(|_| warm_tried).map(|s| s.from),
         iterations,
         time: t0.elapsed(),
+        retried: None,
     })
+}
+
+/// The collocation settings a point the flat transcription did not verify
+/// is retried with: `base` (the sweep's retry settings: N = 40, the swing
+/// reversal (41) as meant for a model with a swing angle), with the flat
+/// point's own step, period bounds, friction and (40) margin, in the
+/// model's units. The step is the flat plan's fixed `q1⁻` carried to the
+/// contact point, `L = −x_c(q⁻)` on the switching surface; without a fixed
+/// `q1⁻` the step is left free.
+pub fn retry_settings<M: Model>(
+    model: &M,
+    flat: &PlanSettings,
+    base: &CollocationSettings,
+) -> Result<CollocationSettings, PlanError> {
+    let flat = flat.for_model(model)?;
+    let c = &flat.constraints;
+    let mut s = base.clone();
+    match c.q1_minus_fixed {
+        Some(q1) => {
+            let q2 = gait::surface_q2(model, q1)?;
+            s.constraints.step_length = Some(planner::problem::step_length(model, &[q1, q2]));
+            s.constraints.free_step = false;
+        }
+        None => s.constraints.free_step = true,
+    }
+    s.constraints.period_min = Some(c.period_min);
+    s.constraints.period_max = Some(c.period_max);
+    s.constraints.friction = c.friction;
+    s.constraints.ydd_margin = Some(c.ydd_margin);
+    s.constraints.swing_reversal = base.constraints.swing_reversal && model.has_swing_angle();
+    Ok(s)
+}
+
+/// The default retry settings of a flat sweep ([`retry_settings`] fills in
+/// each point's step and bounds): Hermite–Simpson on N = 40 intervals with
+/// the swing reversal (41) as meant, the setting under which collocation
+/// verifies the gaits the flat transcription misses (issue 20's points).
+pub fn default_retry() -> CollocationSettings {
+    let mut s = CollocationSettings {
+        intervals: 40,
+        ..Default::default()
+    };
+    s.constraints.swing_reversal = true;
+    s
+}
+
+/// A flat point's result `flat` (or its error) followed, when it did not
+/// verify, by a collocation plan with `retry` settings
+/// ([`retry_settings`]); the verified one is kept, else the flat one with
+/// the collocation outcome noted in [`PointResult::retried`].
+pub fn retry_by_collocation<M: Model>(
+    model: &M,
+    flat_settings: &PlanSettings,
+    retry: &CollocationSettings,
+    seed: Option<&Seed>,
+    flat: Result<PointResult, String>,
+) -> Result<PointResult, String> {
+    if flat.as_ref().is_ok_and(PointResult::verified) {
+        return flat;
+    }
+    let flat_outcome = match &flat {
+        Ok(r) => format!("flat: {}", r.outcome()),
+        Err(e) => format!("flat: error: {e}"),
+    };
+    let colloc = retry_settings(model, flat_settings, retry)
+        .map_err(|e| e.to_string())
+        .and_then(|s| run_point_collocation(model, &s, seed).map_err(|e| e.to_string()));
+    let (its, time) = flat
+        .as_ref()
+        .map_or((0, Duration::ZERO), |r| (r.iterations, r.time));
+    match (colloc, flat) {
+        (Ok(mut c), flat) if c.verified() => {
+            c.iterations += its;
+            c.time += time;
+            if let Ok(f) = flat {
+                c.stages = f.stages;
+            }
+            c.retried = Some(flat_outcome);
+            Ok(c)
+        }
+        (c, Ok(mut f)) => {
+            let how = match c {
+                Ok(c) => {
+                    f.iterations += c.iterations;
+                    f.time += c.time;
+                    c.outcome()
+                }
+                Err(e) => format!("error: {e}"),
+            };
+            f.retried = Some(format!("{flat_outcome}; collocation retry: {how}"));
+            Ok(f)
+        }
+        (Ok(c), Err(e)) => Err(format!("{e}; collocation retry: {}", c.outcome())),
+        (Err(ce), Err(e)) => Err(format!("{e}; collocation retry: error: {ce}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_retry_takes_the_flat_points_step_and_bounds() {
+        let m = models::Biped2::default();
+        let mut flat = PlanSettings::default();
+        flat.constraints.q1_minus_fixed = Some(-0.06);
+        flat.constraints.friction = Some(0.8);
+        let s = retry_settings(&m, &flat, &default_retry()).unwrap();
+        // biped2 with unit legs: the swing foot at impact is 2 |sin q1⁻| ahead.
+        let l = s.constraints.step_length.unwrap();
+        assert!((l - 2.0 * 0.06f64.sin()).abs() < 1e-12, "{l}");
+        assert!(!s.constraints.free_step);
+        // biped2 is nondimensional (τ = 1): the flat bounds as they are.
+        assert_eq!(s.constraints.period_min, Some(0.5));
+        assert_eq!(s.constraints.period_max, Some(3.0));
+        assert_eq!(s.constraints.friction, Some(0.8));
+        assert_eq!(s.constraints.ydd_margin, Some(0.02));
+        assert!(
+            s.constraints.swing_reversal,
+            "biped2 declares a swing angle"
+        );
+        assert_eq!(s.intervals, 40);
+        // A free step stays free; a model without a swing angle gets no (41).
+        flat.constraints.q1_minus_fixed = None;
+        assert!(
+            retry_settings(&m, &flat, &default_retry())
+                .unwrap()
+                .constraints
+                .free_step
+        );
+    }
+
+    /// Issue 20's point (ε, q1⁻) = (0.1, −0.06): the flat transcription ends
+    /// without a verified gait, the collocation retry (N = 40, swing
+    /// reversal) verifies one (≈ 4 s in all).
+    #[test]
+    fn a_failed_flat_point_is_replaced_by_a_verified_collocation_gait() {
+        let mut m = models::Biped2::default();
+        m.set_parameter("eps", 0.1).unwrap();
+        let mut flat = PlanSettings::default();
+        flat.constraints.q1_minus_fixed = Some(-0.06);
+        let first = run_point(&m, &flat, None).map_err(|e| e.to_string());
+        assert!(
+            first.as_ref().is_ok_and(|r| !r.verified()),
+            "the flat transcription verifies this point now: pick another"
+        );
+        let retry = default_retry();
+        let r = retry_by_collocation(&m, &flat, &retry, None, first.clone()).unwrap();
+        assert!(r.verified(), "{}", r.outcome());
+        assert!(r.last_collocation().is_some() && !r.stages.is_empty());
+        let how = r.retried.clone().unwrap();
+        assert!(how.starts_with("flat: stage 4 "), "{how}");
+        let none = crate::stability::RowFigures::none("-");
+        let row = crate::Row::new(0, vec![], String::new(), &r, none.clone());
+        assert_eq!(row.transcription, "collocation retry");
+        assert!(row.verified);
+        assert!(
+            (row.step_length - 2.0 * 0.06f64.sin()).abs() < 1e-5,
+            "{}",
+            row.step_length
+        );
+        // A retry that fails too keeps the flat result, saying how both ended.
+        let mut short = retry.clone();
+        short.solver.max_iter = 2;
+        short.max_intervals = short.intervals;
+        let r = retry_by_collocation(&m, &flat, &short, None, first).unwrap();
+        assert!(!r.verified() && r.last_collocation().is_none());
+        let row = crate::Row::new(0, vec![], String::new(), &r, none);
+        assert_eq!(row.transcription, "flat");
+        assert!(
+            row.failure.starts_with("flat: stage 4 ")
+                && row.failure.contains("; collocation retry: "),
+            "{}",
+            row.failure
+        );
+    }
 }

@@ -75,8 +75,14 @@ pub struct Row {
     pub seed_from: Option<usize>,
     /// The point's folder relative to the sweep folder.
     pub dir: String,
-    /// The first failed check of the final stage (empty if verified).
+    /// The first failed check of the final stage (empty if verified); after
+    /// a failed collocation retry, how both transcriptions ended.
     pub failure: String,
+    /// Which transcription the row's gait is from: `flat`, `collocation`,
+    /// or `collocation retry` (the flat transcription did not verify the
+    /// point, collocation did: see [`crate::point::retry_by_collocation`]).
+    #[serde(default)]
+    pub transcription: String,
 }
 
 impl Row {
@@ -122,9 +128,13 @@ impl Row {
             start: r.start,
             seed_from: r.seed_from,
             dir,
-            failure: last
-                .and_then(|s| s.verification.failures.first().cloned())
-                .unwrap_or_default(),
+            failure: match &r.retried {
+                Some(how) => how.clone(),
+                None => last
+                    .and_then(|s| s.verification.failures.first().cloned())
+                    .unwrap_or_default(),
+            },
+            transcription: "flat".into(),
         }
     }
 
@@ -164,6 +174,11 @@ impl Row {
             seed_from: r.seed_from,
             dir,
             failure: c.verification.failures.first().cloned().unwrap_or_default(),
+            transcription: if r.retried.is_some() {
+                "collocation retry".into()
+            } else {
+                "collocation".into()
+            },
         }
     }
 
@@ -191,11 +206,12 @@ impl Row {
             seed_from: None,
             dir,
             failure: message.to_string(),
+            transcription: String::new(),
         }
     }
 
     /// The columns after the varied names.
-    pub const COLUMNS: [&'static str; 19] = [
+    pub const COLUMNS: [&'static str; 20] = [
         "status",
         "verified",
         "converged",
@@ -215,6 +231,7 @@ impl Row {
         "seed_from",
         "dir",
         "failure",
+        "transcription",
     ];
 
     /// The CSV fields (values first, then [`Row::COLUMNS`]).
@@ -240,6 +257,7 @@ impl Row {
             self.seed_from.map_or(String::new(), |k| k.to_string()),
             self.dir.clone(),
             self.failure.clone(),
+            self.transcription.clone(),
         ]);
         v
     }

@@ -99,7 +99,13 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
     ) -> Result<point::PointResult, String> {
         match &self.spec.collocation {
             Some(c) => point::run_point_collocation(model, c, seed).map_err(|e| e.to_string()),
-            None => point::run_point(model, settings, seed).map_err(|e| e.to_string()),
+            None => {
+                let flat = point::run_point(model, settings, seed).map_err(|e| e.to_string());
+                match &self.spec.retry {
+                    Some(retry) => point::retry_by_collocation(model, settings, retry, seed, flat),
+                    None => flat,
+                }
+            }
         }
     }
 

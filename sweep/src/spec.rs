@@ -34,6 +34,12 @@ pub struct Spec {
     /// Only model parameters are varied then.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub collocation: Option<planner::collocation::CollocationSettings>,
+    /// A flat sweep's retry: a point the flat transcription does not verify
+    /// is planned again by collocation with these settings (each point's
+    /// step and bounds filled in by [`crate::point::retry_settings`]) before
+    /// it is reported; `None`: no retry.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retry: Option<planner::collocation::CollocationSettings>,
 }
 
 /// FNV-1a, 64 bit (a stable fingerprint; not for security).
@@ -103,6 +109,7 @@ impl Spec {
             targets,
             chain: (chain != last).then_some(chain),
             collocation: None,
+            retry: None,
         };
         for k in 0..spec.grid.len() {
             spec.point(&model, k)?;
@@ -171,6 +178,28 @@ impl Spec {
             reason: e.to_string(),
         })?;
         self.collocation = Some(settings);
+        self.retry = None;
+        Ok(self)
+    }
+
+    /// `self` (a flat sweep) with its failed points retried by collocation
+    /// with `settings` ([`crate::point::retry_by_collocation`]); `None`: no
+    /// retry. A collocation sweep has none.
+    pub fn with_retry(
+        mut self,
+        settings: Option<planner::collocation::CollocationSettings>,
+    ) -> Result<Self, SweepError> {
+        if let Some(s) = &settings {
+            s.validate().map_err(|e| SweepError::Settings {
+                at: "collocation retry settings".into(),
+                reason: e.to_string(),
+            })?;
+        }
+        self.retry = if self.collocation.is_some() {
+            None
+        } else {
+            settings
+        };
         Ok(self)
     }
 

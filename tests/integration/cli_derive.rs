@@ -96,9 +96,15 @@ fn the_flatness_class_is_printed_for_every_model() {
     assert!(tail.contains("flat output y1 = φ = q1 + eps*q2"), "{tail}");
     let (ok, out, _) = run(&["derive", "models/torso_counterweight.model", "--flatness"]);
     assert!(ok);
-    assert!(out.starts_with("torso_counterweight: in the checked class"), "{out}");
+    assert!(
+        out.starts_with("torso_counterweight: in the checked class"),
+        "{out}"
+    );
     assert!(out.contains("flat output (y1, y2) = (q1 + "), "{out}");
-    assert!(out.contains(", q3)") && out.contains("fix (q1, q2)"), "{out}");
+    assert!(
+        out.contains(", q3)") && out.contains("fix (q1, q2)"),
+        "{out}"
+    );
     let (ok, out, _) = run(&["derive", "models/torso_offset.model", "--flatness"]);
     assert!(ok);
     assert!(

@@ -7,8 +7,10 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 /// Settings that make a point cheap: the results are not verified gaits,
-/// but they are deterministic, which is what these tests check.
-const FAST: [&str; 8] = [
+/// but they are deterministic, which is what these tests check (and no
+/// collocation retry of the unverified points).
+const FAST: [&str; 9] = [
+    "--no-retry",
     "--set",
     "max_iter=12",
     "--set",
@@ -79,7 +81,7 @@ fn tiny_sweep_writes_rows_points_and_maps_and_resumes() {
     let head = csv.lines().next().unwrap();
     assert!(head.starts_with("eps,status,verified,converged,objective,T,step_length,min_h,back_swing,required_friction,"), "{head}");
     assert!(
-        head.ends_with("iterations,time_s,open_loop_rho,tracking_rho,stability_note,start,seed_from,dir,failure"),
+        head.ends_with("iterations,time_s,open_loop_rho,tracking_rho,stability_note,start,seed_from,dir,failure,transcription"),
         "{head}"
     );
     let first = rows(&out);

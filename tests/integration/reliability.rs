@@ -351,7 +351,14 @@ fn too_many_jobs_are_clamped_with_a_warning() {
     let dir = tempfile::tempdir().unwrap();
     let (c, err) = bounded(
         flatwalk()
-            .args(["sweep", "--vary", "eps=0.06:0.07:2", "--jobs", "100000"])
+            .args([
+                "sweep",
+                "--vary",
+                "eps=0.06:0.07:2",
+                "--jobs",
+                "100000",
+                "--no-retry",
+            ])
             .args(["--set", "max_iter=12", "--set", "polish_iter=0"])
             .args(["--set", "grid=16", "--set", "verify.factor=10", "--out"])
             .arg(dir.path().join("s")),

@@ -261,11 +261,11 @@ fn the_output_found_satisfies_its_defining_identities_numerically() {
             let q2: Vec<Dual2_64> = (0..n).map(|i| Dual2_64::new(q[i], dq[i], 0.0)).collect();
             let along = d.arena.eval::<Dual2_64>(phi, &env(m, &q2)).unwrap();
             let mut ydd = along.v2;
-            for j in 0..n {
+            for (j, &a) in ddq.iter().enumerate().take(n) {
                 let qd: Vec<Dual64> = (0..n)
                     .map(|i| Dual64::new(q[i], if i == j { 1.0 } else { 0.0 }))
                     .collect();
-                ydd += d.arena.eval::<Dual64>(phi, &env(m, &qd)).unwrap().eps * ddq[j];
+                ydd += d.arena.eval::<Dual64>(phi, &env(m, &qd)).unwrap().eps * a;
             }
             let want = -dv / dm[u * n + u];
             assert!(

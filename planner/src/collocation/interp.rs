@@ -110,7 +110,11 @@ fn quintic<D: Scalar>(c: &[f64; 6], s: D, h: f64) -> [D; 3] {
 
 impl Interpolant {
     /// From a decision vector; `None` if a point's mass matrix is singular.
+    /// `None` too if `x` is not of `layout`'s size.
     pub fn new<M: Model>(model: &M, layout: Layout, x: &[f64]) -> Option<Self> {
+        if x.len() != layout.n_vars() {
+            return None;
+        }
         let n = layout.dof;
         let mut pts = Vec::new();
         for p in 0..layout.points() {

@@ -299,7 +299,11 @@ pub fn plan_from<M: Model>(
                 break;
             };
             let (iterations, time, refinements) = (r.iterations, r.solve_time, r.refinements);
+            // The start of the next stage is on the grid it is solved on,
+            // whether or not this refined solve converges.
             layout = finer;
+            x = xr.clone();
+            warm = None;
             // The carried solution is a converged point of the coarser grid:
             // start the barrier small (as from a warm start), or the solver's
             // first iterations leave it for another local optimum.
