@@ -116,9 +116,13 @@ pub fn table(results: &[StageResult]) -> String {
     render(&COLUMNS, &rows)
 }
 
-/// The collocation transcription's stage table.
+/// The collocation transcription's stage table: `re-sim` and `periodic`
+/// are the verified re-simulation (every interval from its planned start;
+/// the last one through the impact map), `open loop` the whole step
+/// replayed from the start state under the planned inputs (a measure of
+/// its open-loop instability, not a check).
 pub fn collocation_table(plan: &CollocationPlan) -> String {
-    const COLUMNS: [Column; 10] = [
+    const COLUMNS: [Column; 11] = [
         ("stage", 24, Fmt::Left),
         ("status", 24, Fmt::Left),
         ("N", 4, Fmt::Right),
@@ -127,8 +131,9 @@ pub fn collocation_table(plan: &CollocationPlan) -> String {
         ("objective", 12, Fmt::Exp(5)),
         ("T", 7, Fmt::Fixed(4)),
         ("L", 7, Fmt::Fixed(4)),
-        ("sim dev", 9, Fmt::Exp(2)),
+        ("re-sim", 9, Fmt::Exp(2)),
         ("periodic", 9, Fmt::Exp(2)),
+        ("open loop", 10, Fmt::Exp(2)),
     ];
     let rows: Vec<(Vec<Cell>, String)> = plan
         .stages
@@ -145,8 +150,9 @@ pub fn collocation_table(plan: &CollocationPlan) -> String {
                     Cell::Num(r.objective),
                     Cell::Num(v.metrics.period),
                     Cell::Num(v.metrics.step_length),
+                    Cell::Num(v.shooting.max_deviation),
+                    Cell::Num(v.shooting.periodicity_error),
                     Cell::Num(v.sim.max_deviation),
-                    Cell::Num(v.sim.periodicity_error),
                 ],
                 verdict(r.feasible(), v.passed, &v.failures),
             )

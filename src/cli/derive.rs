@@ -33,7 +33,7 @@ impl From<FormatArg> for Format {
 /// Arguments of `flatwalk derive`.
 #[derive(Debug, clap::Args)]
 pub struct DeriveArgs {
-    /// A `.model` file, or the name of an embedded model (`biped2`, `compass`).
+    /// A `.model` file, or the name of a shipped model (`biped2`, `kneed_biped`, … every file of `models/`).
     pub model: PathBuf,
     /// Output format.
     #[arg(long, value_enum, default_value_t = FormatArg::Text)]
@@ -82,12 +82,10 @@ pub fn apply_sets(src: &str, sets: &[(String, f64)]) -> Result<String, CliError>
 /// Run the subcommand.
 pub fn run(args: &DeriveArgs) -> Result<Outcome, CliError> {
     let path = &args.model;
-    // A bare name of an embedded model (`biped2`, `compass`) works from anywhere.
-    let embedded = match path.to_str() {
-        Some("biped2") => Some(("biped2", model_dsl::BIPED2_SOURCE)),
-        Some("compass") => Some(("compass", model_dsl::COMPASS_SOURCE)),
-        _ => None,
-    };
+    // A bare name of a shipped model (`biped2`, `kneed_biped`) works from anywhere.
+    let embedded = path
+        .to_str()
+        .and_then(|n| Some((n, super::walker::shipped_source(n)?)));
     let sets = super::plan::parse_sets(&args.set)?;
     let mut d = match embedded {
         Some((name, src)) if !path.exists() => {

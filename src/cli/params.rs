@@ -26,14 +26,7 @@ impl Source {
 
     /// The source of an embedded (compiled) model by name.
     pub fn embedded(name: &str) -> Option<Self> {
-        let text = match name {
-            "biped2" => model_dsl::BIPED2_SOURCE,
-            "compass" => model_dsl::COMPASS_SOURCE,
-            "biped2_dim" => include_str!("../../models/biped2_dim.model"),
-            "simplest_walker" => include_str!("../../models/simplest_walker.model"),
-            "compass_slope" => include_str!("../../models/compass_slope.model"),
-            _ => return None,
-        };
+        let text = super::walker::shipped_source(name)?;
         Some(Self {
             file: format!("{name}.model"),
             text: text.to_string(),

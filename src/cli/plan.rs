@@ -27,8 +27,10 @@ pub enum TranscriptionArg {
 /// Arguments of `flatwalk plan`.
 #[derive(Debug, clap::Args)]
 pub struct PlanArgs {
-    /// A `.model` file, or a built-in model (biped2, biped2_dim, compass,
-    /// simplest_walker, compass_slope: compiled); default: the compiled biped2.
+    /// A `.model` file, or the name of a shipped model (every file of
+    /// `models/`; biped2, biped2_dim, compass, simplest_walker and
+    /// compass_slope compiled, the others interpreted from the embedded
+    /// source); default: the compiled biped2.
     #[arg(long, value_name = "FILE.model|NAME")]
     pub model: Option<PathBuf>,
     /// Override a model parameter (repeatable; after the config's `[model]` table).
@@ -109,11 +111,12 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
             let mut loaded = super::walker::load(path)?;
             let src = super::walker::source(path, &loaded)?;
             let name = path.display().to_string();
+            let how = format!("built-in, {}", super::walker::kind(&loaded));
             crate::with_model!(&mut loaded, m => {
                 set_params(m, &params)?;
                 src.check(&params)?;
                 let r = gaitfile::model_ref(&*m, ModelSource::Builtin { name }, &src);
-                run_model(&*m, r, "built-in, compiled", asked, &config, &args.out)
+                run_model(&*m, r, &how, asked, &config, &args.out)
             })
         }
         Some(path) => {

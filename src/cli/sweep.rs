@@ -20,7 +20,7 @@ pub struct SweepArgs {
     /// `merge DIR… --out DIR`: merge the folders of a sharded sweep.
     #[command(subcommand)]
     pub command: Option<SweepCommand>,
-    /// Model file (default: the embedded biped2).
+    /// Model file, or the name of a shipped model (default: the embedded biped2).
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
     /// Plan settings (TOML), the base of every point.
@@ -152,15 +152,7 @@ pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
         ),
         Some(p) => {
             let src = super::walker::source(p, &loaded)?;
-            let source = match &loaded {
-                super::walker::Loaded::File(_) => planner::ModelSource::File {
-                    path: p.display().to_string(),
-                },
-                _ => planner::ModelSource::Builtin {
-                    name: p.display().to_string(),
-                },
-            };
-            (src, source)
+            (src, super::walker::model_source(p))
         }
     };
     crate::with_model!(&mut loaded, m => {

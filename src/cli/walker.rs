@@ -42,16 +42,69 @@ macro_rules! with_model {
     };
 }
 
-/// The names `load` knows without a file.
-pub const EMBEDDED: &str = "biped2, biped2_dim, compass, simplest_walker, compass_slope";
+/// Every model file shipped in `models/`, by name, as compiled into this
+/// binary: a command given one of these names (and no file of that name)
+/// needs no file on disk.
+pub const SHIPPED: [(&str, &str); 13] = [
+    ("biped2", model_dsl::BIPED2_SOURCE),
+    ("biped2_dim", include_str!("../../models/biped2_dim.model")),
+    ("compass", model_dsl::COMPASS_SOURCE),
+    (
+        "simplest_walker",
+        include_str!("../../models/simplest_walker.model"),
+    ),
+    (
+        "compass_slope",
+        include_str!("../../models/compass_slope.model"),
+    ),
+    (
+        "torso_biped",
+        include_str!("../../models/torso_biped.model"),
+    ),
+    (
+        "kneed_biped",
+        include_str!("../../models/kneed_biped.model"),
+    ),
+    ("acrobot", include_str!("../../models/acrobot.model")),
+    (
+        "counterweight_biped",
+        include_str!("../../models/counterweight_biped.model"),
+    ),
+    (
+        "spring_compass",
+        include_str!("../../models/spring_compass.model"),
+    ),
+    ("hipmass", include_str!("../../models/hipmass.model")),
+    (
+        "torso_counterweight",
+        include_str!("../../models/torso_counterweight.model"),
+    ),
+    (
+        "torso_offset",
+        include_str!("../../models/torso_offset.model"),
+    ),
+];
+
+/// The names `load` knows without a file (every shipped model).
+pub const EMBEDDED: &str = "biped2, biped2_dim, compass, simplest_walker, compass_slope, \
+    torso_biped, kneed_biped, acrobot, counterweight_biped, spring_compass, hipmass, \
+    torso_counterweight, torso_offset";
+
+/// The text of the shipped model `name` ([`SHIPPED`]).
+pub fn shipped_source(name: &str) -> Option<&'static str> {
+    SHIPPED.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
 
 /// Whether `arg` is one of the built-in names ([`EMBEDDED`]).
 pub fn is_builtin(arg: &Path) -> bool {
-    arg.to_str()
-        .is_some_and(|n| EMBEDDED.split(", ").any(|b| b == n))
+    arg.to_str().and_then(shipped_source).is_some()
 }
 
-/// The compiled model of a built-in name.
+/// The model of a built-in name: compiled (`biped2`, `biped2_dim`,
+/// `compass`, `simplest_walker`, `compass_slope`: the ones the commands are
+/// instantiated for), else its embedded source through the interpreter
+/// (the same equations: `tests/integration/model_invariants.rs` compares
+/// the two to 1e-12).
 pub fn builtin(name: &str) -> Option<Loaded> {
     match name {
         "biped2" => Some(Loaded::Biped2(Default::default())),
@@ -59,16 +112,52 @@ pub fn builtin(name: &str) -> Option<Loaded> {
         "compass" => Some(Loaded::Compass(Default::default())),
         "simplest_walker" => Some(Loaded::SimplestWalker(Default::default())),
         "compass_slope" => Some(Loaded::CompassSlope(Default::default())),
-        _ => None,
+        _ => {
+            let text = shipped_source(name)?;
+            let m = model_dsl::Interpreted::from_source(&format!("{name}.model"), text).ok()?;
+            Some(Loaded::File(Box::new(m)))
+        }
+    }
+}
+
+/// How a loaded model is evaluated (for the command's first line).
+pub fn kind(loaded: &Loaded) -> &'static str {
+    match loaded {
+        Loaded::File(_) => "interpreted",
+        _ => "compiled",
+    }
+}
+
+/// Where a gait's model comes from: a built-in name (no file of that name)
+/// or a file.
+pub fn model_source(arg: &Path) -> planner::ModelSource {
+    if !arg.exists() && is_builtin(arg) {
+        planner::ModelSource::Builtin {
+            name: arg.display().to_string(),
+        }
+    } else {
+        planner::ModelSource::File {
+            path: arg.display().to_string(),
+        }
     }
 }
 
 /// A compiled model by name, else a `.model` file (interpreted).
 pub fn load(arg: &Path) -> Result<Loaded, CliError> {
-    let by_name = arg.to_str().and_then(builtin);
+    let by_name = if arg.exists() {
+        None
+    } else {
+        arg.to_str().and_then(builtin)
+    };
     match by_name {
-        Some(m) if !arg.exists() => Ok(m),
-        _ => {
+        Some(Loaded::File(m)) if !m.has_contact() => {
+            let e = model_dsl::runtime::ModelError::NoContact {
+                model: m.name().to_string(),
+            };
+            Err(CliError::Failed(format!("{}: {e}", arg.display())))
+        }
+        Some(m) => Ok(m),
+        None => {
             if !arg.exists() {
                 return Err(CliError::Failed(format!(
                     "{}: no such file (and not one of the built-in models {EMBEDDED})",
@@ -92,7 +181,11 @@ pub fn load(arg: &Path) -> Result<Loaded, CliError> {
 /// The source of a loaded model (to check `--set` values by its own rules).
 pub fn source(arg: &Path, loaded: &Loaded) -> Result<Source, CliError> {
     let name = match loaded {
-        Loaded::File(_) => return Source::file(arg),
+        Loaded::File(_) if arg.exists() || !is_builtin(arg) => return Source::file(arg),
+        Loaded::File(_) => {
+            return Source::embedded(&arg.display().to_string())
+                .ok_or_else(|| CliError::Failed(format!("no source for `{}`", arg.display())));
+        }
         Loaded::Biped2(_) => "biped2",
         Loaded::Biped2Dim(_) => "biped2_dim",
         Loaded::Compass(_) => "compass",

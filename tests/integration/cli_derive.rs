@@ -117,3 +117,48 @@ fn the_flatness_class_is_printed_for_every_model() {
     assert_eq!(v["flatness"]["in_class"], false);
     assert_eq!(v["flatness"]["reason"], "diagonal_not_constant");
 }
+
+/// Every file of `models/` is a built-in name of every command: `derive
+/// NAME` works from a folder without model files, and `plan --model NAME`
+/// reaches the model (a model without a contact point is refused by its
+/// reason, not as a missing file).
+#[test]
+fn every_shipped_model_is_a_built_in_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    let mut names: Vec<String> = std::fs::read_dir(&models)
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == "model").then(|| p.file_stem().unwrap().to_string_lossy().into())
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() >= 13, "{names:?}");
+    for name in &names {
+        let o = Command::new(env!("CARGO_BIN_EXE_flatwalk"))
+            .current_dir(dir.path())
+            .args(["derive", name, "--flatness"])
+            .output()
+            .unwrap();
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success() && out.starts_with(&format!("{name}: ")),
+            "derive {name}: {out}{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    // `plan` on a name: a bad setting stops it before any solve, after the
+    // model has been found (the error names the setting, not a file).
+    for name in ["kneed_biped", "torso_counterweight", "acrobot"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_flatwalk"))
+            .current_dir(dir.path())
+            .args(["plan", "--model", name, "--set", "no_such_parameter=1"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{name}");
+        assert!(!err.contains("cannot read model file"), "{name}: {err}");
+        assert!(!err.contains("no such file"), "{name}: {err}");
+    }
+}
