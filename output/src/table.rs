@@ -61,6 +61,15 @@ fn render(columns: &[Column], rows: &[(Vec<Cell>, String)]) -> String {
     t
 }
 
+/// Solve time per solver iteration in milliseconds (NaN when there were none).
+fn ms_per_iteration(t: std::time::Duration, iterations: usize) -> f64 {
+    if iterations == 0 {
+        f64::NAN
+    } else {
+        1e3 * t.as_secs_f64() / iterations as f64
+    }
+}
+
 /// What a stage's verification says, in one phrase.
 fn verdict(feasible: bool, passed: bool, failures: &[String]) -> String {
     if feasible {
@@ -74,11 +83,12 @@ fn verdict(feasible: bool, passed: bool, failures: &[String]) -> String {
 
 /// The flat transcription's stage table.
 pub fn table(results: &[StageResult]) -> String {
-    const COLUMNS: [Column; 11] = [
+    const COLUMNS: [Column; 12] = [
         ("stage", 18, Fmt::Left),
         ("status", 24, Fmt::Left),
         ("iter", 5, Fmt::Right),
         ("time[s]", 8, Fmt::Fixed(3)),
+        ("ms/it", 6, Fmt::Fixed(2)),
         ("objective", 11, Fmt::Exp(5)),
         ("T", 6, Fmt::Fixed(3)),
         ("L", 6, Fmt::Fixed(3)),
@@ -97,6 +107,7 @@ pub fn table(results: &[StageResult]) -> String {
                     Cell::Text(format!("{:?}", r.status)),
                     Cell::Text(r.iterations.to_string()),
                     Cell::Num(r.solve_time.as_secs_f64()),
+                    Cell::Num(ms_per_iteration(r.solve_time, r.iterations)),
                     Cell::Num(r.objective),
                     Cell::Num(m.period),
                     Cell::Num(m.step_length),
@@ -122,12 +133,13 @@ pub fn table(results: &[StageResult]) -> String {
 /// replayed from the start state under the planned inputs (a measure of
 /// its open-loop instability, not a check).
 pub fn collocation_table(plan: &CollocationPlan) -> String {
-    const COLUMNS: [Column; 11] = [
+    const COLUMNS: [Column; 12] = [
         ("stage", 24, Fmt::Left),
         ("status", 24, Fmt::Left),
         ("N", 4, Fmt::Right),
         ("iter", 5, Fmt::Right),
         ("time[s]", 8, Fmt::Fixed(3)),
+        ("ms/it", 6, Fmt::Fixed(2)),
         ("objective", 12, Fmt::Exp(5)),
         ("T", 7, Fmt::Fixed(4)),
         ("L", 7, Fmt::Fixed(4)),
@@ -147,6 +159,7 @@ pub fn collocation_table(plan: &CollocationPlan) -> String {
                     Cell::Text(r.layout.intervals.to_string()),
                     Cell::Text(r.iterations.to_string()),
                     Cell::Num(r.solve_time.as_secs_f64()),
+                    Cell::Num(ms_per_iteration(r.solve_time, r.iterations)),
                     Cell::Num(r.objective),
                     Cell::Num(v.metrics.period),
                     Cell::Num(v.metrics.step_length),

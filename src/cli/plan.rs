@@ -360,7 +360,7 @@ fn run_flat<M: Model + Sync>(
         settings.verify.factor,
         settings.stages.objective
     );
-    outln!("{}", describe_defaults(settings));
+    outln!("{}", describe_defaults(model, settings));
     outln!(
         "  units: times of [guess] and [constraints] in {} (resolved above), (40) as a fraction of the flat inverse's domain |ydd| < {:.6}",
         match tau {
@@ -433,6 +433,13 @@ fn run_flat<M: Model + Sync>(
     );
     staged.commit("plan")?;
     let last_verified = results.last().is_some_and(|r| r.feasible());
+    if !results.last().is_some_and(|r| r.verification.passed) {
+        super::term::note(
+            "the flat transcription did not verify the final stage: the same command with \
+             `--transcription collocation` plans this model by collocation (another local \
+             method on the same rows; `flatwalk sweep` retries its failed points that way)",
+        );
+    }
     Ok(if last_verified {
         Outcome::Done
     } else {
@@ -460,13 +467,17 @@ fn time_limit(key: &str, seconds: f64) -> String {
     )
 }
 
-fn describe_defaults(settings: &PlanSettings) -> String {
+fn describe_defaults<M: Model>(model: &M, settings: &PlanSettings) -> String {
     let s = &settings.constraints;
     let step = match (s.q1_minus_fixed, s.speed) {
-        (Some(q), _) => format!(
-            "step length fixed by q1- = {q} (L = {:.4})",
-            2.0 * q.sin().abs()
-        ),
+        // The step from the contact point on the switching surface at q1-.
+        (Some(q), _) => match planner::gait::surface_q2(model, q) {
+            Ok(q2) => format!(
+                "step length fixed by q1- = {q} (L = {:.4}, the contact point's distance ahead at impact)",
+                planner::problem::step_length(model, &[q, q2])
+            ),
+            Err(e) => format!("step length fixed by q1- = {q} (no impact pose there: {e})"),
+        },
         (None, Some(v)) => format!("average speed fixed at {v}"),
         (None, None) => {
             "step length and speed free (the energy objective then prefers short steps)".into()
