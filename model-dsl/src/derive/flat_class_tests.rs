@@ -299,3 +299,96 @@ fn torso_counterweight_has_the_stated_mass_matrix_and_the_offset_torso_breaks_it
     let d11_q3 = off.mass_matrix(&q)[0].eps;
     assert!(d11_q3.abs() > 0.1, "{d11_q3}");
 }
+
+/// The numerical flat inverse of the class (`flat_inverse.rs`): state → flat jet → state
+/// to 1e-10 at random states of the domain, for two and three coordinates, and its
+/// implicit-function Jacobian against central differences of the inverse.
+#[test]
+fn the_flat_inverse_round_trips_random_states_and_its_jacobian_is_the_ift() {
+    use super::flat_inverse::FlatMap;
+    for stem in [
+        "biped2",
+        "counterweight_biped",
+        "hipmass",
+        "torso_counterweight",
+    ] {
+        let src = shipped().into_iter().find(|(s, _)| s == stem).unwrap().1;
+        let model = Interpreted::from_source(&format!("{stem}.model"), &src).unwrap();
+        let mut d = model.derivation().clone();
+        let class = d.flat_class();
+        let f = class.output().unwrap();
+        let map = FlatMap::new(&d.arena, &d.mechanism, f);
+        let n = d.mechanism.coords.len();
+        let mut seed = 11 + n as u64;
+        let mut worst = 0.0f64;
+        for trial in 0..40 {
+            // Inside the domain: the stance angle within ±1 rad of upright (|ÿ1| below its
+            // maximum at ±π/2), the rest anywhere.
+            let q: Vec<f64> = (0..n)
+                .map(|i| {
+                    let r = lcg(&mut seed);
+                    if i == f.unactuated { r * 0.66 } else { r * 2.0 }
+                })
+                .collect();
+            let dq: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
+            let jet = map.forward(&q, &dq).unwrap();
+            // Start 0.05 rad off in every coordinate (a neighbouring sample).
+            let start: Vec<f64> = q.iter().map(|v| v + 0.05).collect();
+            let (q2, dq2) = map
+                .inverse(&jet, &start)
+                .unwrap_or_else(|e| panic!("{stem} {trial}: {e}"));
+            for i in 0..n {
+                let e = (q2[i] - q[i]).abs().max((dq2[i] - dq[i]).abs());
+                worst = worst.max(e);
+                assert!(e < 1e-10, "{stem} {trial} coordinate {i}: {e:e}");
+            }
+            // ∂(q_u, q_j)/∂(y1, ÿ1) = J⁻¹, against central differences of the inverse.
+            if trial < 5 {
+                let jac = map.jacobian(&q).unwrap();
+                let h = 1e-6;
+                for (c, slot) in [(0usize, 0usize), (1, 2)] {
+                    let mut plus = jet.clone();
+                    let mut minus = jet.clone();
+                    plus.y1[slot] += h;
+                    minus.y1[slot] -= h;
+                    let a = map.inverse(&plus, &q).unwrap().0;
+                    let b = map.inverse(&minus, &q).unwrap().0;
+                    for (r, k) in [(0usize, f.unactuated), (1, f.pair)] {
+                        let fd = (a[k] - b[k]) / (2.0 * h);
+                        let want = jac[r * 2 + c];
+                        assert!(
+                            (fd - want).abs() < 1e-6 * (1.0 + want.abs()),
+                            "{stem}: ∂q{k}/∂y[{slot}] = {fd} by differences, {want} by the IFT"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(worst < 1e-10, "{stem}: {worst:e}");
+    }
+    // Outside the domain (biped2: |ÿ1| = |sin q1| > 1 has no q1) the inverse says why.
+    let src = shipped()
+        .into_iter()
+        .find(|(s, _)| s == "biped2")
+        .unwrap()
+        .1;
+    let model = Interpreted::from_source("biped2.model", &src).unwrap();
+    let mut d = model.derivation().clone();
+    let class = d.flat_class();
+    let map = FlatMap::new(&d.arena, &d.mechanism, class.output().unwrap());
+    let jet = super::flat_inverse::FlatJet {
+        y1: [0.1, 0.0, 1.2, 0.0],
+        others: vec![],
+    };
+    let e = map.inverse(&jet, &[0.1, 3.0]).unwrap_err();
+    assert!(
+        e.contains("did not converge") || e.contains("singular"),
+        "{e}"
+    );
+    // A state of the wrong length is an error, not a panic.
+    assert!(
+        map.forward(&[0.1], &[0.0])
+            .unwrap_err()
+            .contains("2 coordinates")
+    );
+}
