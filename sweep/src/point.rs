@@ -481,26 +481,27 @@ mod tests {
         );
     }
 
-    /// Issue 20's point (ε, q1⁻) = (0.1, −0.06): the flat transcription ends
-    /// without a verified gait, the collocation retry (N = 40, swing
-    /// reversal) verifies one (≈ 4 s in all).
+    /// A flat plan cut short (3 iterations a stage: not verified) at (ε, q1⁻) =
+    /// (0.1, −0.06) is replaced by the collocation retry's verified gait (N = 40,
+    /// swing reversal; ≈ 4 s in all). (Issue 20's points themselves, (0.1, −0.06) and
+    /// (0.05, −0.06), verify by the flat transcription since its mid-step pin is
+    /// stated on the contact point.)
     #[test]
     fn a_failed_flat_point_is_replaced_by_a_verified_collocation_gait() {
         let mut m = models::Biped2::default();
         m.set_parameter("eps", 0.1).unwrap();
         let mut flat = PlanSettings::default();
         flat.constraints.q1_minus_fixed = Some(-0.06);
+        flat.solver.max_iter = 3;
+        flat.solver.polish_iter = 0;
         let first = run_point(&m, &flat, None).map_err(|e| e.to_string());
-        assert!(
-            first.as_ref().is_ok_and(|r| !r.verified()),
-            "the flat transcription verifies this point now: pick another"
-        );
+        assert!(first.as_ref().is_ok_and(|r| !r.verified()));
         let retry = default_retry();
         let r = retry_by_collocation(&m, &flat, &retry, None, first.clone()).unwrap();
         assert!(r.verified(), "{}", r.outcome());
         assert!(r.last_collocation().is_some() && !r.stages.is_empty());
         let how = r.retried.clone().unwrap();
-        assert!(how.starts_with("flat: stage 4 "), "{how}");
+        assert!(how.starts_with("flat: stage "), "{how}");
         let none = crate::stability::RowFigures::none("-");
         let row = crate::Row::new(0, vec![], String::new(), &r, none.clone());
         assert_eq!(row.transcription, "collocation retry");
@@ -519,7 +520,7 @@ mod tests {
         let row = crate::Row::new(0, vec![], String::new(), &r, none);
         assert_eq!(row.transcription, "flat");
         assert!(
-            row.failure.starts_with("flat: stage 4 ")
+            row.failure.starts_with("flat: stage ")
                 && row.failure.contains("; collocation retry: "),
             "{}",
             row.failure
