@@ -313,6 +313,25 @@ impl<'a, M: Model> CollocationNlp<'a, M> {
         Ok((out, obj))
     }
 
+    /// Whether every row and the objective term of block `b` is a sum of
+    /// functions of one point's variables each (with coefficients of the time
+    /// variables only), so that the second derivative in two variables of
+    /// different points is zero: the defects (linear in each point's `f`),
+    /// `joint_limit_between` (linear in each node's `q, q̇, q̈`), the periodicity
+    /// (`z_0 − Δ(z_N)`) and the Simpson objective are; the input-rate term
+    /// (`(u_a − u_m)²` couples points) and the cost of transport over a free step
+    /// (divided by the last point's step) are not.
+    fn point_separable(&self, b: &Block) -> bool {
+        match b.loc {
+            Loc::Interval(_) => {
+                self.settings.input_rate == 0.0
+                    && !(self.settings.objective == CollocationObjective::CostOfTransport
+                        && self.settings.constraints.free_step)
+            }
+            Loc::Boundary | Loc::Point(_) | Loc::Global => true,
+        }
+    }
+
     fn local<D: Scalar>(b: &Block, x: &[f64]) -> Vec<D> {
         b.vars.iter().map(|&v| D::from(x[v])).collect()
     }
@@ -451,9 +470,22 @@ impl<M: Model> Nlp for CollocationNlp<'_, M> {
                 continue;
             }
             let mut xd: Vec<HyperDual64> = Self::local(b, x);
+            let separable = self.point_separable(b);
+            let (head, width) = (self.layout.head(), self.layout.width());
+            let point_of = |a: usize| (a >= head).then(|| (a - head) / width);
             let mut k = 0;
             for a in 0..b.vars.len() {
                 for c in 0..=a {
+                    // Two variables of different points: a structural zero of a
+                    // point-separable block (see `point_separable`); skip its
+                    // evaluation (the entry stays 0).
+                    if separable
+                        && let (Some(pa), Some(pc)) = (point_of(a), point_of(c))
+                        && pa != pc
+                    {
+                        k += 1;
+                        continue;
+                    }
                     xd[a].eps1 = 1.0;
                     xd[c].eps2 = 1.0;
                     let (v, o) = self.eval_block(b, &xd).map_err(err)?;
@@ -486,13 +518,36 @@ mod tests {
         derivatives_match(true);
     }
 
+    /// The Hessian's skipped cross-point pairs (`point_separable`) on a five-link
+    /// model with joint limits (the `joint_limit_between` rows), and the
+    /// non-separable objectives (input rate, cost of transport over a free step),
+    /// against differences of the gradient.
+    #[test]
+    fn block_hessians_of_separable_and_coupled_blocks_match_differences() {
+        let mut s = CollocationSettings {
+            intervals: 2,
+            ..CollocationSettings::default()
+        };
+        derivatives_match_on(models::KneedBiped::default(), s.clone(), false);
+        s.intervals = 4;
+        s.input_rate = 0.3;
+        derivatives_match_on(models::Compass::default(), s.clone(), false);
+        s.input_rate = 0.0;
+        s.objective = CollocationObjective::CostOfTransport;
+        s.constraints.free_step = true;
+        derivatives_match_on(models::Compass::default(), s, false);
+    }
+
     fn derivatives_match(reversal: bool) {
-        let m = models::Compass::default();
         let mut s = CollocationSettings {
             intervals: 4,
             ..CollocationSettings::default()
         };
         s.constraints.friction = Some(0.8);
+        derivatives_match_on(models::Compass::default(), s, reversal);
+    }
+
+    fn derivatives_match_on<M: Model>(m: M, mut s: CollocationSettings, reversal: bool) {
         s.constraints.swing_reversal = reversal;
         let s = plan::resolve(&m, &s);
         let (x0, period) = plan::start(&m, &s).unwrap();
