@@ -185,7 +185,10 @@ pub struct CollocationSolver {
     pub hessian: HessianApprox,
     /// Print the solver's iteration log on stdout.
     pub print: bool,
-    /// KKT back-end: `"auto"`, `"dense"` or `"sparse"` (the solver's [`LinearSolverChoice`]).
+    /// KKT back-end: `"sparse"` (the default: faster on every shipped model's
+    /// plan, 2026-12-22: kneed 0.74×, torso 0.43×, compass 0.78× of `"auto"`,
+    /// which picks dense below 5 % fill), `"auto"` or `"dense"` (the solver's
+    /// [`LinearSolverChoice`]).
     pub kkt: LinearSolverChoice,
 }
 
@@ -198,7 +201,7 @@ impl Default for CollocationSolver {
             max_time: crate::settings::DEFAULT_MAX_TIME,
             hessian: HessianApprox::Exact,
             print: false,
-            kkt: LinearSolverChoice::Auto,
+            kkt: LinearSolverChoice::Sparse,
         }
     }
 }
