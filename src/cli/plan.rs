@@ -303,9 +303,9 @@ fn run_collocation<M: Model + Sync>(
     out!("{}", super::plan_stability::table(&stab));
     let text = serde_json::to_string_pretty(&stab).map_err(|e| e.to_string())?;
     output::write(&out.join("stability.json"), text.as_bytes()).map_err(|e| e.to_string())?;
-    // As for the flat transcription: the last verified stage, drawn with the
-    // model's own stick figure.
-    match plan.stages.iter().rev().find(|r| r.feasible()) {
+    // As for the flat transcription: the last verified stage (converged or
+    // at its limit: every row holds), drawn with the model's own stick figure.
+    match plan.stages.iter().rev().find(|r| r.verification.passed) {
         None => super::term::note("no stage verified: no animation written"),
         Some(r) => {
             let gif = output::write_collocation_animation(&out, model, r, 4)

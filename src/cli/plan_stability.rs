@@ -27,7 +27,8 @@ pub fn stabilities<M: Model + Sync>(
         .collect()
 }
 
-/// Multipliers of every verified collocation stage (open loop and joint tracking).
+/// Multipliers of every verified collocation stage (open loop and joint
+/// tracking): converged or at its limit, as for the flat transcription.
 pub fn collocation<M: Model + Sync>(
     m: &M,
     results: &[planner::collocation::CollocationStageResult],
@@ -35,7 +36,7 @@ pub fn collocation<M: Model + Sync>(
     use rayon::prelude::*;
     results
         .par_iter()
-        .filter(|r| r.feasible())
+        .filter(|r| r.verification.passed)
         .map(|r| {
             let data = planner::TrajectoryData::Collocation {
                 scheme: r.layout.scheme,
