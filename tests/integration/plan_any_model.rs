@@ -168,3 +168,80 @@ fn unplannable_requests_are_one_clear_error() {
     assert_eq!(code, 1);
     assert!(e.contains("`foo`") && e.contains("eps"), "{e}");
 }
+
+/// The five-link `kneed_biped` through every command, end to end (issue 19): `plan` from
+/// defaults ends verified, `stability` finds the virtual-constraint cycle stable, `simulate`
+/// walks three steps under it, and a 3-point `sweep` verifies every point. About 2.5 min
+/// of plans: outside the default suite, run by `.ci/run` (`cargo test --release --test
+/// integration -- --ignored five_link`).
+#[test]
+#[ignore = "whole five-link plans (≈ 2.5 min): cargo test --release --test integration -- --ignored five_link"]
+fn the_five_link_walker_goes_through_plan_stability_simulate_and_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("plan");
+    let (code, stdout, stderr) = flatwalk(&[
+        "plan",
+        "--model",
+        "kneed_biped",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    assert!(
+        stdout.contains("c1 all rows") && stdout.contains("feasible (verified)"),
+        "{stdout}"
+    );
+    let stage = out.join("stage1.json");
+    let stage = stage.to_str().unwrap();
+    let (code, stdout, stderr) = flatwalk(&[
+        "stability",
+        stage,
+        "--controller",
+        "virtual-constraints",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let rho = v["spectral_radius"].as_f64().unwrap();
+    assert!(rho < 1.0, "virtual constraints: {rho}");
+    let sim = dir.path().join("sim");
+    let (code, stdout, stderr) = flatwalk(&[
+        "simulate",
+        stage,
+        "--steps",
+        "3",
+        "--controller",
+        "virtual-constraints",
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    let steps: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.trim_start().starts_with(['0', '1', '2']))
+        .collect();
+    assert_eq!(steps.len(), 3, "{stdout}");
+    let sw = dir.path().join("sweep");
+    let (code, stdout, stderr) = flatwalk(&[
+        "sweep",
+        "--model",
+        "kneed_biped",
+        "--vary",
+        "mt=19:21:3",
+        "--jobs",
+        "2",
+        "--out",
+        sw.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    let csv = std::fs::read_to_string(sw.join("sweep.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = head.iter().position(|h| *h == "verified").unwrap();
+    let verified: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(col).unwrap())
+        .collect();
+    assert_eq!(verified, ["true", "true", "true"], "{csv}");
+}
