@@ -301,6 +301,27 @@ fn on_grid<M: Model>(model: &M, settings: &CollocationSettings, x: &[f64]) -> Op
     })
 }
 
+/// `settings` on the grid a neighbour's vector `x` is on, when that is this
+/// point's grid refined `2^d`-fold (`1 ≤ d ≤ 4`) within `max_intervals`.
+fn refined_settings<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+    x: &[f64],
+) -> Option<CollocationSettings> {
+    let base = collocation::plan::layout(model, settings);
+    (1..=4).find_map(|d| {
+        let fine = CollocationSettings {
+            intervals: base.intervals << d,
+            ..settings.clone()
+        };
+        if fine.intervals > fine.max_intervals {
+            return None;
+        }
+        let l = collocation::plan::layout(model, &fine);
+        (l.n_vars() == x.len() && l.reversal == base.reversal << d).then_some(fine)
+    })
+}
+
 /// Plan one point by collocation: from `seed`'s gait if given and of this
 /// grid or a refinement of it (the neighbour's final decision vector,
 /// carried onto this grid), else (or if that does not end verified) from
@@ -316,10 +337,14 @@ pub fn run_point_collocation<M: Model>(
     let (x0, period) = collocation::plan::start(model, &resolved)?;
     let mut iterations = 0;
     let mut warm_tried = false;
-    if let Some(s) = seed
-        && let Some(xs) = on_grid(model, &resolved, &s.x)
-    {
-        let p = collocation::plan_from(model, &resolved, xs, period)?;
+    // A neighbour's gait on a refined grid starts this point on that grid (its
+    // vector as it is), so the point is not solved again from the coarse grid up.
+    let warm = seed.and_then(|s| match refined_settings(model, &resolved, &s.x) {
+        Some(fine) => Some((s, fine, s.x.clone())),
+        None => on_grid(model, &resolved, &s.x).map(|xs| (s, resolved.clone(), xs)),
+    });
+    if let Some((s, warm_settings, xs)) = warm {
+        let p = collocation::plan_from(model, &warm_settings, xs, period)?;
         iterations += p.stages.iter().map(|r| r.iterations).sum::<usize>();
         if p.stages.last().is_some_and(|r| r.feasible()) {
             return Ok(PointResult {
