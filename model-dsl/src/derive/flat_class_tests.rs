@@ -154,15 +154,15 @@ fn env<'a, D: crate::runtime::Scalar>(
     m: &'a crate::model::Mechanism,
     q: &'a [D],
 ) -> impl Fn(&str) -> Option<D> + 'a {
-    move |s: &str| {
-        if s == crate::model::PI_NAME {
-            return Some(D::from(std::f64::consts::PI));
-        }
-        if let Some((_, v)) = m.params.iter().find(|(n, _)| n == s) {
-            return Some(D::from(*v));
-        }
-        m.coords.iter().position(|c| c == s).map(|i| q[i])
-    }
+    super::env_q(m, q)
+}
+
+/// A shipped model interpreted, and its derivation (for its flatness class).
+fn derived(stem: &str) -> (Interpreted, super::Derivation) {
+    let src = shipped().into_iter().find(|(s, _)| s == stem).unwrap().1;
+    let model = Interpreted::from_source(&format!("{stem}.model"), &src).unwrap();
+    let d = model.derivation().clone();
+    (model, d)
 }
 
 /// Solve `a x = b` (row-major `n × n`) by Gaussian elimination with partial pivoting.
@@ -208,9 +208,7 @@ fn the_output_found_satisfies_its_defining_identities_numerically() {
         "hipmass",
         "torso_counterweight",
     ] {
-        let src = shipped().into_iter().find(|(s, _)| s == stem).unwrap().1;
-        let model = Interpreted::from_source(&format!("{stem}.model"), &src).unwrap();
-        let mut d = model.derivation().clone();
+        let (model, mut d) = derived(stem);
         let class = d.flat_class();
         let f = class
             .output()
@@ -312,9 +310,7 @@ fn the_flat_inverse_round_trips_random_states_and_its_jacobian_is_the_ift() {
         "hipmass",
         "torso_counterweight",
     ] {
-        let src = shipped().into_iter().find(|(s, _)| s == stem).unwrap().1;
-        let model = Interpreted::from_source(&format!("{stem}.model"), &src).unwrap();
-        let mut d = model.derivation().clone();
+        let (_, mut d) = derived(stem);
         let class = d.flat_class();
         let f = class.output().unwrap();
         let map = FlatMap::new(&d.arena, &d.mechanism, f);
@@ -367,13 +363,7 @@ fn the_flat_inverse_round_trips_random_states_and_its_jacobian_is_the_ift() {
         assert!(worst < 1e-10, "{stem}: {worst:e}");
     }
     // Outside the domain (biped2: |ÿ1| = |sin q1| > 1 has no q1) the inverse says why.
-    let src = shipped()
-        .into_iter()
-        .find(|(s, _)| s == "biped2")
-        .unwrap()
-        .1;
-    let model = Interpreted::from_source("biped2.model", &src).unwrap();
-    let mut d = model.derivation().clone();
+    let (_, mut d) = derived("biped2");
     let class = d.flat_class();
     let map = FlatMap::new(&d.arena, &d.mechanism, class.output().unwrap());
     let jet = super::flat_inverse::FlatJet {

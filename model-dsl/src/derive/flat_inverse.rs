@@ -59,16 +59,7 @@ impl<'a> FlatMap<'a> {
 
     /// `e` at `q` (`D` a dual number: its derivatives along `q`'s).
     fn eval<D: crate::runtime::Scalar>(&self, e: Id, q: &[D]) -> Result<D, String> {
-        let m = self.mechanism;
-        let env = |s: &str| {
-            if s == crate::model::PI_NAME {
-                return Some(D::from(std::f64::consts::PI));
-            }
-            if let Some((_, v)) = m.params.iter().find(|(n, _)| n == s) {
-                return Some(D::from(*v));
-            }
-            m.coords.iter().position(|c| c == s).map(|i| q[i])
-        };
+        let env = super::env_q(self.mechanism, q);
         self.arena.eval::<D>(e, &env).map_err(|e| e.to_string())
     }
 

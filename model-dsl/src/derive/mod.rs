@@ -136,6 +136,23 @@ impl Derivation {
     }
 }
 
+/// A symbol environment in any scalar `D`: parameter defaults, `pi`, and the
+/// coordinates `q` (a dual `q` carries derivatives along it).
+pub fn env_q<'a, D: crate::runtime::Scalar>(
+    m: &'a Mechanism,
+    q: &'a [D],
+) -> impl Fn(&str) -> Option<D> + 'a {
+    move |s: &str| {
+        if s == crate::model::PI_NAME {
+            return Some(D::from(std::f64::consts::PI));
+        }
+        if let Some((_, v)) = m.params.iter().find(|(n, _)| n == s) {
+            return Some(D::from(*v));
+        }
+        m.coords.iter().position(|c| c == s).map(|i| q[i])
+    }
+}
+
 /// A symbol environment over `f64`: parameter defaults, `pi`, and the given `q`, `q̇`, `q̈`.
 pub fn env_f64<'a>(
     m: &'a Mechanism,
