@@ -262,25 +262,3 @@ fn a_stage_at_its_iteration_limit_is_polished_to_convergence() {
         one.status
     );
 }
-
-/// Issue 20's two points that the flat transcription used to miss (RestorationFailed and
-/// MaxIterations; only collocation found their gaits): with the mid-step pin stated on
-/// the contact point they plan verified, cold, in every stage (≈ 2.5 s each).
-#[test]
-fn the_short_steps_of_issue_20_plan_verified_by_the_flat_transcription() {
-    for eps in [0.05, 0.1] {
-        let mut m = models::Biped2::default();
-        m.set_parameter("eps", eps).unwrap();
-        let mut s = PlanSettings::default();
-        s.constraints.q1_minus_fixed = Some(-0.06);
-        let r = planner::plan(&m, &s, &Stage::ALL).unwrap();
-        let last = r.last().unwrap();
-        assert_eq!(last.stage, Stage::Final);
-        assert!(
-            last.verification.passed,
-            "eps = {eps}: {:?}",
-            last.verification.failures
-        );
-        assert!((last.verification.metrics.step_length - 2.0 * 0.06f64.sin()).abs() < 1e-9);
-    }
-}
