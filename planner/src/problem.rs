@@ -47,10 +47,9 @@ pub enum Row {
     Normal,
     /// (37) `h ≥ 0`.
     Height,
-    /// The feet pass at `t_m`: the contact point's `x_c(q_m) = 0` (biped2,
-    /// with [`Row::PinQ2`]: `q_m = (0, π)`, which implies (39)).
+    /// Pin `q_m1 = 0` (implies (39)).
     PinQ1,
-    /// ... tangentially: `ż_c(q_m, q̇_m) = 0`.
+    /// Pin `q_m2 = π`.
     PinQ2,
     /// `2 q̇1 + q̇2 ≥ margin` at `t_m`.
     Pass,
@@ -163,7 +162,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
 
     /// Relax the final stage's contact rows by `r ≥ 0` (homotopy parameter;
     /// `0` is the constraint): `h, N, impulse, lift-off ≥ −r`,
-    /// `|x_c(q_m)| ≤ r`, `|ż_c| ≤ r`, `2 q̇1 + q̇2 ≥ margin − r` at `t_m`.
+    /// `|q_m1| ≤ r`, `|q_m2 − π| ≤ r`, `2 q̇1 + q̇2 ≥ margin − r` at `t_m`.
     pub fn relax_contact(&mut self, r: f64) {
         if !self.stage.contact() {
             return;
@@ -172,7 +171,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             match row.0 {
                 Row::Height | Row::Normal | Row::ImpactNormal | Row::LiftOff => row.1 = -r,
                 Row::PinQ1 => (row.1, row.2) = (-r, r),
-                Row::PinQ2 => (row.1, row.2) = (-r, r),
+                Row::PinQ2 => (row.1, row.2) = (PI - r, PI + r),
                 Row::Pass => row.1 = self.settings.constraints.pass_margin - r,
                 _ => {}
             }
@@ -295,19 +294,10 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         }
         const INF: f64 = f64::INFINITY;
         let ct = flags.contact;
-        // The mid-step pin on the contact point: the swing foot passes the
-        // stance foot (x_c = 0) tangentially to the ground (ż_c = 0) at t_m,
-        // as collocation's pass rows state it. For biped2 (unit legs) these
-        // are sin q1 + sin(q1 + q2) = 0 and, there, sin(q1) q̇2 = 0: the
-        // report's q_m = (0, π) whenever the swing leg moves (q̇2 ≠ 0).
-        let (pc, vc) = crate::collocation::dynamics::contact_motion(
-            model,
-            &[x[gait::Q1_MID], x[gait::Q2_MID]],
-            &[x[gait::DQ1_MID], x[gait::DQ2_MID]],
-        );
         let (lo, hi) = b(ct, 0.0, 0.0);
-        out.push(Row::PinQ1, pc[0], lo, hi);
-        out.push(Row::PinQ2, vc[1], lo, hi);
+        out.push(Row::PinQ1, x[gait::Q1_MID], lo, hi);
+        let (lo, hi) = b(ct, PI, PI);
+        out.push(Row::PinQ2, x[gait::Q2_MID], lo, hi);
         let (lo, hi) = b(ct, st.constraints.pass_margin, INF);
         out.push(Row::Pass, x[gait::DQ1_MID] * 2.0 + x[gait::DQ2_MID], lo, hi);
         let imp = &gait.impact;
