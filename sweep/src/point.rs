@@ -506,11 +506,10 @@ mod tests {
         );
     }
 
-    /// A flat plan cut short (3 iterations a stage: not verified) at (ε, q1⁻) =
-    /// (0.1, −0.06) is replaced by the collocation retry's verified gait (N = 40,
-    /// swing reversal; ≈ 4 s in all). (Issue 20's points themselves, (0.1, −0.06) and
-    /// (0.05, −0.06), verify by the flat transcription since its mid-step pin is
-    /// stated on the contact point.)
+    /// A flat plan cut short (3 iterations a stage: not verified) at issue 20's
+    /// (ε, q1⁻) = (0.1, −0.06) is replaced by the collocation retry's verified gait
+    /// (N = 40, swing reversal; ≈ 4 s in all). The short cut keeps the test from
+    /// depending on how the flat plan of that point ends.
     #[test]
     fn a_failed_flat_point_is_replaced_by_a_verified_collocation_gait() {
         let mut m = models::Biped2::default();
