@@ -9,7 +9,7 @@ use crate::derive::calc::{acc, vel};
 use crate::expr::{Id, Tape};
 use crate::model::Diagnostic;
 use crate::numeric::{check_len, impact_from_parts};
-use crate::runtime::{FlatPoint, Impact, Model, ModelError, Scalar};
+use crate::runtime::{FlatClassOutput, FlatPoint, Impact, Model, ModelError, Scalar};
 use program::{Input, Program};
 
 pub mod program;
@@ -156,6 +156,9 @@ pub struct Interpreted {
     ground_reaction: Compiled,
     impact: Option<Compiled>,
     flat: Result<FlatTapes, String>,
+    /// The class's output for any number of coordinates: which coordinates, and
+    /// the tape of `[φ(q), ÿ1(q)]`.
+    flat_class: Option<(FlatClassOutput, Compiled)>,
     pose: Option<Compiled>,
     gait: gait::GaitTapes,
     figure: Option<Compiled>,
@@ -174,7 +177,18 @@ impl Interpreted {
     }
 
     /// Build the tapes of a derivation.
-    pub fn from_derivation(d: Derivation) -> Self {
+    pub fn from_derivation(mut d: Derivation) -> Self {
+        let flat_class = d.flat_class().output().map(|f| {
+            (
+                FlatClassOutput {
+                    unactuated: f.unactuated,
+                    pair: f.pair,
+                    others: f.others.clone(),
+                },
+                [f.phi, f.ydd],
+            )
+        });
+        let flat_class = flat_class.map(|(o, roots)| (o, Compiled::new(&d, &roots)));
         let dy = &d.dynamics;
         let impact = d.impact.as_ref().map(|im| {
             let mut roots = im.ext_mass.clone();
@@ -214,6 +228,7 @@ impl Interpreted {
             ground_reaction: Compiled::new(&d, &d.contact.ground_reaction),
             impact,
             flat,
+            flat_class,
             derivation: d,
         }
     }
@@ -232,6 +247,7 @@ impl Interpreted {
         all.extend(self.pose.as_mut());
         all.extend(self.figure.as_mut());
         all.extend(self.gait.compiled_mut());
+        all.extend(self.flat_class.as_mut().map(|(_, c)| c));
         if let Ok(t) = &mut self.flat {
             all.extend([&mut t.output, &mut t.derivatives, &mut t.inverse]);
         }
@@ -387,6 +403,17 @@ impl Model for Interpreted {
         check_len("q", q, self.n())?;
         check_len("dq", dq, self.n())?;
         Ok(f.derivatives.eval_n(q, dq, &[], &[]))
+    }
+    fn flat_class(&self) -> Option<FlatClassOutput> {
+        self.flat_class.as_ref().map(|(o, _)| o.clone())
+    }
+    fn flat_class_values<D: Scalar>(&self, q: &[D]) -> Result<[D; 2], ModelError> {
+        let (_, c) = self
+            .flat_class
+            .as_ref()
+            .ok_or_else(|| self.not_flat("outside the checked flatness class"))?;
+        check_len("q", q, self.n())?;
+        Ok(c.eval_n::<D, 2>(q, &[], &[], &[]))
     }
     fn flat_inverse<D: Scalar>(&self, y: &[D; 5]) -> Result<FlatPoint<D>, ModelError> {
         let f = self.flat.as_ref().map_err(|r| self.not_flat(r))?;

@@ -22,6 +22,10 @@ use num_dual::DualNum;
 mod figure;
 pub use figure::{FigureLayout, FigureSegment, Limb, StickFigure};
 
+#[path = "runtime_flat_class.rs"]
+pub mod flat_class;
+pub use flat_class::FlatClassOutput;
+
 /// Scalars every model function accepts: `f64` and all num-dual types.
 pub trait Scalar: DualNum<Primitive = f64> + Copy {}
 impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
@@ -182,6 +186,22 @@ pub trait Model: Sync {
     /// domain (for biped2, `|ÿ| ≥ 1`) give NaN, not an error, so that an
     /// optimiser can back off.
     fn flat_inverse<D: Scalar>(&self, y: &[D; 5]) -> Result<FlatPoint<D>, ModelError>;
+
+    /// The flat output of the checked class for any number of coordinates
+    /// ([`flat_class`]), when the model is in the class; `None` otherwise (and for
+    /// the compiled models, which carry the two-coordinate output above).
+    fn flat_class(&self) -> Option<FlatClassOutput> {
+        None
+    }
+    /// `[φ(q), ÿ1(q)]` of the class's output (`y1 = φ`, `ÿ1 = −(∂V/∂q_u)/D_uu`):
+    /// the two functions [`flat_class`]'s maps are written on.
+    fn flat_class_values<D: Scalar>(&self, q: &[D]) -> Result<[D; 2], ModelError> {
+        let _ = q;
+        Err(ModelError::NotFlat {
+            model: self.name().to_string(),
+            reason: "outside the checked flatness class".into(),
+        })
+    }
 }
 
 /// Errors a model evaluation can report.

@@ -302,24 +302,23 @@ fn torso_counterweight_has_the_stated_mass_matrix_and_the_offset_torso_breaks_it
 /// to 1e-10 at random states of the domain, for two and three coordinates, and its
 /// implicit-function Jacobian against central differences of the inverse.
 #[test]
-fn the_flat_inverse_round_trips_random_states_and_its_jacobian_is_the_ift() {
-    use super::flat_inverse::FlatMap;
+fn the_flat_inverse_round_trips_random_states_and_its_derivatives_are_exact() {
+    use crate::runtime::flat_class::{self as fc, FlatJet};
     for stem in [
         "biped2",
         "counterweight_biped",
         "hipmass",
         "torso_counterweight",
     ] {
-        let (_, mut d) = derived(stem);
-        let class = d.flat_class();
-        let f = class.output().unwrap();
-        let map = FlatMap::new(&d.arena, &d.mechanism, f);
-        let n = d.mechanism.coords.len();
+        let (model, _) = derived(stem);
+        let f = model.flat_class().unwrap();
+        let n = model.dof();
+        let nu = model.inputs().len();
         let mut seed = 11 + n as u64;
         let mut worst = 0.0f64;
         for trial in 0..40 {
             // Inside the domain: the stance angle within ±1 rad of upright (|ÿ1| below its
-            // maximum at ±π/2), the rest anywhere.
+            // maximum at ±π/2), the rest anywhere; any rates and inputs.
             let q: Vec<f64> = (0..n)
                 .map(|i| {
                     let r = lcg(&mut seed);
@@ -327,35 +326,76 @@ fn the_flat_inverse_round_trips_random_states_and_its_jacobian_is_the_ift() {
                 })
                 .collect();
             let dq: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
-            let jet = map.forward(&q, &dq).unwrap();
+            let u: Vec<f64> = (0..nu).map(|_| lcg(&mut seed)).collect();
+            // q̈ from the equations of motion, independently of the flat maps.
+            let (dm, h, b) = (
+                model.mass_matrix(&q),
+                model.bias(&q, &dq),
+                model.input_map(),
+            );
+            let rhs: Vec<f64> = (0..n)
+                .map(|i| (0..nu).map(|j| b[i * nu + j] * u[j]).sum::<f64>() - h[i])
+                .collect();
+            let ddq = solve(dm, rhs);
+            // y1⁽⁴⁾ = d²ÿ1(q(t))/dt² at t = 0 along the Taylor path q + q̇t + q̈t²/2
+            // (one second-order dual in t: independent of the module's split into
+            // curvature and gradient).
+            let t = Dual2_64::new(0.0, 1.0, 0.0);
+            let qt: Vec<Dual2_64> = (0..n)
+                .map(|i| t * t * (0.5 * ddq[i]) + t * dq[i] + q[i])
+                .collect();
+            let y4 = model.flat_class_values(&qt).unwrap()[1].v2;
+            let s = fc::state_jet(&model, &q, &dq).unwrap();
+            let jet = FlatJet {
+                y1: [s.y1[0], s.y1[1], s.y1[2], s.y1[3], y4],
+                others: f.others.iter().map(|&k| [q[k], dq[k], ddq[k]]).collect(),
+            };
             // Start 0.05 rad off in every coordinate (a neighbouring sample).
             let start: Vec<f64> = q.iter().map(|v| v + 0.05).collect();
-            let (q2, dq2) = map
-                .inverse(&jet, &start)
-                .unwrap_or_else(|e| panic!("{stem} {trial}: {e}"));
+            let p =
+                fc::inverse(&model, &jet, &start).unwrap_or_else(|e| panic!("{stem} {trial}: {e}"));
             for i in 0..n {
-                let e = (q2[i] - q[i]).abs().max((dq2[i] - dq[i]).abs());
+                let e = (p.q[i] - q[i]).abs().max((p.dq[i] - dq[i]).abs());
                 worst = worst.max(e);
                 assert!(e < 1e-10, "{stem} {trial} coordinate {i}: {e:e}");
+                let e = (p.ddq[i] - ddq[i]).abs() / (1.0 + ddq[i].abs());
+                assert!(e < 1e-9, "{stem} {trial} q̈{i}: {} vs {}", p.ddq[i], ddq[i]);
             }
-            // ∂(q_u, q_j)/∂(y1, ÿ1) = J⁻¹, against central differences of the inverse.
+            for j in 0..nu {
+                let e = (p.u[j] - u[j]).abs() / (1.0 + u[j].abs());
+                assert!(e < 1e-9, "{stem} {trial} u{j}: {} vs {}", p.u[j], u[j]);
+            }
+            // Exact derivatives through the inverse (dual numbers) against central
+            // differences of the f64 inverse, along y1 and along ÿ1.
             if trial < 5 {
-                let jac = map.jacobian(&q).unwrap();
-                let h = 1e-6;
-                for (c, slot) in [(0usize, 0usize), (1, 2)] {
+                for slot in [0usize, 2] {
+                    let lift = |d: f64| FlatJet {
+                        y1: std::array::from_fn(|k| {
+                            Dual64::new(jet.y1[k], if k == slot { d } else { 0.0 })
+                        }),
+                        others: jet.others.iter().map(|v| v.map(Dual64::from)).collect(),
+                    };
+                    let dual = fc::inverse(&model, &lift(1.0), &q).unwrap();
+                    let h = 1e-6;
                     let mut plus = jet.clone();
                     let mut minus = jet.clone();
                     plus.y1[slot] += h;
                     minus.y1[slot] -= h;
-                    let a = map.inverse(&plus, &q).unwrap().0;
-                    let b = map.inverse(&minus, &q).unwrap().0;
-                    for (r, k) in [(0usize, f.unactuated), (1, f.pair)] {
-                        let fd = (a[k] - b[k]) / (2.0 * h);
-                        let want = jac[r * 2 + c];
-                        assert!(
-                            (fd - want).abs() < 1e-6 * (1.0 + want.abs()),
-                            "{stem}: ∂q{k}/∂y[{slot}] = {fd} by differences, {want} by the IFT"
-                        );
+                    let a = fc::inverse(&model, &plus, &q).unwrap();
+                    let b = fc::inverse(&model, &minus, &q).unwrap();
+                    for k in 0..n {
+                        for (what, x, y, z) in [
+                            ("q", &a.q, &b.q, &dual.q),
+                            ("q̇", &a.dq, &b.dq, &dual.dq),
+                            ("q̈", &a.ddq, &b.ddq, &dual.ddq),
+                        ] {
+                            let fd = (x[k] - y[k]) / (2.0 * h);
+                            let want = z[k].eps;
+                            assert!(
+                                (fd - want).abs() < 1e-5 * (1.0 + want.abs()),
+                                "{stem}: ∂{what}{k}/∂y[{slot}] = {fd} by differences, {want} exact"
+                            );
+                        }
                     }
                 }
             }
@@ -363,22 +403,22 @@ fn the_flat_inverse_round_trips_random_states_and_its_jacobian_is_the_ift() {
         assert!(worst < 1e-10, "{stem}: {worst:e}");
     }
     // Outside the domain (biped2: |ÿ1| = |sin q1| > 1 has no q1) the inverse says why.
-    let (_, mut d) = derived("biped2");
-    let class = d.flat_class();
-    let map = FlatMap::new(&d.arena, &d.mechanism, class.output().unwrap());
-    let jet = super::flat_inverse::FlatJet {
-        y1: [0.1, 0.0, 1.2, 0.0],
+    let (model, _) = derived("biped2");
+    let jet = FlatJet {
+        y1: [0.1, 0.0, 1.2, 0.0, 0.0],
         others: vec![],
     };
-    let e = map.inverse(&jet, &[0.1, 3.0]).unwrap_err();
-    assert!(
-        e.contains("did not converge") || e.contains("singular"),
-        "{e}"
-    );
-    // A state of the wrong length is an error, not a panic.
-    assert!(
-        map.forward(&[0.1], &[0.0])
-            .unwrap_err()
-            .contains("2 coordinates")
-    );
+    let e = fc::inverse(&model, &jet, &[0.1, 3.0])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("flat inverse"), "{e}");
+    // A start of the wrong length is an error, not a panic.
+    assert!(fc::inverse(&model, &jet, &[0.1]).is_err());
+    // A model outside the class says so.
+    let (kneed, _) = derived("kneed_biped");
+    assert!(kneed.flat_class().is_none());
+    let e = fc::state_jet(&kneed, &[0.0; 5], &[0.0; 5])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("outside the checked flatness class"), "{e}");
 }

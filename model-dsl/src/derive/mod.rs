@@ -19,7 +19,6 @@ pub mod flat;
 pub mod flat_class;
 #[cfg(test)]
 mod flat_class_tests;
-pub mod flat_inverse;
 pub mod impact;
 mod impact_checks;
 pub mod regular;
