@@ -150,6 +150,23 @@ pub fn state_jet<M: Model, D: Scalar>(m: &M, q: &[D], dq: &[D]) -> Result<StateJ
     })
 }
 
+/// The flat output's derivatives along a motion through `(q, q̇, q̈)`: the state's
+/// ([`state_jet`]), `y1⁽⁴⁾ = ∇ÿ1·q̈ + q̇ᵀ∇²ÿ1 q̇` and `ÿ_k = q̈_k`.
+pub fn motion_jet<M: Model, D: Scalar>(
+    m: &M,
+    q: &[D],
+    dq: &[D],
+    ddq: &[D],
+) -> Result<FlatJet<D>, ModelError> {
+    let f = spec(m)?;
+    let s = state_jet(m, q, dq)?;
+    let y4 = curvature(m, q, dq)?[1] + along(m, q, ddq)?[1][1];
+    Ok(FlatJet {
+        y1: [s.y1[0], s.y1[1], s.y1[2], s.y1[3], y4],
+        others: f.others.iter().map(|&k| [q[k], dq[k], ddq[k]]).collect(),
+    })
+}
+
 /// `q̈` at the state `(q, q̇)` for `y1⁽⁴⁾ = y1_4` and `ÿ_k = others_dd` (the other
 /// components' second derivatives, in [`FlatClassOutput::others`]' order).
 pub fn accelerations<M: Model, D: Scalar>(

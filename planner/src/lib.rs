@@ -15,6 +15,7 @@ pub mod bspline;
 pub mod collocation;
 pub mod config;
 mod dopri;
+pub mod flatvec;
 pub mod gait;
 pub mod jet;
 pub mod linalg;

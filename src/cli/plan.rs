@@ -211,6 +211,20 @@ fn run_model<M: Model + Sync>(
             model.name()
         )));
     }
+    // A flat output of the checked class with more than two coordinates: the flat
+    // transcription of vector outputs (planner::flatvec).
+    let vector_flat = !model.is_flat() && model.flat_class().is_some();
+    if vector_flat && asked != Some(Transcription::Collocation) {
+        outln!(
+            "transcription: flat, vector output of the checked class ({}; --transcription collocation for the other)",
+            if asked.is_some() {
+                "asked for"
+            } else {
+                "the model is in the class"
+            }
+        );
+        return run_collocation(model, model_ref, config, out_dir, true);
+    }
     let reason = flat_reason(model);
     let transcription = match (asked, &reason) {
         (Some(Transcription::Flat), Some(why)) => {
@@ -243,7 +257,7 @@ fn run_model<M: Model + Sync>(
     };
     match transcription {
         Transcription::Flat => run_flat(model, model_ref, &config.flat, out_dir),
-        Transcription::Collocation => run_collocation(model, model_ref, config, out_dir),
+        Transcription::Collocation => run_collocation(model, model_ref, config, out_dir, false),
     }
 }
 
@@ -254,11 +268,14 @@ fn name(t: Transcription) -> &'static str {
     }
 }
 
+/// `flat`: plan by the flat transcription of the model's vector output
+/// (`planner::flatvec`), which writes the same files as collocation.
 fn run_collocation<M: Model + Sync>(
     model: &M,
     model_ref: ModelRef,
     config: &PlanConfig,
     out_dir: &Path,
+    flat: bool,
 ) -> Result<Outcome, CliError> {
     use planner::collocation;
     let s = collocation::plan::resolve(model, &config.collocation);
@@ -279,7 +296,22 @@ fn run_collocation<M: Model + Sync>(
         s.objective
     );
     let t0 = std::time::Instant::now();
-    let plan = collocation::plan(model, &s).map_err(|e| CliError::Failed(e.to_string()))?;
+    if flat {
+        outln!(
+            "flat output: {} spline segments per component, rows at the points of {} intervals, verified on {}; seed: the collocation plan's gait",
+            planner::flatvec::plan::SEGMENTS,
+            planner::flatvec::plan::NLP_REFINE * s.intervals,
+            planner::flatvec::plan::NLP_REFINE
+                * planner::flatvec::plan::VERIFY_REFINE
+                * s.intervals
+        );
+    }
+    let plan = if flat {
+        planner::flatvec::plan(model, &s)
+    } else {
+        collocation::plan(model, &s)
+    }
+    .map_err(|e| CliError::Failed(e.to_string()))?;
     out!("{}", output::collocation_table(&plan));
     outln!("total plan time {:.2}s", t0.elapsed().as_secs_f64());
     let stab = super::plan_stability::collocation(model, &plan.stages)?;

@@ -361,9 +361,9 @@ fn the_flat_inverse_round_trips_random_states_and_its_derivatives_are_exact() {
                 let e = (p.ddq[i] - ddq[i]).abs() / (1.0 + ddq[i].abs());
                 assert!(e < 1e-9, "{stem} {trial} q̈{i}: {} vs {}", p.ddq[i], ddq[i]);
             }
-            for j in 0..nu {
-                let e = (p.u[j] - u[j]).abs() / (1.0 + u[j].abs());
-                assert!(e < 1e-9, "{stem} {trial} u{j}: {} vs {}", p.u[j], u[j]);
+            for (j, (got, want)) in p.u.iter().zip(&u).enumerate() {
+                let e = (got - want).abs() / (1.0 + want.abs());
+                assert!(e < 1e-9, "{stem} {trial} u{j}: {got} vs {want}");
             }
             // Exact derivatives through the inverse (dual numbers) against central
             // differences of the f64 inverse, along y1 and along ÿ1.

@@ -327,6 +327,21 @@ pub fn plan_from<M: Model>(
     })
 }
 
+/// Stage c0 alone (the periodic hybrid step) from the straight-line start, on
+/// `settings`' grid without refinement, and the period bounds: the seed of the
+/// flat transcription of a vector output ([`crate::flatvec`]).
+pub fn first_stage<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+) -> Result<(CollocationStageResult, (f64, f64)), CollocationError> {
+    settings.validate()?;
+    let settings = resolve(model, settings);
+    let (x0, period) = start(model, &settings)?;
+    let layout = layout(model, &settings);
+    let r = solve_stage(model, &settings, layout, period, 0, &x0, None, false)?;
+    Ok((r, period))
+}
+
 /// Converged, and every row evaluated at the NLP's own points holds, but a
 /// check between the points (a dense row or the re-simulation) fails: the
 /// grid is too coarse for the verification, not the constraints too tight.

@@ -165,7 +165,8 @@ pub const BETWEEN: [f64; 3] = [0.25, 0.5, 0.75];
 /// whether it declares a swing angle.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelRows {
-    /// It has a flat output (row (40)).
+    /// It has a flat output (row (40)): the two-coordinate one, or the checked
+    /// class's for any number of coordinates.
     pub flat: bool,
     /// The flat inverse's domain `|ÿ| < ÿ_max` in the model's units
     /// ([`crate::settings::units::flat_ydd_max`] at rest; biped2: 1), the
@@ -180,9 +181,14 @@ pub struct ModelRows {
 impl ModelRows {
     /// What `model` declares.
     pub fn of<M: Model>(model: &M) -> Self {
-        let flat = model.is_flat();
+        let flat = model.is_flat() || model.flat_class().is_some();
         let rest = vec![0.0; model.coordinates().len()];
-        let ydd_max = if flat {
+        let ydd_max = if !model.is_flat() && flat {
+            model_dsl::runtime::flat_class::ydd_max(model, &rest)
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .unwrap_or(1.0)
+        } else if flat {
             crate::settings::units::flat_ydd_max(model, &rest)
                 .ok()
                 .filter(|v| v.is_finite() && *v > 0.0)
@@ -360,11 +366,18 @@ impl Func {
                 out.push(phi[1]);
             }
             Func::JointLimit(i) => out.push(p.q[i]),
-            Func::Ydd => {
+            // The two-coordinate output where there is one, else the class's `ÿ1(q)`.
+            Func::Ydd if model.is_flat() => {
                 let y = model
                     .flat_derivatives(&p.q, &p.dq)
                     .map_err(|e| RowError(e.to_string()))?;
                 out.push(y[2]);
+            }
+            Func::Ydd => {
+                let y = model
+                    .flat_class_values(&p.q)
+                    .map_err(|e| RowError(e.to_string()))?;
+                out.push(y[1]);
             }
             Func::PassFoot => out.push(model.swing_foot(&p.q)[0]),
             Func::PassRate => {
