@@ -11,6 +11,9 @@
 //!   `y⁽⁴⁾ = v = y_d⁽⁴⁾ + Σᵢ kᵢ (y_d⁽ⁱ⁾ − y⁽ⁱ⁾)`, so the tracking error obeys
 //!   `e⁽⁴⁾ + k₃ e⁽³⁾ + k₂ ë + k₁ ė + k₀ e = 0` exactly (while `|ÿ| < 1`, the flat
 //!   inverse's domain for biped2).
+//!   For a vector output of the checked class (more than two coordinates), every
+//!   component is linearised exactly, with the reference from any gait's motion
+//!   (`vector_flat_tracking`).
 //! * `joint-tracking` (any actuated model): collocated partial feedback
 //!   linearisation of the actuated joints `y = Bᵀq` (`B` the input map, so
 //!   `Bᵀq` are the joint angles the inputs do work on). From `D q̈ + h = B u`,
@@ -183,6 +186,11 @@ impl<D: Scalar> Controller<D> {
         match self {
             Controller::None => Ok(vec![D::from(0.0); model.inputs().len()]),
             Controller::OpenLoop(r) => r.input(model, t),
+            // A vector output of the checked class: the reference's flat jet from
+            // its motion (q, q̇, q̈), whatever transcription planned it.
+            Controller::FlatTracking(r, g) if vector_flat(model) => {
+                vector_flat_tracking(model, r, g, t, q, dq)
+            }
             Controller::FlatTracking(r, g) => {
                 let yd = r.flat(t).ok_or_else(|| ModelError::NotFlat {
                     model: model.name().to_string(),
@@ -268,6 +276,48 @@ pub struct Controllers {
     pub d: Controller<Dual64>,
 }
 
+/// Whether flat tracking goes through the checked class's vector output
+/// ([`model_dsl::runtime::flat_class`]): the model is in the class and has no
+/// two-coordinate flat inverse of its own.
+pub fn vector_flat<M: Model>(model: &M) -> bool {
+    !model.is_flat() && model.flat_class().is_some()
+}
+
+/// Flat tracking of a vector output `y = (y1, y_k …)`: exact feedback
+/// linearisation of every component. With the state's `y1 … y1⁽³⁾`, `y_k, ẏ_k` and
+/// the reference's jet `y_d` (from its `q, q̇, q̈`), the outputs' highest derivatives
+/// are set to `v1 = y1d⁽⁴⁾ + Σᵢ kᵢ (y1d⁽ⁱ⁾ − y1⁽ⁱ⁾)` (the four poles of `g`) and
+/// `v_k = ÿ_kd + 2p (ẏ_kd − ẏ_k) + p² (y_kd − y_k)` (a double pole at the same
+/// `−p = −k₃/4`); the accelerations that give them and the inputs that give those
+/// come from [`flat_class::accelerations`] and [`flat_class::inputs`]. Every
+/// component's error then obeys its linear equation exactly (while `J` is regular).
+fn vector_flat_tracking<M: Model, D: Scalar>(
+    model: &M,
+    r: &Reference<D>,
+    g: &Gains,
+    t: D,
+    q: &[D],
+    dq: &[D],
+) -> Result<Vec<D>, ModelError> {
+    use model_dsl::runtime::flat_class;
+    let d = r.jet(model, t)?;
+    let yd = flat_class::motion_jet(model, &d.q, &d.dq, &d.ddq)?;
+    let y = flat_class::state_jet(model, q, dq)?;
+    let mut v1 = yd.y1[4];
+    for i in 0..4 {
+        v1 += (yd.y1[i] - y.y1[i]) * g.k[i];
+    }
+    let p = g.k[3] / 4.0;
+    let vk: Vec<D> = yd
+        .others
+        .iter()
+        .zip(&y.others)
+        .map(|(a, b)| a[2] + (a[1] - b[1]) * (2.0 * p) + (a[0] - b[0]) * (p * p))
+        .collect();
+    let ddq = flat_class::accelerations(model, q, dq, v1, &vk)?;
+    flat_class::inputs(model, q, dq, &ddq)
+}
+
 impl Controllers {
     /// `u = 0`.
     pub fn none() -> Self {
@@ -293,7 +343,7 @@ impl Controllers {
         }
         let rf = GaitTrajectory::<f64>::new(model, data)?;
         let rd = GaitTrajectory::<Dual64>::new(model, data)?;
-        if kind == ControllerKind::FlatTracking && rf.flat(0.0).is_none() {
+        if kind == ControllerKind::FlatTracking && rf.flat(0.0).is_none() && !vector_flat(model) {
             return Err(ControlError::Trajectory(TrajectoryError::Model(
                 ModelError::NotFlat {
                     model: model.name().to_string(),

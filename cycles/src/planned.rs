@@ -111,7 +111,8 @@ impl StageStability {
         stage: usize,
         data: &TrajectoryData,
     ) -> Result<Self, ControlError> {
-        let flat = matches!(data, TrajectoryData::Flat { .. });
+        let flat =
+            matches!(data, TrajectoryData::Flat { .. }) || crate::control::vector_flat(model);
         let (virtual_constraints, delta_zero_sq, phase_note) =
             match summary(model, data, ControllerKind::VirtualConstraints) {
                 Ok(s) => {

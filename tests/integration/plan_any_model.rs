@@ -245,3 +245,60 @@ fn the_five_link_walker_goes_through_plan_stability_simulate_and_sweep() {
         .collect();
     assert_eq!(verified, ["true", "true", "true"], "{csv}");
 }
+
+/// Issue 21: the three-coordinate flat design (a torso on counterweighted legs)
+/// plans verified by the flat transcription of its vector output, and flat
+/// tracking of every component stabilises it.
+#[test]
+fn the_three_coordinate_flat_design_plans_by_its_flat_output_and_flat_tracking_stabilises_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    let (code, stdout, stderr) = flatwalk(&["plan", "--model", "torso_counterweight", "--out", o]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    assert!(
+        stdout.contains("transcription: flat, vector output"),
+        "{stdout}"
+    );
+    let row = stdout
+        .lines()
+        .find(|l| l.starts_with("f1 all rows (flat output)"))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    assert!(
+        row.contains("Solved") && row.contains("feasible (verified)"),
+        "{row}"
+    );
+    // The plan's stability line names flat tracking, inside the unit circle.
+    let line = stdout
+        .lines()
+        .find(|l| l.contains("stage 1: open loop"))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    let mu: f64 = line
+        .split("flat tracking ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("{line}"));
+    assert!(mu < 1.0, "{line}");
+    let gait = out.join("stage1.json");
+    let g = gait.to_str().unwrap();
+    let (code, stdout, stderr) = flatwalk(&["stability", g, "--controller", "flat-tracking"]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    assert!(stdout.contains("stable"), "{stdout}");
+    // A push of 10 % of the torso's rate is walked off under flat tracking.
+    let sim = dir.path().join("sim");
+    let (code, stdout, stderr) = flatwalk(&[
+        "simulate",
+        g,
+        "--controller",
+        "flat-tracking",
+        "--steps",
+        "10",
+        "--perturb",
+        "dq3=0.04",
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    assert!(!stdout.contains("fell"), "{stdout}");
+}
