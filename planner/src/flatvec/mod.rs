@@ -6,12 +6,13 @@
 //! per component ([`map`]); the model's flat inverse turns them into states and
 //! inputs that satisfy the dynamics exactly; the collocation table's rows hold at
 //! the points of a grid ([`nlp`]); and each stage is verified, on a finer grid, by
-//! collocation's verification ([`plan`]). The result is a [`CollocationPlan`]
-//! (`crate::collocation::CollocationPlan`) whose stage vectors hold the flat
+//! collocation's verification ([`mod@plan`]). The result is a
+//! [`CollocationPlan`](crate::collocation::CollocationPlan)
+//! whose stage vectors hold the flat
 //! gait's points, so every command that takes a collocation gait takes it.
 //!
 //! Two-coordinate flat models (biped2, counterweight_biped) keep the structured
-//! flat transcription of [`crate::plan`].
+//! flat transcription of [`mod@crate::plan`].
 
 pub mod map;
 pub mod nlp;

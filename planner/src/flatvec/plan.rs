@@ -4,7 +4,7 @@
 //! * Seed: the collocation plan's last verified stage (else its last), whose
 //!   flat output `y(t)` the splines fit in least squares on its values and
 //!   derivatives, then projected onto the flat trajectories nearest it in the
-//!   coordinates ([`project`]). The flat stages then solve their own NLP; they
+//!   coordinates (`project`). The flat stages then solve their own NLP; they
 //!   share no variable with collocation. (Seeded from collocation's c0 alone, at
 //!   its iteration limit on torso_counterweight, the flat stages did not
 //!   converge: the seed's dynamics residual, magnified by the flat inverse, put
