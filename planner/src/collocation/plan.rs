@@ -328,8 +328,10 @@ pub fn plan_from<M: Model>(
 }
 
 /// Stage c0 alone (the periodic hybrid step) from the straight-line start, on
-/// `settings`' grid without refinement, and the period bounds: the seed of the
-/// flat transcription of a vector output ([`crate::flatvec`]).
+/// `settings`' grid without refinement, and the period bounds: a gait that is
+/// not dynamically consistent where c0 stops at its limit (the flat
+/// transcription's tests start from it; [`crate::flatvec`] itself seeds from
+/// the whole plan).
 pub fn first_stage<M: Model>(
     model: &M,
     settings: &CollocationSettings,

@@ -72,16 +72,6 @@ impl<'a, M: Model> FlatNlp<'a, M> {
         }
     }
 
-    /// The table name of row `r`.
-    pub fn row_name(&self, r: usize) -> &'static str {
-        self.inner.table()[self.inner.rows()[self.keep[r]].spec].name
-    }
-
-    /// The flat inverse's Newton starts per point (the configurations last found).
-    pub fn starts(&self) -> Vec<Vec<f64>> {
-        self.starts.lock().map(|s| s.clone()).unwrap_or_default()
-    }
-
     /// The collocation vector of `x` on this NLP's layout.
     pub fn collocation_vector(&self, x: &[f64]) -> Result<Vec<f64>, EvalError> {
         let b = self.blocks(x)?;

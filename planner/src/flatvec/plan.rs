@@ -27,7 +27,7 @@ use crate::collocation::verify;
 use crate::collocation::{CollocationStageResult, STAGES};
 use model_dsl::runtime::flat_class;
 use model_dsl::runtime::{FlatClassOutput, Model};
-use solver::{Nlp, WarmStart};
+use solver::WarmStart;
 use std::time::Instant;
 
 /// Spline segments per component.
@@ -38,14 +38,15 @@ pub const NLP_REFINE: usize = 2;
 pub const VERIFY_REFINE: usize = 32;
 /// The (40)-type margin on the inverse's domain when the settings give none.
 pub const DEFAULT_MARGIN: f64 = 0.05;
-/// Iterations per stage at least (the settings' limit if larger).
+/// Iterations of the stage at least (the settings' limit if larger).
 pub const MIN_ITER: usize = 600;
 
-/// Stage names (the collocation table's stages, on the flat output).
-pub const STAGE_NAMES: [&str; 2] = [
-    "f0 periodic hybrid step (flat output)",
-    "f1 all rows (flat output)",
-];
+/// The one flat stage: the collocation table's last (every row). The seed is
+/// already a gait of every row, and the relaxed first stage would leave it for
+/// its own optimum.
+pub const STAGE: usize = STAGES.len() - 1;
+/// Its name in reports.
+pub const STAGE_NAME: &str = "f1 all rows (flat output)";
 
 fn model_error<M: Model>(model: &M, reason: impl Into<String>) -> CollocationError {
     CollocationError::Model {
@@ -276,8 +277,8 @@ pub fn plan<M: Model>(
         s.constraints.ydd_margin = Some(DEFAULT_MARGIN);
     }
     let settings = &s;
-    let (_, period) = cplan::start(model, settings)?;
-    let seeded = cplan::plan(model, settings)?;
+    let (x0, period) = cplan::start(model, settings)?;
+    let seeded = cplan::plan_from(model, settings, x0, period)?;
     let seed = seeded
         .stages
         .iter()
@@ -288,7 +289,7 @@ pub fn plan<M: Model>(
     let ip = Interpolant::new(model, seed.layout, &seed.x)
         .ok_or_else(|| model_error(model, "the seed gait has a singular mass matrix"))?;
     let fv = vars(model, output, &ip.start()[..model.dof()])?;
-    let mut x = fit(model, &fv, &ip)?;
+    let x = fit(model, &fv, &ip)?;
     let layout = Layout {
         dof: model.dof(),
         inputs: model.inputs().len(),
@@ -306,83 +307,64 @@ pub fn plan<M: Model>(
     let mut fine_starts: Vec<Vec<f64>> = (0..fine.points())
         .map(|p| ip.jet(fine.time(p, ip.period(), ip.t_mid(), 0.0)).q)
         .collect();
-    x = project(model, &fv, &layout, &ip, x, &mut starts);
+    let x = project(model, &fv, &layout, &ip, x, &mut starts);
     let nv = fv.n_vars();
     let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; nv], vec![f64::INFINITY; nv]);
     (lo[PERIOD], hi[PERIOD]) = period;
     (lo[T_MID], hi[T_MID]) = (0.15 * period.0, 0.85 * period.1);
-    let mut warm: Option<WarmStart> = None;
-    let mut stages = Vec::new();
-    // Only the last stage (every row): the seed is already a gait of every row,
-    // and the relaxed first stage would leave it for its own optimum.
-    for (k, name) in STAGE_NAMES
-        .iter()
-        .enumerate()
-        .take(STAGES.len())
-        .skip(STAGES.len() - 1)
-    {
-        let nlp = FlatNlp::new(
-            model,
-            settings,
-            fv.clone(),
-            layout,
-            k,
-            x.clone(),
-            (lo.clone(), hi.clone()),
-            starts.clone(),
-        );
-        let warm_ok = warm
-            .as_ref()
-            .filter(|w| w.x.len() == nlp.n_vars() && w.lambda.len() == nlp.n_cons());
-        // Started next to a solution: a small barrier, decreased monotonically
-        // (the adaptive rule, with no multipliers to start from, raised μ to
-        // about 50 on torso_counterweight's SI-unit rows and left the start).
-        let mut opts = cplan::options(settings, true);
-        opts.mu_strategy = solver::MuStrategy::Monotone;
-        opts.max_iter = opts.max_iter.max(MIN_ITER);
-        let t0 = Instant::now();
-        let sol = solver::solve(&nlp, &opts, warm_ok);
-        let solve_time = t0.elapsed();
-        let xs = if sol.x.iter().all(|v| v.is_finite()) {
-            sol.x.clone()
-        } else {
-            x.clone()
-        };
-        if nlp.collocation_vector(&xs).is_ok() {
-            starts = nlp.starts();
-        }
-        let blocks = map::blocks(model, &fv, &fine, &xs, &mut fine_starts).map_err(|e| {
-            CollocationError::Verify(format!("the flat gait on the verification grid: {e}"))
-        })?;
-        let z = map::collocation_vector(&fine, &xs, &blocks);
-        let (verification, dense) =
-            verify::verify(model, settings, fine, k, &z).map_err(CollocationError::Verify)?;
-        if sol.status.is_success() || sol.status.is_limit() {
-            x = xs.clone();
-            warm = Some(sol.warm_start());
-        }
-        stages.push(CollocationStageResult {
-            stage: k,
-            name,
-            status: sol.status.clone(),
-            iterations: sol.stats.iterations,
-            solve_time,
-            eval_time: sol.stats.eval_time,
-            linalg_time: sol.stats.linalg_time,
-            objective: sol.objective,
-            x: z,
-            verification,
-            dense,
-            warm: WarmStart::default(),
-            layout: fine,
-            refinements: 0,
-        });
-    }
+    let nlp = FlatNlp::new(
+        model,
+        settings,
+        fv.clone(),
+        layout,
+        STAGE,
+        x.clone(),
+        (lo, hi),
+        starts,
+    );
+    // Started next to a solution: a small barrier, decreased monotonically
+    // (the adaptive rule, with no multipliers to start from, raised μ to
+    // about 50 on torso_counterweight's SI-unit rows and left the start).
+    let mut opts = cplan::options(settings, true);
+    opts.mu_strategy = solver::MuStrategy::Monotone;
+    opts.max_iter = opts.max_iter.max(MIN_ITER);
+    let t0 = Instant::now();
+    let sol = solver::solve(&nlp, &opts, None);
+    let solve_time = t0.elapsed();
+    let xs = if sol.x.iter().all(|v| v.is_finite()) {
+        sol.x.clone()
+    } else {
+        x
+    };
+    let blocks = map::blocks(model, &fv, &fine, &xs, &mut fine_starts).map_err(|e| {
+        CollocationError::Verify(format!("the flat gait on the verification grid: {e}"))
+    })?;
+    let z = map::collocation_vector(&fine, &xs, &blocks);
+    let (verification, dense) =
+        verify::verify(model, settings, fine, STAGE, &z).map_err(CollocationError::Verify)?;
+    let stage = CollocationStageResult {
+        stage: STAGE,
+        name: STAGE_NAME,
+        status: sol.status.clone(),
+        iterations: sol.stats.iterations,
+        solve_time,
+        eval_time: sol.stats.eval_time,
+        linalg_time: sol.stats.linalg_time,
+        objective: sol.objective,
+        x: z,
+        verification,
+        dense,
+        // The flat NLP's primal-dual point does not fit a collocation vector:
+        // nothing to warm-start a collocation solve from.
+        warm: WarmStart::default(),
+        layout: fine,
+        refinements: 0,
+    };
     Ok(CollocationPlan {
         model: model.name().to_string(),
         coordinates: model.coordinates(),
         inputs: model.inputs(),
         layout: fine,
-        stages,
+        stages: vec![stage],
     })
 }
