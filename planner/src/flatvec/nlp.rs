@@ -28,10 +28,30 @@ pub struct FlatNlp<'a, M: Model> {
     keep: Vec<usize>,
     x0: Vec<f64>,
     bounds: (Vec<f64>, Vec<f64>),
-    /// Newton starts of the flat inverse per point (the last configurations found).
-    starts: Mutex<Vec<Vec<f64>>>,
+    /// The Newton starts and the last point's evaluation.
+    state: Mutex<State>,
     /// The inner Jacobian's pattern.
     inner_jac: Vec<(usize, usize)>,
+}
+
+/// The flat inverse's Newton starts per point (the last configurations found)
+/// and the evaluation at the last `x`.
+struct State {
+    starts: Vec<Vec<f64>>,
+    x: Vec<f64>,
+    blocks: Option<Vec<Vec<f64>>>,
+    maps: Option<Vec<PointMap>>,
+}
+
+impl State {
+    /// Forget the cached evaluation unless it is of `x`.
+    fn at(&mut self, x: &[f64]) {
+        if self.x != x {
+            self.x = x.to_vec();
+            self.blocks = None;
+            self.maps = None;
+        }
+    }
 }
 
 fn err(e: impl std::fmt::Display) -> EvalError {
@@ -67,7 +87,12 @@ impl<'a, M: Model> FlatNlp<'a, M> {
             keep,
             x0,
             bounds,
-            starts: Mutex::new(starts),
+            state: Mutex::new(State {
+                starts,
+                x: Vec::new(),
+                blocks: None,
+                maps: None,
+            }),
             inner_jac,
         }
     }
@@ -78,14 +103,33 @@ impl<'a, M: Model> FlatNlp<'a, M> {
         Ok(map::collocation_vector(&self.layout, x, &b))
     }
 
+    /// The point blocks at `x` (from the cache when `x` was the last point).
     fn blocks(&self, x: &[f64]) -> Result<Vec<Vec<f64>>, EvalError> {
-        let mut st = self.starts.lock().map_err(err)?;
-        map::blocks(self.model, &self.vars, &self.layout, x, &mut st).map_err(err)
+        let mut st = self.state.lock().map_err(err)?;
+        st.at(x);
+        if let Some(m) = &st.maps {
+            return Ok(m.iter().map(|m| m.block.clone()).collect());
+        }
+        if st.blocks.is_none() {
+            let State { starts, .. } = &mut *st;
+            let b = map::blocks(self.model, &self.vars, &self.layout, x, starts).map_err(err)?;
+            st.blocks = Some(b);
+        }
+        Ok(st.blocks.clone().unwrap_or_default())
     }
 
+    /// The point maps at `x`, computed once per point: the solver asks for the
+    /// gradient, the Jacobian and the Hessian at the same `x`.
     fn maps(&self, x: &[f64]) -> Result<Vec<PointMap>, EvalError> {
-        let mut st = self.starts.lock().map_err(err)?;
-        map::point_maps(self.model, &self.vars, &self.layout, x, &mut st).map_err(err)
+        let mut st = self.state.lock().map_err(err)?;
+        st.at(x);
+        if st.maps.is_none() {
+            let State { starts, .. } = &mut *st;
+            let m =
+                map::point_maps(self.model, &self.vars, &self.layout, x, starts).map_err(err)?;
+            st.maps = Some(m);
+        }
+        Ok(st.maps.clone().unwrap_or_default())
     }
 
     /// `∂z/∂x` as, per `z` index, the list `(x index, value)`.
