@@ -77,6 +77,7 @@ mod watchdog;
 mod zstep;
 
 pub use autodiff::AutoDiff;
+pub use matrix::dense_lower;
 pub use nlp::Nlp;
 pub use options::{
     HessianApprox, LinearSolverChoice, MuStrategy, Options, OptionsError, Regularization,

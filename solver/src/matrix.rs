@@ -127,8 +127,9 @@ impl SymCoo {
     }
 }
 
-/// The lower triangle of an `n x n` matrix, row-major.
-pub(crate) fn dense_lower(n: usize) -> Vec<(usize, usize)> {
+/// The lower triangle of an `n x n` matrix, row-major: the Hessian structure
+/// ([`crate::Nlp::hessian_structure`]) of a problem with a dense Hessian.
+pub fn dense_lower(n: usize) -> Vec<(usize, usize)> {
     (0..n).flat_map(|i| (0..=i).map(move |j| (i, j))).collect()
 }
 

@@ -229,8 +229,7 @@ impl<M: Model> Nlp for FlatNlp<'_, M> {
         solver::problem::finite(values, "constraint Jacobian")
     }
     fn hessian_structure(&self) -> Vec<(usize, usize)> {
-        let n = self.n_vars();
-        (0..n).flat_map(|i| (0..=i).map(move |j| (i, j))).collect()
+        solver::dense_lower(self.n_vars())
     }
     /// `∂zᵀ ∇²_z L_c ∂z`: the collocation Lagrangian's exact Hessian carried
     /// through the flat map's Jacobian, without the map's own curvature
@@ -268,12 +267,8 @@ impl<M: Model> Nlp for FlatNlp<'_, M> {
                 }
             }
         }
-        let mut k = 0;
-        for i in 0..n {
-            for j in 0..=i {
-                values[k] = full[i * n + j];
-                k += 1;
-            }
+        for (v, (i, j)) in values.iter_mut().zip(solver::dense_lower(n)) {
+            *v = full[i * n + j];
         }
         solver::problem::finite(values, "Hessian")
     }

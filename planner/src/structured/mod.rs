@@ -342,8 +342,7 @@ impl<M: Model + Sync> Nlp for StructuredGait<'_, M> {
         Ok(())
     }
     fn hessian_structure(&self) -> Vec<(usize, usize)> {
-        let n = self.n_vars();
-        (0..n).flat_map(|i| (0..=i).map(move |j| (i, j))).collect()
+        solver::dense_lower(self.n_vars())
     }
     fn eval_hess_lag(
         &self,
@@ -355,10 +354,7 @@ impl<M: Model + Sync> Nlp for StructuredGait<'_, M> {
         let h = self.lagrangian_hessian(x, obj_factor, lambda)?;
         finite(&h, "Hessian of the Lagrangian")?;
         let n = x.len();
-        for (v, (i, j)) in values
-            .iter_mut()
-            .zip((0..n).flat_map(|i| (0..=i).map(move |j| (i, j))))
-        {
+        for (v, (i, j)) in values.iter_mut().zip(solver::dense_lower(n)) {
             *v = h[i * n + j];
         }
         Ok(())
