@@ -34,7 +34,7 @@
 //! period `T` (a late impact) the reference continues ([`GaitTrajectory`]).
 
 use crate::virtual_constraints::{PhaseError, VirtualConstraints};
-use model_dsl::runtime::{Model, ModelError, Scalar};
+use model_dsl::runtime::{Model, ModelError, Scalar, flat_class};
 use num_dual::Dual64;
 use planner::linalg;
 use planner::record::{GaitTrajectory, TrajectoryData, TrajectoryError};
@@ -188,7 +188,7 @@ impl<D: Scalar> Controller<D> {
             Controller::OpenLoop(r) => r.input(model, t),
             // A vector output of the checked class: the reference's flat jet from
             // its motion (q, q̇, q̈), whatever transcription planned it.
-            Controller::FlatTracking(r, g) if vector_flat(model) => {
+            Controller::FlatTracking(r, g) if flat_class::is_vector(model) => {
                 vector_flat_tracking(model, r, g, t, q, dq)
             }
             Controller::FlatTracking(r, g) => {
@@ -276,13 +276,6 @@ pub struct Controllers {
     pub d: Controller<Dual64>,
 }
 
-/// Whether flat tracking goes through the checked class's vector output
-/// ([`model_dsl::runtime::flat_class`]): the model is in the class and has no
-/// two-coordinate flat inverse of its own.
-pub fn vector_flat<M: Model>(model: &M) -> bool {
-    !model.is_flat() && model.flat_class().is_some()
-}
-
 /// Flat tracking of a vector output `y = (y1, y_k …)`: exact feedback
 /// linearisation of every component. With the state's `y1 … y1⁽³⁾`, `y_k, ẏ_k` and
 /// the reference's jet `y_d` (from its `q, q̇, q̈`), the outputs' highest derivatives
@@ -299,7 +292,6 @@ fn vector_flat_tracking<M: Model, D: Scalar>(
     q: &[D],
     dq: &[D],
 ) -> Result<Vec<D>, ModelError> {
-    use model_dsl::runtime::flat_class;
     let d = r.jet(model, t)?;
     let yd = flat_class::motion_jet(model, &d.q, &d.dq, &d.ddq)?;
     let y = flat_class::state_jet(model, q, dq)?;
@@ -343,7 +335,10 @@ impl Controllers {
         }
         let rf = GaitTrajectory::<f64>::new(model, data)?;
         let rd = GaitTrajectory::<Dual64>::new(model, data)?;
-        if kind == ControllerKind::FlatTracking && rf.flat(0.0).is_none() && !vector_flat(model) {
+        if kind == ControllerKind::FlatTracking
+            && rf.flat(0.0).is_none()
+            && !flat_class::is_vector(model)
+        {
             return Err(ControlError::Trajectory(TrajectoryError::Model(
                 ModelError::NotFlat {
                     model: model.name().to_string(),

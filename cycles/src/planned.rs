@@ -111,8 +111,8 @@ impl StageStability {
         stage: usize,
         data: &TrajectoryData,
     ) -> Result<Self, ControlError> {
-        let flat =
-            matches!(data, TrajectoryData::Flat { .. }) || crate::control::vector_flat(model);
+        let flat = matches!(data, TrajectoryData::Flat { .. })
+            || model_dsl::runtime::flat_class::is_vector(model);
         let (virtual_constraints, delta_zero_sq, phase_note) =
             match summary(model, data, ControllerKind::VirtualConstraints) {
                 Ok(s) => {

@@ -178,17 +178,15 @@ impl Interpreted {
 
     /// Build the tapes of a derivation.
     pub fn from_derivation(mut d: Derivation) -> Self {
-        let flat_class = d.flat_class().output().map(|f| {
-            (
-                FlatClassOutput {
-                    unactuated: f.unactuated,
-                    pair: f.pair,
-                    others: f.others.clone(),
-                },
-                [f.phi, f.ydd],
-            )
+        let class = d.flat_class();
+        let flat_class = class.output().map(|f| {
+            let output = FlatClassOutput {
+                unactuated: f.unactuated,
+                pair: f.pair,
+                others: f.others.clone(),
+            };
+            (output, Compiled::new(&d, &[f.phi, f.ydd]))
         });
-        let flat_class = flat_class.map(|(o, roots)| (o, Compiled::new(&d, &roots)));
         let dy = &d.dynamics;
         let impact = d.impact.as_ref().map(|im| {
             let mut roots = im.ext_mass.clone();

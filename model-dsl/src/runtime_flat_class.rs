@@ -46,14 +46,13 @@ impl FlatClassOutput {
     pub fn components(&self) -> usize {
         1 + self.others.len()
     }
+}
 
-    /// The highest derivative of each component the state, accelerations and
-    /// inputs need: `4` for `y1`, `2` for every `y_k`.
-    pub fn orders(&self) -> Vec<usize> {
-        std::iter::once(4)
-            .chain(self.others.iter().map(|_| 2))
-            .collect()
-    }
+/// Whether `m`'s flat output is the class's vector one: `m` is in the class and
+/// has no two-coordinate flat inverse of its own ([`Model::is_flat`]), so its flat
+/// planning and tracking go through this module.
+pub fn is_vector<M: Model>(m: &M) -> bool {
+    !m.is_flat() && m.flat_class().is_some()
 }
 
 /// What a state `(q, q̇)` fixes of the flat output.

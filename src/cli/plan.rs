@@ -213,7 +213,7 @@ fn run_model<M: Model + Sync>(
     }
     // A flat output of the checked class with more than two coordinates: the flat
     // transcription of vector outputs (planner::flatvec).
-    let vector_flat = !model.is_flat() && model.flat_class().is_some();
+    let vector_flat = model_dsl::runtime::flat_class::is_vector(model);
     if vector_flat && asked != Some(Transcription::Collocation) {
         outln!(
             "transcription: flat, vector output of the checked class ({}; --transcription collocation for the other)",

@@ -183,7 +183,7 @@ impl ModelRows {
     pub fn of<M: Model>(model: &M) -> Self {
         let flat = model.is_flat() || model.flat_class().is_some();
         let rest = vec![0.0; model.coordinates().len()];
-        let ydd_max = if !model.is_flat() && flat {
+        let ydd_max = if model_dsl::runtime::flat_class::is_vector(model) {
             model_dsl::runtime::flat_class::ydd_max(model, &rest)
                 .ok()
                 .filter(|v| v.is_finite() && *v > 0.0)
