@@ -88,7 +88,7 @@ pub fn run(args: &DeriveArgs) -> Result<Outcome, CliError> {
         .and_then(|n| Some((n, super::walker::shipped_source(n)?)));
     let sets = super::plan::parse_sets(&args.set)?;
     let mut d = match embedded {
-        Some((name, src)) if !path.exists() => {
+        Some((name, src)) if super::walker::means_builtin(path) => {
             Derivation::from_source(&format!("{name}.model"), &apply_sets(src, &sets)?)
         }
         _ if sets.is_empty() => Derivation::from_file(path),

@@ -107,7 +107,7 @@ pub fn run(args: &PlanArgs) -> Result<Outcome, CliError> {
         }
         // A built-in name (and no file of that name): the compiled model,
         // as `derive`, `simulate` and `limit-cycle` take it.
-        Some(path) if !path.exists() && super::walker::is_builtin(path) => {
+        Some(path) if super::walker::means_builtin(path) => {
             let mut loaded = super::walker::load(path)?;
             let src = super::walker::source(path, &loaded)?;
             let name = path.display().to_string();

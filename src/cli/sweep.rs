@@ -137,7 +137,7 @@ pub fn run(args: &SweepArgs) -> Result<Outcome, CliError> {
     // `plan`; otherwise a model file, interpreted. Without `--model`: biped2.
     let mut loaded = match &args.model {
         None => super::walker::Loaded::Biped2(Default::default()),
-        Some(p) if !p.exists() && super::walker::is_builtin(p) => super::walker::load(p)?,
+        Some(p) if super::walker::means_builtin(p) => super::walker::load(p)?,
         Some(p) => super::walker::Loaded::File(Box::new(
             model_dsl::Interpreted::from_file(p)
                 .map_err(|e| format!("--model {}: {e}", p.display()))?,

@@ -100,6 +100,13 @@ pub fn is_builtin(arg: &Path) -> bool {
     arg.to_str().and_then(shipped_source).is_some()
 }
 
+/// Whether `arg` means the built-in model of that name: it is one, and no
+/// file of that name is there to take instead. A folder of that name (a
+/// plan's `--out compass`, say) does not hide the built-in model.
+pub fn means_builtin(arg: &Path) -> bool {
+    !arg.is_file() && is_builtin(arg)
+}
+
 /// The model of a built-in name: compiled (`biped2`, `biped2_dim`,
 /// `compass`, `simplest_walker`, `compass_slope`: the ones the commands are
 /// instantiated for), else its embedded source through the interpreter
@@ -131,7 +138,7 @@ pub fn kind(loaded: &Loaded) -> &'static str {
 /// Where a gait's model comes from: a built-in name (no file of that name)
 /// or a file.
 pub fn model_source(arg: &Path) -> planner::ModelSource {
-    if !arg.exists() && is_builtin(arg) {
+    if means_builtin(arg) {
         planner::ModelSource::Builtin {
             name: arg.display().to_string(),
         }
@@ -144,10 +151,10 @@ pub fn model_source(arg: &Path) -> planner::ModelSource {
 
 /// A compiled model by name, else a `.model` file (interpreted).
 pub fn load(arg: &Path) -> Result<Loaded, CliError> {
-    let by_name = if arg.exists() {
-        None
-    } else {
+    let by_name = if means_builtin(arg) {
         arg.to_str().and_then(builtin)
+    } else {
+        None
     };
     match by_name {
         Some(Loaded::File(m)) if !m.has_contact() => {
@@ -181,7 +188,7 @@ pub fn load(arg: &Path) -> Result<Loaded, CliError> {
 /// The source of a loaded model (to check `--set` values by its own rules).
 pub fn source(arg: &Path, loaded: &Loaded) -> Result<Source, CliError> {
     let name = match loaded {
-        Loaded::File(_) if arg.exists() || !is_builtin(arg) => return Source::file(arg),
+        Loaded::File(_) if !means_builtin(arg) => return Source::file(arg),
         Loaded::File(_) => {
             return Source::embedded(&arg.display().to_string())
                 .ok_or_else(|| CliError::Failed(format!("no source for `{}`", arg.display())));

@@ -149,8 +149,10 @@ fn every_shipped_model_is_a_built_in_name() {
         );
     }
     // `plan` on a name: a bad setting stops it before any solve, after the
-    // model has been found (the error names the setting, not a file).
-    for name in ["kneed_biped", "torso_counterweight", "acrobot"] {
+    // model has been found (the error names the setting, not a file). A folder
+    // of that name (a plan's output folder) does not hide the built-in model.
+    for name in ["kneed_biped", "torso_counterweight", "acrobot", "compass"] {
+        std::fs::create_dir(dir.path().join(name)).unwrap();
         let o = Command::new(env!("CARGO_BIN_EXE_flatwalk"))
             .current_dir(dir.path())
             .args(["plan", "--model", name, "--set", "no_such_parameter=1"])
@@ -160,5 +162,25 @@ fn every_shipped_model_is_a_built_in_name() {
         assert!(!o.status.success(), "{name}");
         assert!(!err.contains("cannot read model file"), "{name}: {err}");
         assert!(!err.contains("no such file"), "{name}: {err}");
+        assert!(!err.contains("is a directory"), "{name}: {err}");
+    }
+    for args in [
+        ["derive", "compass", "--flatness"].as_slice(),
+        [
+            "sweep",
+            "--model",
+            "compass",
+            "--set",
+            "no_such_parameter=1",
+        ]
+        .as_slice(),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_flatwalk"))
+            .current_dir(dir.path())
+            .args(args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("is a directory"), "{args:?}: {err}");
     }
 }
