@@ -104,10 +104,10 @@ pub fn flat(arena: &mut Arena, m: &Mechanism, dynamics: &Dynamics) -> Result<Fla
     }
     if n != 2 {
         return Err(format!(
-            "the flat inverse is built for models with two coordinates and one input; this \
-             one has {n} coordinates and {nu} inputs, so its flat output has {nu} components \
-             while `flat` declares one (the flatness class that `flatwalk derive` prints \
-             checks n coordinates)"
+            "the closed-form flat inverse is derived for models with two coordinates and one \
+             input; this one has {n} coordinates and {nu} inputs, so its flat output has {nu} \
+             components: the flatness class (printed by `flatwalk derive`) checks them, and its \
+             inverse is computed at run time"
         ));
     }
     let k = unact[0];

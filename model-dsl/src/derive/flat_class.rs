@@ -70,8 +70,25 @@ pub struct Declared {
     pub name: String,
     /// The declared expression.
     pub value: Id,
-    /// `Ok(c)`: `dy = c dφ` with the constant `c ≠ 0`; `Err`: the condition that fails.
+    /// The declared other components (`flat y1 = …, y2 = q3`): name and expression.
+    pub others: Vec<(String, Id)>,
+    /// `Ok(c)`: `dy = c dφ` with the constant `c ≠ 0` (and the other components are the
+    /// class's, with a regular Jacobian); `Err`: the condition that fails.
     pub verdict: Result<Id, String>,
+}
+
+impl Declared {
+    /// The declaration as written: `y = …` or `y1 = …, y2 = …`.
+    fn text(&self, arena: &Arena) -> String {
+        let show = |e: Id| arena.display(e, Default::default()).to_string();
+        let mut v = vec![format!("{} = {}", self.name, show(self.value))];
+        v.extend(
+            self.others
+                .iter()
+                .map(|(n, e)| format!("{n} = {}", show(*e))),
+        );
+        v.join(", ")
+    }
 }
 
 /// The flat output found by the check.
@@ -176,25 +193,22 @@ impl FlatClass {
             ),
         ];
         if let Some(d) = &f.declared {
+            let text = d.text(arena);
+            let rest: String = d
+                .others
+                .iter()
+                .map(|(n, e)| format!(", {n} = {}", show(*e)))
+                .collect();
             v.push(match &d.verdict {
-                Ok(k) if arena.is_one(*k) => format!(
-                    "declared `flat {} = {}` verified: d{} = dφ",
-                    d.name,
-                    show(d.value),
-                    d.name
-                ),
+                Ok(k) if arena.is_one(*k) => {
+                    format!("declared `flat {text}` verified: d{} = dφ{rest}", d.name)
+                }
                 Ok(k) => format!(
-                    "declared `flat {} = {}` verified: d{} = ({}) dφ",
-                    d.name,
-                    show(d.value),
+                    "declared `flat {text}` verified: d{} = ({}) dφ{rest}",
                     d.name,
                     show(*k)
                 ),
-                Err(e) => format!(
-                    "declared `flat {} = {}` does not match φ: {e}",
-                    d.name,
-                    show(d.value)
-                ),
+                Err(e) => format!("declared `flat {text}` does not match: {e}"),
             });
         }
         v
@@ -478,18 +492,33 @@ pub fn classify(arena: &mut Arena, m: &Mechanism, dy: &Dynamics) -> FlatClass {
     let ydd = arena.simplify(ydd);
     let phi_u = arena.diff(phi, qu);
     let gv_u = arena.diff(grad_v, qu);
-    let mut found = None;
-    for j in (0..n).filter(|&j| j != u) {
+    let det_for = |arena: &mut Arena, j: usize| {
         let phi_j = arena.diff(phi, &c[j]);
         let gv_j = arena.diff(grad_v, &c[j]);
         let a = arena.mul(phi_u, gv_j);
         let b = arena.mul(phi_j, gv_u);
         let det = arena.sub(a, b);
         let det = arena.simplify(det);
-        if vanishes(arena, m, det).is_err() {
-            found = Some((j, det));
-            break;
-        }
+        vanishes(arena, m, det).is_err().then_some(det)
+    };
+    // A declared vector output names the other components, and so the pair; it is used
+    // if its components are the class's and its Jacobian is regular.
+    let mut declared_pair = Err(String::new());
+    if !m.flat_others.is_empty() {
+        declared_pair = declared_others(arena, m, u).and_then(|(pair, _)| {
+            det_for(arena, pair).map(|det| (pair, det)).ok_or_else(|| {
+                format!(
+                    "with those components, (y1, ÿ1) must fix ({qu}, {}), but det ∂(φ, ∂V/∂{qu})/∂({qu}, {}) vanishes identically",
+                    c[pair], c[pair]
+                )
+            })
+        });
+    }
+    let mut found = declared_pair.clone().ok();
+    if found.is_none() {
+        found = (0..n)
+            .filter(|&j| j != u)
+            .find_map(|j| det_for(arena, j).map(|det| (j, det)));
     }
     let Some((pair, det)) = found else {
         let tried: Vec<&str> = (0..n).filter(|&j| j != u).map(|j| c[j].as_str()).collect();
@@ -506,7 +535,15 @@ pub fn classify(arena: &mut Arena, m: &Mechanism, dy: &Dynamics) -> FlatClass {
     };
     let others = (0..n).filter(|&k| k != u && k != pair).collect();
     let declared = m.flat.clone().map(|(name, value, _)| Declared {
-        verdict: verify_declared(arena, m, u, phi, value),
+        verdict: verify_declared(arena, m, u, phi, value).and_then(|k| match &declared_pair {
+            Err(e) if !m.flat_others.is_empty() => Err(e.clone()),
+            _ => Ok(k),
+        }),
+        others: m
+            .flat_others
+            .iter()
+            .map(|(n, e, _)| (n.clone(), *e))
+            .collect(),
         name,
         value,
     });
@@ -521,6 +558,46 @@ pub fn classify(arena: &mut Arena, m: &Mechanism, dy: &Dynamics) -> FlatClass {
         others,
         declared,
     }))
+}
+
+/// The declared other components as coordinates: `(pair, others)`, where `pair` is the one
+/// actuated coordinate they leave to `(y1, ÿ1)`; or why they are not the class's.
+fn declared_others(
+    arena: &mut Arena,
+    m: &Mechanism,
+    u: usize,
+) -> Result<(usize, Vec<usize>), String> {
+    let c = &m.coords;
+    let mut others = Vec::new();
+    for (name, e, _) in &m.flat_others {
+        let k = (0..c.len()).find(|&k| {
+            let q = arena.sym(&c[k]);
+            let d = arena.sub(*e, q);
+            vanishes(arena, m, d).is_ok()
+        });
+        match k {
+            None => {
+                return Err(format!(
+                    "`{name} = {}` is not a coordinate: the class's components after the first are coordinates",
+                    show(arena, *e)
+                ));
+            }
+            Some(k) if k == u => {
+                return Err(format!(
+                    "`{name}` is {}, the unactuated coordinate, which y1 and ÿ1 fix",
+                    c[k]
+                ));
+            }
+            Some(k) if others.contains(&k) => {
+                return Err(format!("`{name}` repeats {}", c[k]));
+            }
+            Some(k) => others.push(k),
+        }
+    }
+    let pair = (0..c.len())
+        .find(|k| *k != u && !others.contains(k))
+        .ok_or_else(|| "the components leave no coordinate to pair with y1".to_string())?;
+    Ok((pair, others))
 }
 
 /// `dy = k dφ` with a constant `k ≠ 0` (returned), or the condition that fails.

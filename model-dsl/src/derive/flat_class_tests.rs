@@ -422,3 +422,87 @@ fn the_flat_inverse_round_trips_random_states_and_its_derivatives_are_exact() {
         .to_string();
     assert!(e.contains("outside the checked flatness class"), "{e}");
 }
+
+/// torso_counterweight with its `flat` line replaced by `decl`.
+fn torso_declaring(decl: &str) -> Derivation {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
+    let src = std::fs::read_to_string(dir.join("torso_counterweight.model")).unwrap();
+    let (head, _) = src.split_once("\nflat ").expect("a flat line");
+    Derivation::from_source("t.model", &format!("{head}\n{decl}\n")).unwrap()
+}
+
+#[test]
+fn a_declared_vector_output_chooses_the_pair_and_a_wrong_one_is_named() {
+    let phi = "q1 + (I2*q2 + It*q3)/(I1 + I2 + It + M*l^2)";
+    // The shipped declaration: y2 = q3 leaves q2 to pair with q1.
+    let mut d = torso_declaring(&format!("flat y1 = {phi}, y2 = q3"));
+    let class = d.flat_class();
+    let text = class.lines(&d.arena, &d.mechanism).join("\n");
+    let f = class.output().unwrap();
+    assert_eq!((f.pair, f.others.clone()), (1, vec![2]), "{text}");
+    assert!(f.declared.as_ref().unwrap().verdict.is_ok(), "{text}");
+    assert!(
+        text.contains(", y2 = q3` verified: dy1 = dφ, y2 = q3"),
+        "{text}"
+    );
+    // y2 = q2 instead: the check follows the declaration and pairs q3 with q1
+    // (∂V/∂q1 depends on q1 alone and ∂φ/∂q3 = It/D11 ≠ 0, so that Jacobian is regular).
+    let mut d = torso_declaring(&format!("flat w = {phi}, z = q2"));
+    let class = d.flat_class();
+    let text = class.lines(&d.arena, &d.mechanism).join("\n");
+    let f = class.output().unwrap();
+    assert_eq!((f.pair, f.others.clone()), (2, vec![1]), "{text}");
+    assert!(text.contains("verified"), "{text}");
+    // Components that are not the class's are refused with the reason, and the check's
+    // own output stands.
+    for (second, words) in [
+        ("y2 = q2 + q3", "is not a coordinate"),
+        ("y2 = q1", "the unactuated coordinate"),
+    ] {
+        let mut d = torso_declaring(&format!("flat y1 = {phi}, {second}"));
+        let class = d.flat_class();
+        let text = class.lines(&d.arena, &d.mechanism).join("\n");
+        let f = class.output().unwrap();
+        assert_eq!((f.pair, f.others.clone()), (1, vec![2]), "{text}");
+        let err = f.declared.as_ref().unwrap().verdict.clone().unwrap_err();
+        assert!(err.contains(words), "{second}: {err}");
+        assert!(text.contains("does not match"), "{text}");
+    }
+    // A wrong first component is still named, whatever the others.
+    let mut d = torso_declaring("flat y1 = q1 + q2, y2 = q3");
+    let class = d.flat_class();
+    let err = class
+        .output()
+        .unwrap()
+        .declared
+        .as_ref()
+        .unwrap()
+        .verdict
+        .clone();
+    assert!(err.unwrap_err().contains("∂y/∂q2"));
+}
+
+#[test]
+fn a_vector_output_needs_one_component_per_input() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
+    let src = std::fs::read_to_string(dir.join("torso_counterweight.model")).unwrap();
+    let (head, _) = src.split_once("\nflat ").unwrap();
+    let line = head.matches('\n').count() + 2;
+    let bad = format!("{head}\nflat y1 = q1, y2 = q3, y3 = q2\n");
+    let e = Derivation::from_source("t.model", &bad)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(&format!("t.model:{line}:"))
+            && e.contains("the flat output has 3 components but the model has 2 inputs"),
+        "{e}"
+    );
+    // biped2 (one input) takes one component only.
+    let src = std::fs::read_to_string(dir.join("biped2.model")).unwrap();
+    let bad = src.replace("flat y = q1 + eps*q2", "flat y = q1 + eps*q2, z = q2");
+    assert_ne!(bad, src);
+    let e = Derivation::from_source("b.model", &bad)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("2 components but the model has 1 input:"), "{e}");
+}

@@ -126,12 +126,15 @@ impl Derivation {
             .as_ref()
             .map(|f| f.2)
             .unwrap_or_default();
-        let what = if self.mechanism.coords.len() == 2 {
-            "the declared output is outside the checked class"
-        } else {
-            "the declared output's flat inverse is not built"
-        };
-        Some(self.mechanism.diag(span, format!("{what}: {reason}")))
+        // With more coordinates the closed form does not apply; the flatness class decides,
+        // and its lines give the declaration's verdict.
+        if self.mechanism.coords.len() != 2 {
+            return None;
+        }
+        Some(self.mechanism.diag(
+            span,
+            format!("the declared output is outside the checked class: {reason}"),
+        ))
     }
 }
 

@@ -188,13 +188,17 @@ pub struct SwingAngle {
     pub value: Expr,
 }
 
-/// `flat y = q1 + eps*q2`: the declared flat output.
+/// `flat y = q1 + eps*q2` (one component) or `flat y1 = …, y2 = q3` (a vector): the declared
+/// flat output.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Flat {
-    /// Output name (its derivatives are `d<name>`, `dd<name>`, `<name>3`, `<name>4`).
+    /// The first component's name (its derivatives are `d<name>`, `dd<name>`, `<name>3`,
+    /// `<name>4`).
     pub name: Name,
-    /// Its definition in terms of the coordinates.
+    /// The first component's definition in terms of the coordinates.
     pub value: Expr,
+    /// The other components, in the order written (empty for a one-component output).
+    pub others: Vec<(Name, Expr)>,
 }
 
 /// A parsed (not yet validated) model file.

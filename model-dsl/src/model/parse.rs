@@ -427,7 +427,17 @@ impl Parser<'_> {
                 let name = self.ident("the flat output's name")?;
                 self.expect('=')?;
                 let value = self.expr()?;
-                m.flat = Some(Flat { name, value });
+                let mut others = Vec::new();
+                while self.eat(',') {
+                    let name = self.ident("the flat output's next component")?;
+                    self.expect('=')?;
+                    others.push((name, self.expr()?));
+                }
+                m.flat = Some(Flat {
+                    name,
+                    value,
+                    others,
+                });
             }
             other => {
                 if let Some(r) = self.extended_statement(kw, m) {

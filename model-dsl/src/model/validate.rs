@@ -65,8 +65,10 @@ pub struct Mechanism {
     pub relabel: Vec<Id>,
     /// Where `relabel` was declared.
     pub relabel_span: Span,
-    /// Declared flat output: name, definition, where.
+    /// Declared flat output: name, definition, where (its first component).
     pub flat: Option<(String, Id, Span)>,
+    /// The declared flat output's other components (`flat y1 = …, y2 = …`), in order.
+    pub flat_others: Vec<(String, Id, Span)>,
     /// The `let`s, in declaration order (the compact report prints them as written).
     pub lets: Vec<LetDef>,
     /// Declared nominal pose, one value per coordinate (0 where not named;
@@ -476,10 +478,27 @@ impl Validator<'_> {
         let dampers = self.dampers(arena, m, &bodies, &params, &names, &mut expand)?;
         let (contact, contact_span, relabel, relabel_span) =
             self.contact_and_relabel(arena, m, &points, &names, &mut expand)?;
+        let mut flat_others = Vec::new();
         let flat = match &m.flat {
             Some(f) => {
                 self.declare(&mut names, &f.name, Flat)?;
                 let id = expand(arena, &f.value, &geo, "the flat output", &names)?;
+                let n_inputs = inputs.len();
+                if !f.others.is_empty() && 1 + f.others.len() != n_inputs {
+                    return Err(self.err(
+                        f.others[0].0.span,
+                        format!(
+                            "the flat output has {} components but the model has {n_inputs} input{}: declare one component per input, or the first alone",
+                            1 + f.others.len(),
+                            if n_inputs == 1 { "" } else { "s" }
+                        ),
+                    ));
+                }
+                for (name, value) in &f.others {
+                    self.declare(&mut names, name, Flat)?;
+                    let e = expand(arena, value, &geo, "the flat output", &names)?;
+                    flat_others.push((name.text.clone(), e, value.span));
+                }
                 Some((f.name.text.clone(), id, f.value.span))
             }
             None => None,
@@ -550,6 +569,7 @@ impl Validator<'_> {
             relabel,
             relabel_span,
             flat,
+            flat_others,
             lets: let_defs,
             pose,
             limits,
