@@ -90,10 +90,21 @@ impl Gains {
 }
 
 impl Default for Gains {
-    /// Poles at `−4` (nondimensional time of biped2: `e^{−4T} ≈ 6e−6` over the
-    /// default step `T = 3`).
+    /// Poles at `−4`: [`Gains::default_for`] biped2's step `T = 3`.
     fn default() -> Self {
         Self::from_pole(4.0)
+    }
+}
+
+impl Gains {
+    /// The default for a gait of period `T`: all four poles at `−12/T`, so that a
+    /// tracking error decays by `e^{−12} ≈ 6e−6` over one step whatever the model's
+    /// units (biped2, `T = 3`: `−4`). Measured on the SI `torso_counterweight` gait
+    /// (T = 1.313 s): poles at `−4` leave a 10 % push of the stance rate at a
+    /// step-to-step change of 4e-3 after ten steps; at `−12/T = −9.1` it is 1e-5
+    /// (`flatwalk simulate … --perturb dq1=0.046 --pole P`).
+    pub fn default_for(period: f64) -> Self {
+        Self::from_pole(12.0 / period)
     }
 }
 

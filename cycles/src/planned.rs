@@ -1,7 +1,7 @@
 //! The stability of a planned gait as a planner reports it: the Floquet
 //! multipliers of the gait open loop (the planned `u(t)`, `t` since the last
 //! impact), under flat tracking (flat gaits; default gains: the four error
-//! poles at −4) and under joint tracking (any gait; both poles at
+//! poles at [`Gains::default_for`] the period, −12/T) and under joint tracking (any gait; both poles at
 //! [`JointGains::default_for`] the period), each found by Newton shooting from
 //! the planned post-impact state. The same
 //! computation as `flatwalk stability STAGE.json` with its default options, so a
@@ -178,7 +178,7 @@ pub fn summary<M: Model>(
         model,
         kind,
         data,
-        Gains::default(),
+        Gains::default_for(r.period()),
         JointGains::default_of(kind, r.period()),
     )?;
     let x0 = r.start();
@@ -192,7 +192,7 @@ pub fn summary<M: Model>(
 pub struct StageFloquet {
     /// Open loop.
     pub floquet_open_loop: Option<Vec<Complex>>,
-    /// Flat tracking, poles at −4 (`null` for a gait that is not flat).
+    /// Flat tracking, poles at −12/T (`null` for a gait that is not flat).
     pub floquet_tracking: Option<Vec<Complex>>,
     /// Joint tracking, default gains.
     pub floquet_joint_tracking: Option<Vec<Complex>>,

@@ -264,9 +264,9 @@ pub fn write_collocation_animation<M: Model>(
 ) -> Result<String, OutputError> {
     let frames = collocation_frames(model, r, steps)?;
     let title = format!(
-        "flatwalk: {}, stage c{} gait, {steps} steps",
+        "flatwalk: {}, stage {} gait, {steps} steps",
         model.name(),
-        r.stage
+        r.label()
     );
     write_gif(dir, &frames, title)
 }

@@ -322,12 +322,12 @@ fn run_collocation<M: Model + Sync>(
         output::collocation::write_stage(&out, &plan, r, &extra, true)
             .map_err(|e| CliError::Failed(e.to_string()))?;
         for f in &r.verification.failures {
-            outln!("  stage c{}: {f}", r.stage);
+            outln!("  stage {}: {f}", r.label());
         }
         if r.status == solver::Status::MaxTime {
             outln!(
-                "  stage c{}: {}",
-                r.stage,
+                "  stage {}: {}",
+                r.label(),
                 time_limit("collocation.solver.max_time", s.solver.max_time)
             );
         }
@@ -344,8 +344,8 @@ fn run_collocation<M: Model + Sync>(
                 .map_err(|e| e.to_string())?;
             let m = &r.verification.metrics;
             outln!(
-                "gait shown: stage c{} — T = {:.4}, L = {:.4}",
-                r.stage,
+                "gait shown: stage {} — T = {:.4}, L = {:.4}",
+                r.label(),
                 m.period,
                 m.step_length
             );

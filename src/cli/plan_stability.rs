@@ -1,6 +1,6 @@
 //! The stability lines of `flatwalk plan` (issue 10): for every verified stage, the
 //! Floquet multipliers of its gait open loop (planned `u(t)`) and under flat tracking
-//! (default gains, poles at −4), printed as a table and written as `stability.json`
+//! (default gains, poles at −12/T), printed as a table and written as `stability.json`
 //! (computed by [`cycles::planned`]).
 
 use cycles::{StageStability, Summary};
@@ -73,7 +73,7 @@ fn radius(s: &Summary) -> String {
 /// The printed table.
 pub fn table(rows: &[StageStability]) -> String {
     let mut t = String::from(
-        "stability (largest |Floquet multiplier|; flat tracking: poles at -4; joint tracking: poles at -8/T; virtual constraints: poles at -40/T; `flatwalk stability`):\n",
+        "stability (largest |Floquet multiplier|; flat tracking: poles at -12/T; joint tracking: poles at -8/T; virtual constraints: poles at -40/T; `flatwalk stability`):\n",
     );
     for r in rows {
         let flat = r
@@ -122,9 +122,11 @@ mod tests {
         assert!(!f.contains_key("floquet_note"));
         // Stage 2 did not verify (it is not among the rows): no keys at all.
         assert!(stage_fields(&rows, 2).is_empty());
+        let t = table(&rows);
+        assert!(t.contains("flat tracking: poles at -12/T"), "{t}");
         assert!(
-            table(&rows)
-                .contains("stage 4: open loop 4.0171 (unstable), flat tracking 0.1260 (stable)")
+            t.contains("stage 4: open loop 4.0171 (unstable), flat tracking 0.1259 (stable)"),
+            "{t}"
         );
     }
 }

@@ -72,10 +72,13 @@ impl GainArgs {
             .map_err(|_| CliError::Failed(format!("--gains `{s}`: expected {what}")))
     }
 
-    /// The flat-tracking gains asked for.
-    pub fn gains(&self) -> Result<Gains, CliError> {
+    /// The flat-tracking gains asked for, for a gait of period `period`.
+    pub fn gains(&self, period: f64) -> Result<Gains, CliError> {
         match &self.gains {
-            None => Ok(Gains::from_pole(self.pole()?.unwrap_or(4.0))),
+            None => Ok(match self.pole()? {
+                Some(p) => Gains::from_pole(p),
+                None => Gains::default_for(period),
+            }),
             Some(s) => Ok(Gains {
                 k: Self::numbers::<4>(s, "four numbers k0,k1,k2,k3 (flat tracking)")?,
             }),
@@ -109,7 +112,7 @@ impl GainArgs {
             .map_err(|e| fail(&e))?
             .period();
         let (g, j) = match kind {
-            ControllerKind::FlatTracking => (self.gains()?, JointGains::default_for(period)),
+            ControllerKind::FlatTracking => (self.gains(period)?, JointGains::default_for(period)),
             ControllerKind::JointTracking | ControllerKind::VirtualConstraints => {
                 (Gains::default(), self.joint(kind, period)?)
             }

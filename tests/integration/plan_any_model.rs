@@ -285,20 +285,47 @@ fn the_three_coordinate_flat_design_plans_by_its_flat_output_and_flat_tracking_s
     let (code, stdout, stderr) = flatwalk(&["stability", g, "--controller", "flat-tracking"]);
     assert_eq!(code, 0, "{stdout}\n{stderr}");
     assert!(stdout.contains("stable"), "{stdout}");
-    // A push of 10 % of the torso's rate is walked off under flat tracking.
-    let sim = dir.path().join("sim");
-    let (code, stdout, stderr) = flatwalk(&[
-        "simulate",
-        g,
-        "--controller",
-        "flat-tracking",
-        "--steps",
-        "10",
-        "--perturb",
-        "dq3=0.04",
-        "--out",
-        sim.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{stdout}\n{stderr}");
-    assert!(!stdout.contains("fell"), "{stdout}");
+    // A push of 10 % of each rate returns to within 1e-3 of the orbit's post-impact
+    // state in at most 10 steps, under the default gains.
+    let csv = std::fs::read_to_string(out.join("stage1.csv")).unwrap();
+    let start: Vec<f64> = csv.lines().nth(1).unwrap().split(',').collect::<Vec<_>>()[1..7]
+        .iter()
+        .map(|v| v.parse().unwrap())
+        .collect();
+    for k in 0..3 {
+        let push = format!("dq{}={}", k + 1, 0.1 * start[3 + k].abs());
+        let sim = dir.path().join(format!("sim{k}"));
+        let (code, stdout, stderr) = flatwalk(&[
+            "simulate",
+            g,
+            "--controller",
+            "flat-tracking",
+            "--steps",
+            "10",
+            "--perturb",
+            &push,
+            "--out",
+            sim.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{push}: {stdout}\n{stderr}");
+        let json = std::fs::read_to_string(sim.join("simulate.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let steps = v["steps"].as_array().unwrap();
+        assert_eq!(steps.len(), 10, "{push}: {stdout}");
+        let last: Vec<f64> = steps[9]["post_impact"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let dist = last
+            .iter()
+            .zip(&start)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            dist < 1e-3,
+            "{push}: {dist:e} from the orbit after 10 steps\n{stdout}"
+        );
+    }
 }

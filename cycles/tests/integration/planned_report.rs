@@ -33,7 +33,12 @@ fn report_matches_the_direct_search_and_its_json_keys() {
             &m,
             kind,
             &g.data(),
-            Gains::from_pole(4.0),
+            // The report's default: poles at −12/T (T ≈ 3 here, so ≈ −4).
+            Gains::default_for(
+                planner::GaitTrajectory::<f64>::new(&m, &g.data())
+                    .unwrap()
+                    .period(),
+            ),
             JointGains::from_pole(4.0),
         )
         .unwrap();

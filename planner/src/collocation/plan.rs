@@ -84,6 +84,23 @@ impl CollocationStageResult {
     pub fn feasible(&self) -> bool {
         self.status.is_success() && self.verification.passed
     }
+
+    /// The stage's label, the first word of its name: `c0`, `c1`, or `f1` for the flat
+    /// transcription of a vector output ([`crate::flatvec`]), whose gait is held on
+    /// collocation's grid.
+    pub fn label(&self) -> &'static str {
+        self.name.split_whitespace().next().unwrap_or(self.name)
+    }
+
+    /// What planned the stage: `"collocation"`, or `"flat (vector output)"` for
+    /// [`crate::flatvec`] (its trajectory is still written as collocation nodes).
+    pub fn transcription(&self) -> &'static str {
+        if self.name == crate::flatvec::plan::STAGE_NAME {
+            "flat (vector output)"
+        } else {
+            "collocation"
+        }
+    }
 }
 
 /// A whole collocation plan.

@@ -40,7 +40,7 @@ pub fn csv_row(d: &DenseSample) -> Vec<f64> {
 /// dense samples, which are in `collocationK.csv`).
 #[derive(Clone, Debug, Serialize)]
 pub struct CollocationReport<'a> {
-    /// Always `"collocation"`.
+    /// What planned the stage ([`CollocationStageResult::transcription`]).
     pub transcription: &'static str,
     /// Model name.
     pub model: &'a str,
@@ -89,7 +89,7 @@ impl<'a> CollocationReport<'a> {
     pub fn new(plan: &'a CollocationPlan, r: &'a CollocationStageResult) -> Self {
         let v = &r.verification;
         Self {
-            transcription: "collocation",
+            transcription: r.transcription(),
             model: &plan.model,
             coordinates: &plan.coordinates,
             inputs: &plan.inputs,
@@ -116,7 +116,7 @@ impl<'a> CollocationReport<'a> {
 /// Figures of one stage, `(stem, figure)`: coordinates, rates, inputs,
 /// contact point and reaction, each series named after the model's names.
 pub fn figures(plan: &CollocationPlan, r: &CollocationStageResult) -> Vec<(String, Figure)> {
-    let k = r.stage;
+    let (k, label) = (r.stage, r.label());
     let t: Vec<f64> = r.dense.iter().map(|d| d.t).collect();
     let s = |name: String, f: &dyn Fn(&super::verify::DenseSample) -> f64| {
         Series::new(name, t.clone(), r.dense.iter().map(f).collect())
@@ -143,20 +143,20 @@ pub fn figures(plan: &CollocationPlan, r: &CollocationStageResult) -> Vec<(Strin
         (
             format!("stage{k}_q"),
             Figure::new(
-                format!("{} stage c{k}: coordinates and rates", plan.model),
+                format!("{} stage {label}: coordinates and rates", plan.model),
                 vec![q, dq],
                 2,
             ),
         ),
         (
             format!("stage{k}_u"),
-            Figure::new(format!("{} stage c{k}: inputs", plan.model), vec![u], 1),
+            Figure::new(format!("{} stage {label}: inputs", plan.model), vec![u], 1),
         ),
         (
             format!("stage{k}_contact"),
             Figure::new(
                 format!(
-                    "{} stage c{k}: contact point and ground reaction",
+                    "{} stage {label}: contact point and ground reaction",
                     plan.model
                 ),
                 vec![contact, force],

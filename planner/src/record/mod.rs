@@ -212,7 +212,7 @@ impl GaitRecord {
         let v = &r.verification;
         Self {
             schema: SCHEMA,
-            stage: format!("c{}", r.stage),
+            stage: r.label().to_string(),
             model,
             trajectory: TrajectoryData::Collocation {
                 scheme: r.layout.scheme,
