@@ -298,8 +298,13 @@ fn run_collocation<M: Model + Sync>(
     let t0 = std::time::Instant::now();
     if flat {
         outln!(
-            "flat output: {} spline segments per component, rows at the points of {} intervals, verified on {}; seed: the collocation plan's gait",
-            planner::flatvec::plan::SEGMENTS,
+            "flat output: {} spline segments per component (if the stage does not verify, solved again on {}), rows at the points of {} intervals, verified on {}; seed: the collocation plan's gait",
+            planner::flatvec::plan::SEGMENTS[0],
+            planner::flatvec::plan::SEGMENTS[1..]
+                .iter()
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(", then "),
             planner::flatvec::plan::NLP_REFINE * s.intervals,
             planner::flatvec::plan::NLP_REFINE
                 * planner::flatvec::plan::VERIFY_REFINE

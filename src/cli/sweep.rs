@@ -261,7 +261,9 @@ fn go<M: Model + Clone + Send>(
     outln!(
         "flatwalk sweep: model {} ({}{}), {} point(s) ({}), chains along {}{}, {jobs} thread(s) → {}",
         spec.model,
-        if spec.collocation.is_some() {
+        if spec.collocation.is_some() && model_dsl::runtime::flat_class::is_vector(&model) {
+            "flat, vector output, seeded by collocation"
+        } else if spec.collocation.is_some() {
             "collocation"
         } else {
             "flat"

@@ -135,7 +135,15 @@ impl PointResult {
     /// The seed this point hands on: its own final gait if verified, else
     /// the seed it was given (so a failed point does not cut its branch).
     pub fn seed_out(&self, k: usize, given: Option<&Seed>) -> Option<Seed> {
-        if let Some(r) = self.last_collocation() {
+        // A flat vector point hands on its collocation seed's gait (on the
+        // collocation grid a neighbour's collocation plan starts from), not the
+        // flat stage's fine verification grid.
+        let seed = self
+            .collocation
+            .iter()
+            .rev()
+            .find(|r| r.transcription() == "collocation");
+        if let Some(r) = seed.or(self.last_collocation()) {
             return if r.feasible() && r.stage + 1 == collocation::STAGES.len() {
                 Some(Seed {
                     from: k,
@@ -374,6 +382,31 @@ pub fn run_point_collocation<M: Model>(
         time: t0.elapsed(),
         retried: None,
     })
+}
+
+/// Plan one point of a model in the checked flatness class with a vector flat
+/// output, as `flatwalk plan` does: by collocation (warm from `seed` as in
+/// [`run_point_collocation`]), then the flat stage from that gait
+/// ([`planner::flatvec::plan::from_seed`]), kept after the collocation stages.
+pub fn run_point_flat_vector<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+    seed: Option<&Seed>,
+) -> Result<PointResult, CollocationError> {
+    let t0 = Instant::now();
+    let s = planner::flatvec::plan::settings(model, settings)?;
+    let mut p = run_point_collocation(model, &s, seed)?;
+    let from = planner::flatvec::plan::seed_stage(&p.collocation).ok_or_else(|| {
+        CollocationError::Model {
+            model: model.name().to_string(),
+            reason: "the collocation seed has no stage".into(),
+        }
+    })?;
+    let flat = planner::flatvec::plan::from_seed(model, &s, from)?;
+    p.iterations += flat.iterations;
+    p.collocation.push(flat);
+    p.time = t0.elapsed();
+    Ok(p)
 }
 
 /// The collocation settings a point the flat transcription did not verify

@@ -154,7 +154,7 @@ impl Row {
             status: if last {
                 format!("{:?}", c.status)
             } else {
-                format!("stage c{}: {:?}", c.stage, c.status)
+                format!("stage {}: {:?}", c.label(), c.status)
             },
             verified: last && c.feasible(),
             converged: c.status.is_success(),
@@ -177,7 +177,7 @@ impl Row {
             transcription: if r.retried.is_some() {
                 "collocation retry".into()
             } else {
-                "collocation".into()
+                c.transcription().into()
             },
         }
     }

@@ -98,6 +98,9 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
         seed: Option<&Seed>,
     ) -> Result<point::PointResult, String> {
         match &self.spec.collocation {
+            Some(c) if model_dsl::runtime::flat_class::is_vector(model) => {
+                point::run_point_flat_vector(model, c, seed).map_err(|e| e.to_string())
+            }
             Some(c) => point::run_point_collocation(model, c, seed).map_err(|e| e.to_string()),
             None => {
                 let flat = point::run_point(model, settings, seed).map_err(|e| e.to_string());
@@ -141,7 +144,7 @@ impl<M: Model + Clone + Send> Ctx<'_, M> {
         });
         let colloc = r.collocation.iter().map(|s| {
             (
-                format!("c{}", s.stage),
+                s.label().to_string(),
                 planner::GaitRecord::from_collocation(mref.clone(), s),
             )
         });

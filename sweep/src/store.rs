@@ -120,11 +120,15 @@ pub fn save(
                 layout: saved.result.collocation[0].layout,
                 stages: Vec::new(),
             };
-            for s in &saved.result.collocation {
-                let extra = with_record(
-                    format!("c{}", s.stage),
-                    saved.stability.stage_fields(s.stage),
-                );
+            let stages = &saved.result.collocation;
+            // A flat vector point's flat stage (f1) is written as stage1, in
+            // place of the collocation stage c1 it was seeded from.
+            for (i, s) in stages.iter().enumerate() {
+                if stages[i + 1..].iter().any(|t| t.stage == s.stage) {
+                    continue;
+                }
+                let extra =
+                    with_record(s.label().to_string(), saved.stability.stage_fields(s.stage));
                 ::output::collocation::write_stage(tmp.path(), &plan, s, &extra, figures)
                     .map_err(fail)?;
             }

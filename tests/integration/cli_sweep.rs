@@ -582,3 +582,49 @@ fn a_model_that_is_not_flat_is_swept_by_collocation() {
         text(&o.stderr)
     );
 }
+
+/// The three-coordinate flat design is swept as `plan` plans it: collocation, then
+/// the flat stage from that gait. mt = 11 is a point where the first spline basis
+/// diverges from its verified seed and the next one verifies.
+#[test]
+fn a_vector_flat_model_is_swept_by_its_flat_output() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("v");
+    let o = flatwalk(&[
+        "sweep",
+        "--model",
+        "torso_counterweight",
+        "--vary",
+        "mt=11:11:1",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    let (stdout, stderr) = (text(&o.stdout), text(&o.stderr));
+    assert!(o.status.success(), "{stdout}\n{stderr}");
+    assert!(
+        stdout.contains("model torso_counterweight (flat, vector output, seeded by collocation)"),
+        "{stdout}"
+    );
+    assert_eq!(column(&out, "verified"), ["true"]);
+    assert_eq!(column(&out, "transcription"), ["flat (vector output)"]);
+    let rho: f64 = column(&out, "tracking_rho")[0].parse().unwrap();
+    assert!(rho < 1.0, "{rho}");
+    // The point's final gait file is the flat stage, and it loads as any gait.
+    let stage = out.join("points/0000/stage1.json");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stage).unwrap()).unwrap();
+    assert_eq!(v["transcription"], "flat (vector output)");
+    assert_eq!(v["gait"]["stage"], "f1");
+    let o = flatwalk(&[
+        "stability",
+        stage.to_str().unwrap(),
+        "--controller",
+        "flat-tracking",
+    ])
+    .output()
+    .unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("stable"), "{}", text(&o.stdout));
+}

@@ -30,8 +30,13 @@ use model_dsl::runtime::{FlatClassOutput, Model};
 use solver::WarmStart;
 use std::time::Instant;
 
-/// Spline segments per component.
-pub const SEGMENTS: usize = 10;
+/// Spline segments per component: the first basis tried, then the others in turn while
+/// the stage does not verify. The flat stage is erratic in the basis size: on
+/// torso_counterweight and its neighbours (mt = 8…12, It = 0.6, I2 = 0.8) each of
+/// 10, 12, 14 and 16 segments diverges from a verified seed at one point or more
+/// (RestorationFailed or MaxIterations, the objective ×1e4), and no point failed all
+/// of 10, 14 and 12 (docs/results.md, "Vector flat outputs").
+pub const SEGMENTS: [usize; 3] = [10, 14, 12];
 /// The NLP's grid: this many times the settings' intervals.
 pub const NLP_REFINE: usize = 2;
 /// The verification grid: this many times the NLP's intervals.
@@ -230,6 +235,7 @@ pub fn vars<M: Model>(
     model: &M,
     output: FlatClassOutput,
     q: &[f64],
+    segments: usize,
 ) -> Result<FlatVars, CollocationError> {
     use num_dual::Dual64;
     let qd: Vec<Dual64> = q
@@ -251,20 +257,22 @@ pub fn vars<M: Model>(
     let mut scale = vec![1.0; output.components()];
     scale[0] = dphi;
     Ok(FlatVars {
-        basis: SplineBasis::new(SEGMENTS),
+        basis: SplineBasis::new(segments),
         output,
         scale,
     })
 }
 
-/// Plan a model in the checked flatness class by the flat transcription of its
-/// vector output.
-pub fn plan<M: Model>(
+/// The settings the flat transcription of a vector output plans with: `settings`
+/// validated and resolved in the model's units, with the (40)-type margin
+/// [`DEFAULT_MARGIN`] if none is given; an error for a model outside the class or
+/// for the swing reversal, which this transcription does not have.
+pub fn settings<M: Model>(
     model: &M,
     settings: &CollocationSettings,
-) -> Result<CollocationPlan, CollocationError> {
+) -> Result<CollocationSettings, CollocationError> {
     settings.validate()?;
-    let output = output_of(model)?;
+    output_of(model)?;
     if settings.constraints.swing_reversal {
         return Err(model_error(
             model,
@@ -276,20 +284,84 @@ pub fn plan<M: Model>(
     if s.constraints.ydd_margin.is_none() {
         s.constraints.ydd_margin = Some(DEFAULT_MARGIN);
     }
-    let settings = &s;
-    let (x0, period) = cplan::start(model, settings)?;
-    let seeded = cplan::plan_from(model, settings, x0, period)?;
-    let seed = seeded
-        .stages
+    Ok(s)
+}
+
+/// The collocation stage a flat stage is seeded from: the last that verified,
+/// else the last.
+pub fn seed_stage(stages: &[CollocationStageResult]) -> Option<&CollocationStageResult> {
+    stages
         .iter()
         .rev()
         .find(|r| r.verification.passed)
-        .or(seeded.stages.last())
+        .or(stages.last())
+}
+
+/// Plan a model in the checked flatness class by the flat transcription of its
+/// vector output: a collocation plan on the same rows, then the flat stage from
+/// its gait ([`from_seed`]). The plan holds the flat stage only.
+pub fn plan<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+) -> Result<CollocationPlan, CollocationError> {
+    let s = self::settings(model, settings)?;
+    let (x0, period) = cplan::start(model, &s)?;
+    let seeded = cplan::plan_from(model, &s, x0, period)?;
+    let seed = seed_stage(&seeded.stages)
         .ok_or_else(|| model_error(model, "the collocation seed has no stage"))?;
+    let stage = from_seed(model, &s, seed)?;
+    Ok(CollocationPlan {
+        model: model.name().to_string(),
+        coordinates: model.coordinates(),
+        inputs: model.inputs(),
+        layout: stage.layout,
+        stages: vec![stage],
+    })
+}
+
+/// The flat stage from a collocation gait `seed` of `model` (any grid):
+/// fitted, projected onto the nearest flat motion, solved and verified on the
+/// fine grid. `settings` as [`settings`] returns them.
+pub fn from_seed<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+    seed: &CollocationStageResult,
+) -> Result<CollocationStageResult, CollocationError> {
+    let period = cplan::start(model, settings)?.1;
     let ip = Interpolant::new(model, seed.layout, &seed.x)
         .ok_or_else(|| model_error(model, "the seed gait has a singular mass matrix"))?;
-    let fv = vars(model, output, &ip.start()[..model.dof()])?;
-    let x = fit(model, &fv, &ip)?;
+    let mut tried: Vec<CollocationStageResult> = Vec::new();
+    for &segments in &SEGMENTS {
+        let mut r = solve_basis(model, settings, &ip, period, segments)?;
+        for t in &tried {
+            r.iterations += t.iterations;
+            r.solve_time += t.solve_time;
+        }
+        if r.feasible() {
+            return Ok(r);
+        }
+        tried.push(r);
+    }
+    // None verified: the first basis's result, with every try's iterations and time.
+    let mut r = tried.swap_remove(0);
+    for t in &tried {
+        r.iterations += t.iterations;
+        r.solve_time += t.solve_time;
+    }
+    Ok(r)
+}
+
+/// The flat stage on a basis of `segments` spline segments per component.
+fn solve_basis<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+    ip: &Interpolant,
+    period: (f64, f64),
+    segments: usize,
+) -> Result<CollocationStageResult, CollocationError> {
+    let output = output_of(model)?;
+    let fv = vars(model, output, &ip.start()[..model.dof()], segments)?;
+    let x = fit(model, &fv, ip)?;
     let layout = Layout {
         dof: model.dof(),
         inputs: model.inputs().len(),
@@ -307,7 +379,7 @@ pub fn plan<M: Model>(
     let mut fine_starts: Vec<Vec<f64>> = (0..fine.points())
         .map(|p| ip.jet(fine.time(p, ip.period(), ip.t_mid(), 0.0)).q)
         .collect();
-    let x = project(model, &fv, &layout, &ip, x, &mut starts);
+    let x = project(model, &fv, &layout, ip, x, &mut starts);
     let nv = fv.n_vars();
     let (mut lo, mut hi) = (vec![f64::NEG_INFINITY; nv], vec![f64::INFINITY; nv]);
     (lo[PERIOD], hi[PERIOD]) = period;
@@ -342,7 +414,7 @@ pub fn plan<M: Model>(
     let z = map::collocation_vector(&fine, &xs, &blocks);
     let (verification, dense) =
         verify::verify(model, settings, fine, STAGE, &z).map_err(CollocationError::Verify)?;
-    let stage = CollocationStageResult {
+    Ok(CollocationStageResult {
         stage: STAGE,
         name: STAGE_NAME,
         status: sol.status.clone(),
@@ -359,12 +431,5 @@ pub fn plan<M: Model>(
         warm: WarmStart::default(),
         layout: fine,
         refinements: 0,
-    };
-    Ok(CollocationPlan {
-        model: model.name().to_string(),
-        coordinates: model.coordinates(),
-        inputs: model.inputs(),
-        layout: fine,
-        stages: vec![stage],
     })
 }

@@ -27,7 +27,13 @@ fn flat_nlp_derivatives_match_differences_and_the_projection_nears_the_seed() {
     let s = cplan::resolve(&m, &CollocationSettings::default());
     let (seed, _period) = cplan::first_stage(&m, &s).unwrap();
     let ip = Interpolant::new(&m, seed.layout, &seed.x).unwrap();
-    let fv = super::plan::vars(&m, m.flat_class().unwrap(), &ip.start()[..3]).unwrap();
+    let fv = super::plan::vars(
+        &m,
+        m.flat_class().unwrap(),
+        &ip.start()[..3],
+        super::plan::SEGMENTS[0],
+    )
+    .unwrap();
     let fitted = super::plan::fit(&m, &fv, &ip).unwrap();
     let layout = Layout {
         dof: 3,
