@@ -49,7 +49,7 @@ pub fn expand(input: TokenStream, bases: &[PathBuf]) -> syn::Result<TokenStream>
 /// Expand model source text; `file` names it in errors and is embedded with
 /// `include_bytes!` when it is an existing path.
 pub fn expand_source(file: &str, src: &str, stem: &str, span: Span) -> TokenStream {
-    let d = match Derivation::from_source(file, src) {
+    let mut d = match Derivation::from_source(file, src) {
         Ok(d) => d,
         Err(diag) => {
             let name = declared_name(src).unwrap_or(stem);
@@ -57,7 +57,7 @@ pub fn expand_source(file: &str, src: &str, stem: &str, span: Span) -> TokenStre
         }
     };
     let include = Path::new(file).is_absolute().then_some(file);
-    let code = generate(&d, include);
+    let code = generate(&mut d, include);
     match code.parse::<TokenStream>() {
         Ok(ts) => ts,
         Err(e) => error_with_stubs(

@@ -5,6 +5,7 @@
 
 use crate::derive::Derivation;
 use crate::derive::calc::{acc, vel};
+use crate::derive::flat_class::FlatOutput;
 use crate::expr::{Id, Tape};
 use std::fmt::Write;
 
@@ -99,8 +100,12 @@ fn block(d: &Derivation, roots: &[Id]) -> String {
 /// (`struct_items`), the `Model` impl's identity methods (`identity_fns`), the joint
 /// limits and swing angle (`gait_fns`), the stick figure (`figure_fns`), the swing dynamics (`dynamics_fns`), the
 /// contact quantities (`contact_fns`), the impact map (`impact_fn`), the flat output
-/// and inverse (`flat_fns`) and the closing lines.
-pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
+/// and inverse (`flat_fns`), the flatness class's two functions (`flat_class_fns`) and
+/// the closing lines. `d` is mutable because the flatness check builds its expressions
+/// in the arena.
+pub fn generate(d: &mut Derivation, source_path: Option<&str>) -> String {
+    let class = d.flat_class();
+    let d = &*d;
     let m = &d.mechanism;
     let sname = struct_name(&m.name);
     let mut s = String::new();
@@ -114,6 +119,7 @@ pub fn generate(d: &Derivation, source_path: Option<&str>) -> String {
     contact_fns(w, d);
     impact_fn(w, d);
     flat_fns(w, d);
+    flat_class_fns(w, d, class.output());
     let _ = writeln!(w, "}}");
     let _ = writeln!(w, "}}");
     let _ = writeln!(w, "pub use {}::{sname};", module_name(&m.name));
@@ -342,6 +348,28 @@ fn flat_fns(w: &mut String, d: &Derivation) {
             );
         }
     }
+}
+
+/// `flat_class` and `flat_class_values` (`[φ(q), ÿ1(q)]`) of a model in the checked
+/// flatness class, as the interpreter builds them; nothing (the trait's defaults) outside.
+fn flat_class_fns(w: &mut String, d: &Derivation, f: Option<&FlatOutput>) {
+    let Some(f) = f else { return };
+    let n = d.mechanism.coords.len();
+    let others: Vec<String> = f.others.iter().map(|k| k.to_string()).collect();
+    let _ = writeln!(
+        w,
+        "fn flat_class(&self) -> Option<::model_dsl::runtime::FlatClassOutput> {{ \
+         Some(::model_dsl::runtime::FlatClassOutput {{ unactuated: {}, pair: {}, others: vec![{}] }}) }}",
+        f.unactuated,
+        f.pair,
+        others.join(", ")
+    );
+    let _ = writeln!(
+        w,
+        "fn flat_class_values<D: Scalar>(&self, q: &[D]) -> Result<[D; 2], ModelError> {{ \
+         ::model_dsl::numeric::check_len(\"q\", q, {n})?; let v: [D; 2] = {}; Ok(v) }}",
+        block(d, &[f.phi, f.ydd])
+    );
 }
 
 /// Module name for a model: its name, lowercased.

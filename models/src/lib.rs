@@ -14,6 +14,8 @@
 //!   flat biped of point masses with counterweights.
 //! * [`SpringCompass`] — `spring_compass.model`, a compass biped with a spring-loaded hip
 //!   (a torsion spring and a hardening potential between the legs) and a hip motor.
+//! * [`TorsoCounterweight`] — `torso_counterweight.model`, the three-link design with a
+//!   vector flat output (issue 21): its flatness class's `[φ, ÿ1]` compiled.
 //!
 //! ```
 //! use model_dsl::runtime::Model;
@@ -32,3 +34,4 @@ codegen::model!("kneed_biped.model");
 codegen::model!("acrobot.model");
 codegen::model!("counterweight_biped.model");
 codegen::model!("spring_compass.model");
+codegen::model!("torso_counterweight.model");

@@ -37,8 +37,8 @@ fn derived_equations_text_and_latex() {
 #[test]
 fn generated_rust() {
     for p in model_files() {
-        let (stem, d) = derive(&p);
-        let code = model_dsl::rustgen::generate(&d, None);
+        let (stem, mut d) = derive(&p);
+        let code = model_dsl::rustgen::generate(&mut d, None);
         let file: syn::File = syn::parse_str(&code).expect("generated code parses");
         insta::assert_snapshot!(format!("{stem}_rust"), prettyplease::unparse(&file));
     }

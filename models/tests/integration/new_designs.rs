@@ -111,3 +111,72 @@ fn features_of_the_designs() {
     let y: f64 = c.flat_output(&p.q).unwrap();
     assert!((y - 0.1).abs() < 1e-12, "{y}");
 }
+
+/// The three-link design's vector flat output compiled by `model!` gives what the
+/// interpreter gives: the class's coordinates, `[φ, ÿ1]` with its derivatives, and so
+/// the same flat inverse (issue 21, "the same results compiled and interpreted").
+#[test]
+fn torso_counterweight_flat_class_compiled_agrees_with_the_interpreter() {
+    use model_dsl::runtime::flat_class;
+    use num_dual::{Dual2_64, Dual64};
+    let c = models::TorsoCounterweight::default();
+    let i = interp("../models/torso_counterweight.model");
+    agree(&c, &i);
+    let out = c.flat_class().expect("compiled flat class");
+    assert_eq!(Some(out.clone()), i.flat_class());
+    assert_eq!((out.unactuated, out.pair, out.others), (0, 1, vec![2]));
+    assert!(flat_class::is_vector(&c));
+    for k in 0..5 {
+        let t = k as f64;
+        let q = [-0.25 + 0.1 * t, 3.0 + 0.15 * t, 0.3 - 0.2 * t];
+        let dq = [-0.5 + 0.05 * t, 0.2 - 0.1 * t, 0.4 * t - 0.3];
+        let (a, b) = (
+            c.flat_class_values(&q).unwrap(),
+            i.flat_class_values(&q).unwrap(),
+        );
+        assert!(close(&a, &b), "{a:?} {b:?}");
+        // Second derivatives along a direction: the duals agree too.
+        let d2 = |v: &[f64]| -> Vec<Dual2_64> {
+            v.iter()
+                .zip(&dq)
+                .map(|(&x, &e)| Dual2_64::new(x, e, 0.0))
+                .collect()
+        };
+        let (a, b) = (
+            c.flat_class_values(&d2(&q)).unwrap(),
+            i.flat_class_values(&d2(&q)).unwrap(),
+        );
+        for (x, y) in a.iter().zip(&b) {
+            assert!(
+                close(&[x.re, x.v1, x.v2], &[y.re, y.v1, y.v2]),
+                "{x:?} {y:?}"
+            );
+        }
+        // The run-time inverse on the compiled model returns the state, with exact
+        // first derivatives along a direction in y.
+        let ddq = [0.1, -0.2, 0.3];
+        let jet = flat_class::motion_jet(&c, &q, &dq, &ddq).unwrap();
+        let p = flat_class::inverse(&c, &jet, &q).unwrap();
+        assert!(close(&p.q, &q) && close(&p.dq, &dq), "{p:?}");
+        // The same inverse with y1 seeded as the dual direction: value and derivative
+        // (implicit-function theorem) agree between compiled and interpreted.
+        let mut jd = flat_class::FlatJet {
+            y1: jet.y1.map(Dual64::from),
+            others: jet.others.iter().map(|o| o.map(Dual64::from)).collect(),
+        };
+        jd.y1[0].eps = 1.0;
+        let pd = flat_class::inverse(&c, &jd, &q).unwrap();
+        let pi = flat_class::inverse(&i, &jd, &q).unwrap();
+        let parts = |p: &model_dsl::runtime::FlatPoint<Dual64>| -> Vec<f64> {
+            [&p.q, &p.dq, &p.ddq, &p.u]
+                .iter()
+                .flat_map(|v| v.iter().flat_map(|x| [x.re, x.eps]))
+                .collect()
+        };
+        let (a, b) = (parts(&pd), parts(&pi));
+        assert!(a.iter().skip(1).step_by(2).any(|e| e.abs() > 1e-3), "{a:?}");
+        assert!(close(&a, &b), "{a:?}\n{b:?}");
+    }
+    // Outside the class, the compiled model says so.
+    assert!(models::KneedBiped::default().flat_class().is_none());
+}
