@@ -107,6 +107,7 @@ mod tests {
             foot_x: 0.2,
             normal: 0.98,
             tangential: -0.04,
+            swing: [0.3 + 2.9 - std::f64::consts::PI, -0.1 + 0.02],
         }
     }
 

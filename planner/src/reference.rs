@@ -87,6 +87,13 @@ impl Model for ReferenceBiped2 {
     fn potential_energy<D: Scalar>(&self, q: &[D]) -> D {
         q[0].cos()
     }
+    fn has_swing_angle(&self) -> bool {
+        true
+    }
+    /// The swing leg from the downward vertical: `q1 + q2 − π`, rate `q̇1 + q̇2`.
+    fn swing_angle<D: Scalar>(&self, q: &[D], dq: &[D]) -> Option<[D; 2]> {
+        Some([q[0] + q[1] - std::f64::consts::PI, dq[0] + dq[1]])
+    }
     fn swing_foot<D: Scalar>(&self, q: &[D]) -> [D; 2] {
         let a = q[0] + q[1];
         [q[0].sin() + a.sin(), q[0].cos() + a.cos()]

@@ -100,13 +100,22 @@ impl SampleRows {
                 let (lo, hi) = bounds(flags.forward_stance, -INF, 0.0);
                 push(Row::StanceRate, p.dq[0], lo, hi);
             }
-            SampleRows::SwingBack => {
-                let (lo, hi) = bounds(flags.swing, -INF, 0.0);
-                push(Row::SwingBack, p.dq[0] + p.dq[1], lo, hi);
-            }
-            SampleRows::SwingForward => {
-                let (lo, hi) = bounds(flags.swing, 0.0, INF);
-                push(Row::SwingForward, p.dq[0] + p.dq[1], lo, hi);
+            SampleRows::SwingBack | SampleRows::SwingForward => {
+                // φ̇ of the model's declared swing angle (biped2: q̇1 + q̇2).
+                let [_, rate] = model.swing_angle(&p.q, &p.dq).ok_or_else(|| {
+                    EvalError(format!(
+                        "model `{}` declares no `swing_angle`: rows (41) need one",
+                        model.name()
+                    ))
+                })?;
+                let (row, lo, hi) = if matches!(self, SampleRows::SwingBack) {
+                    let (lo, hi) = bounds(flags.swing, -INF, 0.0);
+                    (Row::SwingBack, lo, hi)
+                } else {
+                    let (lo, hi) = bounds(flags.swing, 0.0, INF);
+                    (Row::SwingForward, lo, hi)
+                };
+                push(row, rate, lo, hi);
             }
             SampleRows::Contact { interior } => {
                 let f = model.ground_reaction(&p.q, &p.dq, &p.ddq);

@@ -27,16 +27,20 @@ pub struct Sample {
     pub normal: f64,
     /// Tangential ground reaction `F_T`.
     pub tangential: f64,
+    /// The model's swing angle and its rate, `[φ, φ̇]` (`swing_angle` in the model
+    /// file; NaN when it declares none).
+    pub swing: [f64; 2],
 }
 
 impl Sample {
-    /// Swing leg absolute rate `φ̇ = q̇1 + q̇2` (forward is `> 0`).
+    /// The swing leg's absolute rate `φ̇` (forward is `> 0`; biped2: `q̇1 + q̇2`).
     pub fn swing_rate(&self) -> f64 {
-        self.dq[0] + self.dq[1]
+        self.swing[1]
     }
-    /// Swing leg absolute angle `φ = q1 + q2 − π`.
+    /// The swing leg's absolute angle `φ` from the downward vertical, as the model
+    /// declares it (biped2: `q1 + q2 − π`).
     pub fn swing_angle(&self) -> f64 {
-        self.q[0] + self.q[1] - std::f64::consts::PI
+        self.swing[0]
     }
     /// The columns of a stage's sample table (`stageK.csv`), in the order of
     /// [`Sample::values`].
@@ -102,6 +106,7 @@ pub fn sample_at<M: Model>(model: &M, g: &Gait<f64>, s: f64) -> Result<Sample, M
     let p = model.flat_inverse(&y)?;
     let foot = model.swing_foot(&p.q);
     let f = model.ground_reaction(&p.q, &p.dq, &p.ddq);
+    let swing = model.swing_angle(&p.q, &p.dq).unwrap_or([f64::NAN; 2]);
     Ok(Sample {
         t: s * tr.period(),
         y,
@@ -113,6 +118,7 @@ pub fn sample_at<M: Model>(model: &M, g: &Gait<f64>, s: f64) -> Result<Sample, M
         foot_x: foot[0],
         normal: f[1],
         tangential: f[0],
+        swing,
     })
 }
 

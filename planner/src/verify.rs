@@ -511,6 +511,7 @@ mod tests {
             foot_x: 0.0,
             normal: 0.0,
             tangential: 0.0,
+            swing: [q[0] + q[1] - std::f64::consts::PI, dq[0] + dq[1]],
         }
     }
 
