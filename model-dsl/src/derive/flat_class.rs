@@ -112,6 +112,15 @@ pub struct FlatOutput {
     pub others: Vec<usize>,
     /// The declared output's verification (`None`: the model declares no `flat`).
     pub declared: Option<Declared>,
+    /// The inverse in closed form, where the derivation isolates the pair, as two steps:
+    /// the first of `(q_u, q_j)` that `ÿ1` depends on, in the symbols `ddy1` and the other
+    /// coordinates, then the second from `φ = y1` in `y1`, the other coordinates and the
+    /// first (`None`: computed by Newton at run time only). Found when `ÿ1` depends on one
+    /// of the pair alone and `solve_for` inverts it (`asin` for a pendulum-like `ÿ1`).
+    /// Indices in the order solved: `closed_order`.
+    pub closed: Option<[Id; 2]>,
+    /// The coordinates `closed` solves for, in its order.
+    pub closed_order: [usize; 2],
 }
 
 /// The result of the check.
@@ -192,6 +201,17 @@ impl FlatClass {
                 show(f.det)
             ),
         ];
+        if let Some([a, b]) = f.closed {
+            let [i, j] = f.closed_order;
+            v.push(format!(
+                "closed form: {} = {}, then {} = {} (principal branches; elsewhere Newton from \
+                 a nearby start)",
+                c[i],
+                show(a),
+                c[j],
+                show(b)
+            ));
+        }
         if let Some(d) = &f.declared {
             let text = d.text(arena);
             let rest: String = d
@@ -533,7 +553,11 @@ pub fn classify(arena: &mut Arena, m: &Mechanism, dy: &Dynamics) -> FlatClass {
             ),
         );
     };
-    let others = (0..n).filter(|&k| k != u && k != pair).collect();
+    let others: Vec<usize> = (0..n).filter(|&k| k != u && k != pair).collect();
+    let (closed, closed_order) = match closed_form(arena, m, phi, ydd, [u, pair]) {
+        Some((v, order)) => (Some(v), order),
+        None => (None, [u, pair]),
+    };
     let declared = m.flat.clone().map(|(name, value, _)| Declared {
         verdict: verify_declared(arena, m, u, phi, value).and_then(|k| match &declared_pair {
             Err(e) if !m.flat_others.is_empty() => Err(e.clone()),
@@ -557,7 +581,33 @@ pub fn classify(arena: &mut Arena, m: &Mechanism, dy: &Dynamics) -> FlatClass {
         det,
         others,
         declared,
+        closed,
+        closed_order,
     }))
+}
+
+/// `(q_u, q_j)` from `φ(q) = y1`, `ÿ1(q) = ddy1` in closed form, if `ÿ1` depends on one of
+/// the pair and not on the other, and both equations invert through
+/// [`Arena::solve_for`]'s principal branches: the two solutions and the coordinates they
+/// are for, in the order they are evaluated.
+fn closed_form(
+    arena: &mut Arena,
+    m: &Mechanism,
+    phi: Id,
+    ydd: Id,
+    pair: [usize; 2],
+) -> Option<([Id; 2], [usize; 2])> {
+    let c = &m.coords;
+    let deps: Vec<usize> = pair
+        .into_iter()
+        .filter(|&k| arena.depends_on(ydd, &c[k]))
+        .collect();
+    let [first] = deps[..] else { return None };
+    let second = if first == pair[0] { pair[1] } else { pair[0] };
+    let (y1, ydd1) = (arena.sym("y1"), arena.sym("ddy1"));
+    let a = arena.solve_for(ydd, &c[first], ydd1)?;
+    let b = arena.solve_for(phi, &c[second], y1)?;
+    Some(([a, b], [first, second]))
 }
 
 /// The declared other components as coordinates: `(pair, others)`, where `pair` is the one

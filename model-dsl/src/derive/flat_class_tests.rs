@@ -506,3 +506,71 @@ fn a_vector_output_needs_one_component_per_input() {
         .to_string();
     assert!(e.contains("2 components but the model has 1 input:"), "{e}");
 }
+
+/// Where the derivation isolates the pair (`ÿ1` a function of `q1` alone: every shipped
+/// model in the class), the closed form inverts `(φ, ÿ1)` back to the coordinates at
+/// random states with the stance angle on `asin`'s principal branch.
+#[test]
+fn the_closed_form_inverse_returns_the_coordinates() {
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut rand = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut found = Vec::new();
+    for (stem, src) in shipped() {
+        let mut d = Derivation::from_source(&format!("{stem}.model"), &src).unwrap();
+        let class = d.flat_class();
+        let Some(f) = class.output() else { continue };
+        let [a, b] = f.closed.unwrap_or_else(|| panic!("{stem}: no closed form"));
+        let [i, j] = f.closed_order;
+        assert_eq!((i, j), (f.unactuated, f.pair), "{stem}");
+        let m = &d.mechanism;
+        let n = m.coords.len();
+        for _ in 0..20 {
+            let mut q: Vec<f64> = (0..n).map(|_| 6.0 * rand() - 3.0).collect();
+            q[i] = 2.0 * rand() - 1.0;
+            let env = super::env_f64(m, &q, &[], &[]);
+            let y1 = d.arena.eval::<f64>(f.phi, &env).unwrap();
+            let ydd1 = d.arena.eval::<f64>(f.ydd, &env).unwrap();
+            // The first from ÿ1 (and the others), with q_i itself unknown.
+            let mut guess = q.clone();
+            guess[i] = f64::NAN;
+            guess[j] = f64::NAN;
+            let base = super::env_f64(m, &guess, &[], &[]);
+            let with = |s: &str| match s {
+                "y1" => Some(y1),
+                "ddy1" => Some(ydd1),
+                _ => base(s),
+            };
+            let qi = d.arena.eval::<f64>(a, &with).unwrap();
+            assert!((qi - q[i]).abs() < 1e-10, "{stem}: {qi} vs {}", q[i]);
+            let mut known = guess.clone();
+            known[i] = qi;
+            let base = super::env_f64(m, &known, &[], &[]);
+            let with = |s: &str| match s {
+                "y1" => Some(y1),
+                _ => base(s),
+            };
+            let qj = d.arena.eval::<f64>(b, &with).unwrap();
+            assert!(
+                (qj - q[j]).abs() < 1e-9 * (1.0 + q[j].abs()),
+                "{stem}: {qj} vs {}",
+                q[j]
+            );
+        }
+        found.push(stem);
+    }
+    assert_eq!(
+        found,
+        [
+            "biped2",
+            "biped2_dim",
+            "counterweight_biped",
+            "hipmass",
+            "torso_counterweight"
+        ]
+    );
+}
