@@ -104,10 +104,11 @@ pub fn flat(arena: &mut Arena, m: &Mechanism, dynamics: &Dynamics) -> Result<Fla
     }
     if n != 2 {
         return Err(format!(
-            "the closed-form flat inverse is derived for models with two coordinates and one \
+            "this section's flat inverse is derived for models with two coordinates and one \
              input; this one has {n} coordinates and {nu} inputs, so its flat output has {nu} \
-             components: the flatness class (printed by `flatwalk derive`) checks them, and its \
-             inverse is computed at run time"
+             components: the flatness class (printed by `flatwalk derive`) checks them and \
+             gives the inverse in closed form where it can; at run time it is computed by \
+             Newton"
         ));
     }
     let k = unact[0];
