@@ -101,8 +101,9 @@ impl Gains {
     /// tracking error decays by `e^{−12} ≈ 6e−6` over one step whatever the model's
     /// units (biped2, `T = 3`: `−4`). Measured on the SI `torso_counterweight` gait
     /// (T = 1.313 s): poles at `−4` leave a 10 % push of the stance rate at a
-    /// step-to-step change of 4e-3 after ten steps; at `−12/T = −9.1` it is 1e-5
-    /// (`flatwalk simulate … --perturb dq1=0.046 --pole P`).
+    /// step-to-step change of 4.5e-3 after ten steps; at `−12/T = −9.1` it is 4.4e-9,
+    /// 2.6e-7 from the orbit's post-impact state
+    /// (`flatwalk simulate … --perturb dq1=0.046`, with `--pole 4` for the first).
     pub fn default_for(period: f64) -> Self {
         Self::from_pole(12.0 / period)
     }
