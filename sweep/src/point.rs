@@ -138,11 +138,7 @@ impl PointResult {
         // A flat vector point hands on its collocation seed's gait (on the
         // collocation grid a neighbour's collocation plan starts from), not the
         // flat stage's fine verification grid.
-        let seed = self
-            .collocation
-            .iter()
-            .rev()
-            .find(|r| r.transcription() == "collocation");
+        let seed = self.collocation.iter().rev().find(|r| !r.is_flat_output());
         if let Some(r) = seed.or(self.last_collocation()) {
             return if r.feasible() && r.stage + 1 == collocation::STAGES.len() {
                 Some(Seed {
@@ -387,7 +383,7 @@ pub fn run_point_collocation<M: Model>(
 /// Plan one point of a model in the checked flatness class with a vector flat
 /// output, as `flatwalk plan` does: by collocation (warm from `seed` as in
 /// [`run_point_collocation`]), then the flat stage from that gait
-/// ([`planner::flatvec::plan::from_seed`]), kept after the collocation stages.
+/// ([`planner::flatvec::plan::from_stages`]), kept after the collocation stages.
 pub fn run_point_flat_vector<M: Model>(
     model: &M,
     settings: &CollocationSettings,
@@ -396,13 +392,7 @@ pub fn run_point_flat_vector<M: Model>(
     let t0 = Instant::now();
     let s = planner::flatvec::plan::settings(model, settings)?;
     let mut p = run_point_collocation(model, &s, seed)?;
-    let from = planner::flatvec::plan::seed_stage(&p.collocation).ok_or_else(|| {
-        CollocationError::Model {
-            model: model.name().to_string(),
-            reason: "the collocation seed has no stage".into(),
-        }
-    })?;
-    let flat = planner::flatvec::plan::from_seed(model, &s, from)?;
+    let flat = planner::flatvec::plan::from_stages(model, &s, &p.collocation)?;
     p.iterations += flat.iterations;
     p.collocation.push(flat);
     p.time = t0.elapsed();

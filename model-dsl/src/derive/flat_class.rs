@@ -523,23 +523,22 @@ pub fn classify(arena: &mut Arena, m: &Mechanism, dy: &Dynamics) -> FlatClass {
     };
     // A declared vector output names the other components, and so the pair; it is used
     // if its components are the class's and its Jacobian is regular.
-    let mut declared_pair = Err(String::new());
-    if !m.flat_others.is_empty() {
-        declared_pair = declared_others(arena, m, u).and_then(|(pair, _)| {
+    let declared_pair = (!m.flat_others.is_empty()).then(|| {
+        declared_others(arena, m, u).and_then(|(pair, _)| {
             det_for(arena, pair).map(|det| (pair, det)).ok_or_else(|| {
                 format!(
-                    "with those components, (y1, ÿ1) must fix ({qu}, {}), but det ∂(φ, ∂V/∂{qu})/∂({qu}, {}) vanishes identically",
+                    "with those components, (y1, ÿ1) must fix ({qu}, {}), but det ∂(φ, \
+                     ∂V/∂{qu})/∂({qu}, {}) vanishes identically",
                     c[pair], c[pair]
                 )
             })
-        });
-    }
-    let mut found = declared_pair.clone().ok();
-    if found.is_none() {
-        found = (0..n)
+        })
+    });
+    let found = declared_pair.clone().and_then(Result::ok).or_else(|| {
+        (0..n)
             .filter(|&j| j != u)
-            .find_map(|j| det_for(arena, j).map(|det| (j, det)));
-    }
+            .find_map(|j| det_for(arena, j).map(|det| (j, det)))
+    });
     let Some((pair, det)) = found else {
         let tried: Vec<&str> = (0..n).filter(|&j| j != u).map(|j| c[j].as_str()).collect();
         return outside(
@@ -560,7 +559,7 @@ pub fn classify(arena: &mut Arena, m: &Mechanism, dy: &Dynamics) -> FlatClass {
     };
     let declared = m.flat.clone().map(|(name, value, _)| Declared {
         verdict: verify_declared(arena, m, u, phi, value).and_then(|k| match &declared_pair {
-            Err(e) if !m.flat_others.is_empty() => Err(e.clone()),
+            Some(Err(e)) => Err(e.clone()),
             _ => Ok(k),
         }),
         others: m

@@ -92,10 +92,16 @@ impl CollocationStageResult {
         self.name.split_whitespace().next().unwrap_or(self.name)
     }
 
+    /// The stage was planned by the flat transcription of a vector output
+    /// ([`crate::flatvec`]), not by collocation.
+    pub fn is_flat_output(&self) -> bool {
+        self.name == crate::flatvec::plan::STAGE_NAME
+    }
+
     /// What planned the stage: `"collocation"`, or `"flat (vector output)"` for
     /// [`crate::flatvec`] (its trajectory is still written as collocation nodes).
     pub fn transcription(&self) -> &'static str {
-        if self.name == crate::flatvec::plan::STAGE_NAME {
+        if self.is_flat_output() {
             "flat (vector output)"
         } else {
             "collocation"
@@ -181,6 +187,29 @@ pub fn start<M: Model>(
     model: &M,
     settings: &CollocationSettings,
 ) -> Result<(Vec<f64>, (f64, f64)), CollocationError> {
+    let (q_minus, tau) = pre_impact(model, settings)?;
+    let (tmin, tmax) = period_bounds(settings, tau)?;
+    let period = settings.guess.period.unwrap_or(2.5 * tau).clamp(tmin, tmax);
+    let x = guess::straight_line(model, &layout(model, settings), &q_minus, period)?;
+    Ok((x, (tmin, tmax)))
+}
+
+/// The bounds `(T_min, T_max)` on the period that [`start`] returns, without its
+/// straight-line start.
+pub fn period<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+) -> Result<(f64, f64), CollocationError> {
+    let (_, tau) = pre_impact(model, settings)?;
+    period_bounds(settings, tau)
+}
+
+/// The start's pre-impact configuration at the settings' step and the model's time
+/// scale `τ` there; the model and the reversal setting checked.
+fn pre_impact<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+) -> Result<(Vec<f64>, f64), CollocationError> {
     check_model(model)?;
     check_reversal(model, settings)?;
     let n = model.dof();
@@ -196,14 +225,17 @@ pub fn start<M: Model>(
             reason: e.to_string(),
         })?;
     let tau = guess::time_scale(model, &imp.q_plus, &q_minus);
+    Ok((q_minus, tau))
+}
+
+/// The settings' period bounds, or `0.2 τ … 4 τ`, checked.
+fn period_bounds(settings: &CollocationSettings, tau: f64) -> Result<(f64, f64), CollocationError> {
     let (tmin, tmax) = (
         settings.constraints.period_min.unwrap_or(0.2 * tau),
         settings.constraints.period_max.unwrap_or(4.0 * tau),
     );
     settings.check_period_bounds(tmin, tmax)?;
-    let period = settings.guess.period.unwrap_or(2.5 * tau).clamp(tmin, tmax);
-    let x = guess::straight_line(model, &layout(model, settings), &q_minus, period)?;
-    Ok((x, (tmin, tmax)))
+    Ok((tmin, tmax))
 }
 
 /// Variable bounds: `T` in its bounds, `t_m` inside them, velocities and inputs boxed.

@@ -287,19 +287,26 @@ pub fn settings<M: Model>(
     Ok(s)
 }
 
-/// The collocation stage a flat stage is seeded from: the last that verified,
-/// else the last.
-pub fn seed_stage(stages: &[CollocationStageResult]) -> Option<&CollocationStageResult> {
-    stages
+/// The flat stage seeded from a collocation plan's `stages` of `model`: from the
+/// last that verified, else the last ([`from_seed`]). `settings` as [`settings`]
+/// returns them.
+pub fn from_stages<M: Model>(
+    model: &M,
+    settings: &CollocationSettings,
+    stages: &[CollocationStageResult],
+) -> Result<CollocationStageResult, CollocationError> {
+    let seed = stages
         .iter()
         .rev()
         .find(|r| r.verification.passed)
         .or(stages.last())
+        .ok_or_else(|| model_error(model, "the collocation seed has no stage"))?;
+    from_seed(model, settings, seed)
 }
 
 /// Plan a model in the checked flatness class by the flat transcription of its
 /// vector output: a collocation plan on the same rows, then the flat stage from
-/// its gait ([`from_seed`]). The plan holds the flat stage only.
+/// its gait ([`from_stages`]). The plan holds the flat stage only.
 pub fn plan<M: Model>(
     model: &M,
     settings: &CollocationSettings,
@@ -307,9 +314,7 @@ pub fn plan<M: Model>(
     let s = self::settings(model, settings)?;
     let (x0, period) = cplan::start(model, &s)?;
     let seeded = cplan::plan_from(model, &s, x0, period)?;
-    let seed = seed_stage(&seeded.stages)
-        .ok_or_else(|| model_error(model, "the collocation seed has no stage"))?;
-    let stage = from_seed(model, &s, seed)?;
+    let stage = from_stages(model, &s, &seeded.stages)?;
     Ok(CollocationPlan {
         model: model.name().to_string(),
         coordinates: model.coordinates(),
@@ -327,27 +332,29 @@ pub fn from_seed<M: Model>(
     settings: &CollocationSettings,
     seed: &CollocationStageResult,
 ) -> Result<CollocationStageResult, CollocationError> {
-    let period = cplan::start(model, settings)?.1;
+    let period = cplan::period(model, settings)?;
     let ip = Interpolant::new(model, seed.layout, &seed.x)
         .ok_or_else(|| model_error(model, "the seed gait has a singular mass matrix"))?;
-    let mut tried: Vec<CollocationStageResult> = Vec::new();
+    let mut tried = Vec::new();
     for &segments in &SEGMENTS {
-        let mut r = solve_basis(model, settings, &ip, period, segments)?;
-        for t in &tried {
-            r.iterations += t.iterations;
-            r.solve_time += t.solve_time;
-        }
-        if r.feasible() {
-            return Ok(r);
-        }
+        let r = solve_basis(model, settings, &ip, period, segments)?;
+        let verified = r.feasible();
         tried.push(r);
+        if verified {
+            break;
+        }
     }
-    // None verified: the first basis's result, with every try's iterations and time.
-    let mut r = tried.swap_remove(0);
-    for t in &tried {
-        r.iterations += t.iterations;
-        r.solve_time += t.solve_time;
-    }
+    // The basis that verified, else the first; with every try's iterations and time.
+    let iterations = tried.iter().map(|t| t.iterations).sum();
+    let solve_time = tried.iter().map(|t| t.solve_time).sum();
+    let keep = if tried.last().is_some_and(|r| r.feasible()) {
+        tried.len() - 1
+    } else {
+        0
+    };
+    let mut r = tried.swap_remove(keep);
+    r.iterations = iterations;
+    r.solve_time = solve_time;
     Ok(r)
 }
 
