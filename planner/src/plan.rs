@@ -414,15 +414,11 @@ pub fn plan_with<M: Model>(
             if stage == Stage::Third {
                 -m.min_swing_rate.min(0.0)
             } else if stage.contact() {
-                let q = &p.x;
-                [
-                    -m.min_h,
-                    -m.min_normal,
-                    q[gait::Q1_MID].abs(),
-                    (q[gait::Q2_MID] - std::f64::consts::PI).abs(),
-                ]
-                .into_iter()
-                .fold(0.0, f64::max)
+                // The feet passing: `x_c` and `ż_c` at `t_m` (the pass rows' pins).
+                let [pos, vel, _] = m.contact_at_mid;
+                [-m.min_h, -m.min_normal, pos[0].abs(), vel[1].abs()]
+                    .into_iter()
+                    .fold(0.0, f64::max)
             } else {
                 0.0
             }

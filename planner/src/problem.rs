@@ -47,12 +47,15 @@ pub enum Row {
     Normal,
     /// (37) `h ≥ 0`.
     Height,
-    /// Pin `q_m1 = 0` (implies (39)).
-    PinQ1,
-    /// Pin `q_m2 = π`.
-    PinQ2,
-    /// `2 q̇1 + q̇2 ≥ margin` at `t_m`.
-    Pass,
+    /// The feet passing at `t_m`: the contact point beside the stance foot,
+    /// `x_c = 0` (with [`Row::PassTangent`], biped2's `q_m = (0, π)`; implies (39)).
+    PassFoot,
+    /// The feet passing: the contact point moves tangentially to the ground, `ż_c = 0`.
+    PassTangent,
+    /// The feet passing: the contact point moves forward, `−ẋ_c ≥ ℓ · margin`.
+    PassForward,
+    /// The feet passing: `z̈_c ≥ margin · (−ẋ_c)` (biped2: `2 q̇1 + q̇2 ≥ margin`).
+    PassClearance,
     /// Normal impulse at impact ≥ 0.
     ImpactNormal,
     /// Trailing foot vertical velocity after impact ≥ 0.
@@ -71,6 +74,8 @@ pub struct GaitProblem<'a, M: Model> {
     rows: Vec<(Row, f64, f64)>,
     basis: Basis,
     proxy: [f64; 5],
+    /// `ℓ`: half the contact point's reach (the pass rows' length scale).
+    ell: f64,
 }
 
 /// The linearisation `u ≈ Σ_k c_k y⁽ᵏ⁾` of the model's flat inverse at the
@@ -125,6 +130,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         let basis = Basis::from_settings(settings);
         let mut p = Self {
             proxy: input_proxy(model),
+            ell: 0.5 * crate::collocation::guess::reach(model),
             basis,
             model,
             settings,
@@ -161,18 +167,22 @@ impl<'a, M: Model> GaitProblem<'a, M> {
     }
 
     /// Relax the final stage's contact rows by `r ≥ 0` (homotopy parameter;
-    /// `0` is the constraint): `h, N, impulse, lift-off ≥ −r`,
-    /// `|q_m1| ≤ r`, `|q_m2 − π| ≤ r`, `2 q̇1 + q̇2 ≥ margin − r` at `t_m`.
+    /// `0` is the constraint): `h, N, impulse, lift-off ≥ −r`, and at `t_m`
+    /// `|x_c| ≤ r`, `|ż_c| ≤ r`, `−ẋ_c ≥ ℓ · margin − r`,
+    /// `z̈_c + margin · ẋ_c ≥ −r`.
     pub fn relax_contact(&mut self, r: f64) {
         if !self.stage.contact() {
             return;
         }
         for row in &mut self.rows {
             match row.0 {
-                Row::Height | Row::Normal | Row::ImpactNormal | Row::LiftOff => row.1 = -r,
-                Row::PinQ1 => (row.1, row.2) = (-r, r),
-                Row::PinQ2 => (row.1, row.2) = (PI - r, PI + r),
-                Row::Pass => row.1 = self.settings.constraints.pass_margin - r,
+                Row::Height
+                | Row::Normal
+                | Row::ImpactNormal
+                | Row::LiftOff
+                | Row::PassClearance => row.1 = -r,
+                Row::PassFoot | Row::PassTangent => (row.1, row.2) = (-r, r),
+                Row::PassForward => row.1 = self.ell * self.settings.constraints.pass_margin - r,
                 _ => {}
             }
         }
@@ -202,6 +212,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             swing: self.stage.swing(),
             contact: self.stage.contact(),
             friction: self.settings.constraints.friction,
+            pin_mid: self.settings.stages.pin_mid_always,
         }
     }
 
@@ -292,14 +303,13 @@ impl<'a, M: Model> GaitProblem<'a, M> {
                 out.rows_at(model, &flags, SampleRows::Height, tr, s)?;
             }
         }
+        let pass = SampleRows::Pass {
+            margin: st.constraints.pass_margin,
+            ell: self.ell,
+        };
+        out.rows_at(model, &flags, pass, tr, s_m)?;
         const INF: f64 = f64::INFINITY;
         let ct = flags.contact;
-        let (lo, hi) = b(ct, 0.0, 0.0);
-        out.push(Row::PinQ1, x[gait::Q1_MID], lo, hi);
-        let (lo, hi) = b(ct, PI, PI);
-        out.push(Row::PinQ2, x[gait::Q2_MID], lo, hi);
-        let (lo, hi) = b(ct, st.constraints.pass_margin, INF);
-        out.push(Row::Pass, x[gait::DQ1_MID] * 2.0 + x[gait::DQ2_MID], lo, hi);
         let imp = &gait.impact;
         let (lo, hi) = b(ct, 0.0, INF);
         out.push(Row::ImpactNormal, imp.impulse[1], lo, hi);
@@ -402,11 +412,6 @@ impl<M: Model> Problem for GaitProblem<'_, M> {
         hi[gait::Q1_MID] = PI / 2.0;
         lo[gait::S_REV] = 0.02;
         hi[gait::S_REV] = 0.98;
-        if st.stages.pin_mid_always {
-            // q_m = (0, π) in every stage: the mid state is the feet passing.
-            (lo[gait::Q1_MID], hi[gait::Q1_MID]) = (0.0, 0.0);
-            (lo[gait::Q2_MID], hi[gait::Q2_MID]) = (PI, PI);
-        }
         if self.stage.swing() && !st.stages.swing_reversal_free {
             // t_r fixed where the previous gait's swing turned forward.
             lo[gait::S_REV] = self.x0[gait::S_REV];

@@ -360,19 +360,19 @@ fn check_every_stage(
     }
 }
 
-/// The mid-step rows on model quantities at `t_m`: `t_m / T` inside
-/// [`MID_FRACTION`] (every stage); where the stage pins the mid state
-/// `q_m = (0, π)` (the final stage, or every stage with
-/// `stages.pin_mid_always`) the contact point beside the stance foot,
-/// `x_c = 0`; in the final stage the pass row `2 q̇1 + q̇2 ≥ margin`.
+/// The mid-step rows on model quantities at `t_m`, the rows
+/// [`crate::sample_rows::SampleRows::Pass`] imposes: `t_m / T` inside
+/// [`MID_FRACTION`] (every stage); where the stage pins the feet passing (the
+/// final stage, or every stage with `stages.pin_mid_always`) the contact point
+/// beside the stance foot, `x_c = 0`, moving tangentially, `ż_c = 0`; in the
+/// final stage `pass_forward` (`−ẋ_c ≥ ℓ · margin`) and `pass_clearance`
+/// (`z̈_c / (−ẋ_c) ≥ margin`, so `h ≥ 0` on both sides of its double zero at
+/// `t_m`).
 ///
-/// The pass row on model quantities (biped2, legs `ℓ`, at `q = (0, π)`):
-/// `ẋ_c = −ℓ q̇2` and `z̈_c = ℓ q̇2 (2 q̇1 + q̇2)` (`∂z_c/∂q = 0` there). So
-/// the row is `z̈_c / (−ẋ_c) ≥ margin` with the foot moving forward, and with
-/// (38) `q̇1 ≤ 0` it implies `−ẋ_c = ℓ q̇2 ≥ ℓ · margin`: rows
-/// `pass_forward` (the contact point passes the stance foot forward,
-/// `−ẋ_c ≥ ℓ · margin`) and `pass_clearance` (`z̈_c / (−ẋ_c) ≥ margin`,
-/// so `h ≥ 0` on both sides of its double zero at `t_m`).
+/// For biped2 (legs `ℓ`) `x_c = ż_c = 0` with the foot moving is `q_m = (0, π)`,
+/// the report's pins, and there `ẋ_c = −ℓ q̇2`, `z̈_c = ℓ q̇2 (2 q̇1 + q̇2)`
+/// (`∂z_c/∂q = 0`): `pass_clearance` is the report's pass row
+/// `2 q̇1 + q̇2 ≥ margin`, which with (38) `q̇1 ≤ 0` implies `pass_forward`.
 fn check_mid(settings: &PlanSettings, stage: Stage, m: &Metrics, checks: &mut Checks) {
     let (c, tol) = (&settings.constraints, settings.verify.tol);
     let (lo, hi) = MID_FRACTION;
@@ -386,6 +386,10 @@ fn check_mid(settings: &PlanSettings, stage: Stage, m: &Metrics, checks: &mut Ch
         checks.check(
             dense_row("pass_foot", Some("39"), p[0].abs(), tol),
             format!("contact point at t_m: x_c = {:.3e} ≠ 0", p[0]),
+        );
+        checks.check(
+            dense_row("pass_tangent", Some("37"), v[1].abs(), tol),
+            format!("contact point at t_m: ż_c = {:.3e} ≠ 0", v[1]),
         );
     }
     if stage.contact() {

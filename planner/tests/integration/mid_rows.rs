@@ -1,18 +1,22 @@
 //! The mid-step rows of the flat transcription checked by verification on
 //! model quantities: `mid_fraction` (`t_m/T ∈ [0.15, 0.85]`, every stage),
-//! `pass_foot` (`x_c(t_m) = 0` where `q_m = (0, π)` is pinned), `pass_forward`
-//! and `pass_clearance` (the final stage's pass row `2 q̇1 + q̇2 ≥ margin`).
+//! `pass_foot` and `pass_tangent` (`x_c(t_m) = 0`, `ż_c(t_m) = 0` where the
+//! feet passing is pinned; biped2's `q_m = (0, π)`), `pass_forward` and
+//! `pass_clearance` (the final stage's; biped2's `2 q̇1 + q̇2 ≥ margin`), and
+//! the NLP's rows of the same names against them.
 //! One default plan (release mode: a few seconds) is shared by the tests.
 
-use planner::gait::{DQ1_MID, DQ2_MID, PERIOD, Q2_MID, T_MID};
+use planner::gait::{DQ1_MID, DQ2_MID, PERIOD, Q1_MID, Q2_MID, T_MID};
+use planner::problem::{GaitProblem, Row};
 use planner::verify::{Verification, verify};
 use planner::{PlanSettings, Stage, StageResult};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
-const MID_ROWS: [&str; 4] = [
+const MID_ROWS: [&str; 5] = [
     "mid_fraction",
     "pass_foot",
+    "pass_tangent",
     "pass_forward",
     "pass_clearance",
 ];
@@ -143,6 +147,63 @@ fn a_pinned_mid_state_in_every_stage_adds_pass_foot_to_the_first_stage() {
     assert_eq!(names(&unpinned), ["mid_fraction"]);
     s.stages.pin_mid_always = true;
     let pinned = verify(&model(), &s, Stage::First, x).unwrap().2;
-    assert_eq!(names(&pinned), ["mid_fraction", "pass_foot"]);
-    assert!(row(&pinned, "pass_foot").passed);
+    assert_eq!(
+        names(&pinned),
+        ["mid_fraction", "pass_foot", "pass_tangent"]
+    );
+    assert!(row(&pinned, "pass_foot").passed && row(&pinned, "pass_tangent").passed);
+}
+
+#[test]
+fn a_stance_leg_off_the_vertical_at_mid_time_fails_pass_tangent_only() {
+    // q_m = (0.05, π): the swing leg folded onto the stance leg, so the
+    // swing foot is still at the stance foot (x_c = 0), but the stance leg
+    // leans and the foot moves along it, ż_c = sin(q1) q̇2 ≠ 0.
+    let v = verify_final_with(|x| x[Q1_MID] = 0.05);
+    assert!(row(&v, "pass_foot").passed, "{:?}", row(&v, "pass_foot"));
+    let r = row(&v, "pass_tangent");
+    let dq2 = default_plan()[4].x[DQ2_MID];
+    assert!(
+        !r.passed && (r.worst - 0.05f64.sin() * dq2).abs() < 1e-6,
+        "{r:?}"
+    );
+    assert!(!v.passed);
+}
+
+#[test]
+fn the_nlp_pass_rows_are_the_verified_contact_point_quantities() {
+    // The rows the solver imposes at t_m and the rows verification checks on
+    // the written trajectory are one statement: at the final gait, each NLP
+    // row equals its verification quantity, and both hold.
+    let s = PlanSettings::default();
+    let x = default_plan()[4].x.clone();
+    let m = model();
+    let p = GaitProblem::new(&m, &s, Stage::Final, x.clone(), x.clone()).unwrap();
+    let mut g = vec![0.0; p.rows().len()];
+    solver::Problem::constraints(&p, x.as_slice(), &mut g).unwrap();
+    let at = |want: Row| {
+        let i = p.rows().iter().position(|r| r.0 == want).unwrap();
+        (g[i], p.rows()[i].1, p.rows()[i].2)
+    };
+    let met = &default_plan()[4].verification.metrics;
+    let [pos, vel, acc] = met.contact_at_mid;
+    let margin = s.constraints.pass_margin;
+    let cases = [
+        (Row::PassFoot, pos[0]),
+        (Row::PassTangent, vel[1]),
+        (Row::PassForward, -vel[0]),
+        (Row::PassClearance, acc[1] + margin * vel[0]),
+    ];
+    for (row, want) in cases {
+        let (v, lo, hi) = at(row);
+        assert!(
+            (v - want).abs() < 1e-8,
+            "{row:?}: NLP {v}, verification {want}"
+        );
+        assert!(
+            v >= lo - 1e-8 && v <= hi + 1e-8,
+            "{row:?}: {v} not in [{lo}, {hi}]"
+        );
+    }
+    assert_eq!(at(Row::PassForward).1, met.leg_length * margin);
 }

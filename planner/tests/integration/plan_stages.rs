@@ -88,7 +88,7 @@ fn each_constraint_row_is_satisfied_or_active_at_stage_two() {
     for r in [Row::YddBound, Row::StanceRate, Row::MidFraction] {
         assert!(imposed.contains(&r), "{r:?} should be imposed in stage 2");
     }
-    for r in [Row::SwingForward, Row::Normal, Row::Height, Row::PinQ1] {
+    for r in [Row::SwingForward, Row::Normal, Row::Height, Row::PassFoot] {
         assert!(!imposed.contains(&r), "{r:?} should be free in stage 2");
     }
     // The step length is a fixed variable.
