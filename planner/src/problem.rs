@@ -50,7 +50,8 @@ pub enum Row {
     /// The feet passing at `t_m`: the contact point beside the stance foot,
     /// `x_c = 0` (with [`Row::PassTangent`], biped2's `q_m = (0, π)`; implies (39)).
     PassFoot,
-    /// The feet passing: the contact point moves tangentially to the ground, `ż_c = 0`.
+    /// The feet passing: the contact point moves tangentially to the ground,
+    /// its path's slope `ż_c / (−ẋ_c) = 0`.
     PassTangent,
     /// The feet passing: the contact point moves forward, `−ẋ_c ≥ ℓ · margin`.
     PassForward,
@@ -168,7 +169,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
 
     /// Relax the final stage's contact rows by `r ≥ 0` (homotopy parameter;
     /// `0` is the constraint): `h, N, impulse, lift-off ≥ −r`, and at `t_m`
-    /// `|x_c| ≤ r`, `|ż_c| ≤ r`, `−ẋ_c ≥ ℓ · margin − r`,
+    /// `|x_c| ≤ r`, `|ż_c / ẋ_c| ≤ r`, `−ẋ_c ≥ ℓ · margin − r`,
     /// `z̈_c + margin · ẋ_c ≥ −r`.
     pub fn relax_contact(&mut self, r: f64) {
         if !self.stage.contact() {

@@ -28,7 +28,7 @@ pub(crate) struct RowFlags {
     pub contact: bool,
     /// Friction coefficient, when friction rows are wanted.
     pub friction: Option<f64>,
-    /// The feet passing (`x_c = 0`, `ż_c = 0` at `t_m`) in a stage without
+    /// The feet passing (`x_c = 0`, slope `ż_c/(−ẋ_c) = 0` at `t_m`) in a stage without
     /// the contact rows (`stages.pin_mid_always`).
     pub pin_mid: bool,
 }
@@ -61,11 +61,15 @@ pub(crate) enum SampleRows {
     Height,
     /// The feet passing at `t_m`, on the contact point `(x_c, z_c)`: it is
     /// beside the stance foot (`x_c = 0`), moving tangentially to the ground
-    /// (`ż_c = 0`), forward (`−ẋ_c ≥ ℓ · margin`), and turning upward
+    /// (its path's slope `ż_c / (−ẋ_c) = 0`), forward (`−ẋ_c ≥ ℓ · margin`), and turning upward
     /// (`z̈_c ≥ margin · (−ẋ_c)`, so that `h ≥ 0` on both sides of its double
     /// zero). For biped2 these hold where the report's pins `q_m = (0, π)`
-    /// and its pass row `2 q̇1 + q̇2 ≥ margin` do: at `q = (0, π)`,
-    /// `ẋ_c = −ℓ q̇2`, `ż_c = 0` and `z̈_c = ℓ q̇2 (2 q̇1 + q̇2)`.
+    /// and its pass row `2 q̇1 + q̇2 ≥ margin` do: on `q2 = π` the slope is
+    /// `tan q1`, and at `q = (0, π)`, `ẋ_c = −ℓ q̇2` and
+    /// `z̈_c = ℓ q̇2 (2 q̇1 + q̇2)`. The slope, not `ż_c`, is the row: `ż_c`'s
+    /// gradient scales with the foot's speed (0.18 for biped2's gait), and
+    /// with it the final stage under num-dual derivatives ran to its
+    /// iteration limit.
     Pass {
         /// `constraints.pass_margin`.
         margin: f64,
@@ -163,7 +167,9 @@ impl SampleRows {
                 let [x, z] = model.swing_foot(&qt);
                 let (lo, hi) = bounds(flags.contact || flags.pin_mid, 0.0, 0.0);
                 push(Row::PassFoot, x.re, lo, hi);
-                push(Row::PassTangent, z.v1, lo, hi);
+                // The slope of the foot's path, dz_c/dx_c = ż_c/ẋ_c: unit-free,
+                // and for biped2 sin(q_m1) (the report's pin q_m1 = 0).
+                push(Row::PassTangent, z.v1 / -x.v1, lo, hi);
                 let (lo, hi) = bounds(flags.contact, ell * margin, INF);
                 push(Row::PassForward, -x.v1, lo, hi);
                 let (lo, hi) = bounds(flags.contact, 0.0, INF);

@@ -364,12 +364,13 @@ fn check_every_stage(
 /// [`crate::sample_rows::SampleRows::Pass`] imposes: `t_m / T` inside
 /// [`MID_FRACTION`] (every stage); where the stage pins the feet passing (the
 /// final stage, or every stage with `stages.pin_mid_always`) the contact point
-/// beside the stance foot, `x_c = 0`, moving tangentially, `ż_c = 0`; in the
+/// beside the stance foot, `x_c = 0`, moving tangentially (its path's slope
+/// `ż_c / (−ẋ_c) = 0`); in the
 /// final stage `pass_forward` (`−ẋ_c ≥ ℓ · margin`) and `pass_clearance`
 /// (`z̈_c / (−ẋ_c) ≥ margin`, so `h ≥ 0` on both sides of its double zero at
 /// `t_m`).
 ///
-/// For biped2 (legs `ℓ`) `x_c = ż_c = 0` with the foot moving is `q_m = (0, π)`,
+/// For biped2 (legs `ℓ`) `x_c = 0` on a level path with the foot moving is `q_m = (0, π)`,
 /// the report's pins, and there `ẋ_c = −ℓ q̇2`, `z̈_c = ℓ q̇2 (2 q̇1 + q̇2)`
 /// (`∂z_c/∂q = 0`): `pass_clearance` is the report's pass row
 /// `2 q̇1 + q̇2 ≥ margin`, which with (38) `q̇1 ≤ 0` implies `pass_forward`.
@@ -387,9 +388,10 @@ fn check_mid(settings: &PlanSettings, stage: Stage, m: &Metrics, checks: &mut Ch
             dense_row("pass_foot", Some("39"), p[0].abs(), tol),
             format!("contact point at t_m: x_c = {:.3e} ≠ 0", p[0]),
         );
+        let slope = v[1] / -v[0];
         checks.check(
-            dense_row("pass_tangent", Some("37"), v[1].abs(), tol),
-            format!("contact point at t_m: ż_c = {:.3e} ≠ 0", v[1]),
+            dense_row("pass_tangent", Some("37"), slope.abs(), tol),
+            format!("contact point at t_m: path slope ż_c/(−ẋ_c) = {slope:.3e} ≠ 0"),
         );
     }
     if stage.contact() {

@@ -521,7 +521,7 @@ fn describe_defaults<M: Model>(model: &M, settings: &PlanSettings) -> String {
         }
     };
     format!(
-        "  {step}; T <= {:.4}; |ydd| <= {:.4}; swing: back until t_r, then forward (t_r {}); scuffing: in the final stage the feet pass at t_m (contact point x_c = 0, dz_c = 0, -dx_c >= l*margin, ddz_c >= margin*(-dx_c), margin {:.4}), h >= 0 elsewhere (dense tolerance {:.0e})",
+        "  {step}; T <= {:.4}; |ydd| <= {:.4}; swing: back until t_r, then forward (t_r {}); scuffing: in the final stage the feet pass at t_m (contact point x_c = 0, dz_c/dx_c = 0, -dx_c >= l*margin, ddz_c >= margin*(-dx_c), margin {:.4}), h >= 0 elsewhere (dense tolerance {:.0e})",
         s.period_max,
         settings.ydd_limit(1.0),
         if settings.stages.swing_reversal_free {

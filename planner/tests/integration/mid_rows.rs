@@ -158,15 +158,12 @@ fn a_pinned_mid_state_in_every_stage_adds_pass_foot_to_the_first_stage() {
 fn a_stance_leg_off_the_vertical_at_mid_time_fails_pass_tangent_only() {
     // q_m = (0.05, π): the swing leg folded onto the stance leg, so the
     // swing foot is still at the stance foot (x_c = 0), but the stance leg
-    // leans and the foot moves along it, ż_c = sin(q1) q̇2 ≠ 0.
+    // leans and the foot moves along it: ż_c = sin(q1) q̇2, ẋ_c = −cos(q1) q̇2,
+    // a path slope of tan(q1).
     let v = verify_final_with(|x| x[Q1_MID] = 0.05);
     assert!(row(&v, "pass_foot").passed, "{:?}", row(&v, "pass_foot"));
     let r = row(&v, "pass_tangent");
-    let dq2 = default_plan()[4].x[DQ2_MID];
-    assert!(
-        !r.passed && (r.worst - 0.05f64.sin() * dq2).abs() < 1e-6,
-        "{r:?}"
-    );
+    assert!(!r.passed && (r.worst - 0.05f64.tan()).abs() < 1e-6, "{r:?}");
     assert!(!v.passed);
 }
 
@@ -190,7 +187,7 @@ fn the_nlp_pass_rows_are_the_verified_contact_point_quantities() {
     let margin = s.constraints.pass_margin;
     let cases = [
         (Row::PassFoot, pos[0]),
-        (Row::PassTangent, vel[1]),
+        (Row::PassTangent, vel[1] / -vel[0]),
         (Row::PassForward, -vel[0]),
         (Row::PassClearance, acc[1] + margin * vel[0]),
     ];

@@ -204,21 +204,22 @@ fn a_plan_the_dynamics_cannot_follow_stops_the_simulation_with_a_reason() {
 
 #[test]
 fn a_converged_stage_that_fails_between_the_points_is_solved_again_on_a_finer_grid() {
-    // On 8 grid intervals the final stage converges, but (41) fails on the
+    // On 12 grid intervals the final stage converges, but (41) fails on the
     // dense grid between the points; doubling the grid (from the converged
-    // point) removes it.
+    // point) removes it. (On 8 and 10 it no longer converges since the pass
+    // rows are stated on the contact point.)
     let m = models::Biped2::default();
     let mut s = PlanSettings::default();
-    s.stages.grid = 8;
-    s.stages.max_grid = 8;
+    s.stages.grid = 12;
+    s.stages.max_grid = 12;
     let coarse = planner::plan(&m, &s, &Stage::ALL).expect("plan runs");
     let last = coarse.last().expect("stages");
     assert!(last.status.is_success(), "{:?}", last.status);
     assert!(
         !last.verification.passed,
-        "the 8-interval final stage verified"
+        "the 12-interval final stage verified"
     );
-    assert_eq!(last.grid, 8);
+    assert_eq!(last.grid, 12);
     s.stages.max_grid = 64;
     let fine = planner::plan(&m, &s, &Stage::ALL).expect("plan runs");
     let last = fine.last().expect("stages");
@@ -228,7 +229,7 @@ fn a_converged_stage_that_fails_between_the_points_is_solved_again_on_a_finer_gr
         last.status,
         last.verification.failures
     );
-    assert!(last.grid >= 16 && last.grid <= 64, "grid {}", last.grid);
+    assert!(last.grid >= 24 && last.grid <= 64, "grid {}", last.grid);
     assert!(
         last.homotopy
             .iter()
