@@ -13,7 +13,7 @@
 //!
 //! Each group `MODEL/QUANTITY SCALAR` has two functions, `compiled` and
 //! `interpreted`; the ratio interpreted/compiled is the figure in
-//! `docs/collocation-profile.md`. Run: `cargo bench -p models --bench eval`
+//! `docs/collocation-profile.md` (with the latest run's table). Run: `cargo bench -p models --bench eval`
 //! (filter with a group name, e.g. `-- kneed_biped/bias`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -183,7 +183,9 @@ fn all(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
+    // No plots: drawing them took most of the bench's 14 minutes.
     config = Criterion::default()
+        .without_plots()
         .sample_size(20)
         .measurement_time(std::time::Duration::from_millis(800))
         .warm_up_time(std::time::Duration::from_millis(200));

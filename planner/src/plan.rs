@@ -417,9 +417,14 @@ pub fn plan_with<M: Model>(
                 // The feet passing: `x_c` and the path's slope at `t_m` (the
                 // pass rows' pins).
                 let [pos, vel, _] = m.contact_at_mid;
-                [-m.min_h, -m.min_normal, pos[0].abs(), (vel[1] / vel[0]).abs()]
-                    .into_iter()
-                    .fold(0.0, f64::max)
+                [
+                    -m.min_h,
+                    -m.min_normal,
+                    pos[0].abs(),
+                    (vel[1] / vel[0]).abs(),
+                ]
+                .into_iter()
+                .fold(0.0, f64::max)
             } else {
                 0.0
             }

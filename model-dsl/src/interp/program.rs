@@ -11,7 +11,9 @@
 //! * **negation is lazy**: `a + (-1)·b·c` becomes `a − b·c` (a `Neg` is emitted
 //!   only where a negated value is used as is);
 //! * **`sin` and `cos` of one argument are one `sin_cos`**;
-//! * n-ary sums and products become chains of binary ops, dead ops are removed.
+//! * n-ary sums and products become chains of binary ops, dead ops are removed;
+//! * **registers are reused** once the value in them is dead (the file holds the
+//!   most values live at once, not one register per instruction).
 //!
 //! Evaluation is one pass over a flat instruction list into one register
 //! file (on the stack up to [`STACK`] registers, else one allocation per
@@ -148,6 +150,8 @@ enum Val {
 #[derive(Clone, Debug, Default)]
 pub struct Program {
     code: Vec<Ins>,
+    /// The register(s) each instruction writes (`SinCos`: sin, cos).
+    dst: Vec<[u32; 2]>,
     args: Vec<u32>,
     regs: usize,
     outputs: Vec<Out>,
@@ -438,12 +442,20 @@ impl Program {
                 *r = new_first[k] + (*r - first[k]);
             }
         }
+        let (dst, regs) = allocate(&mut kept, &mut args, &mut outputs);
         Program {
             code: kept,
+            dst,
             args,
-            regs: regs as usize,
+            regs,
             outputs,
         }
+    }
+
+    /// Size of the register file (the most values live at once).
+    #[cfg(test)]
+    pub fn registers(&self) -> usize {
+        self.regs
     }
 
     /// Number of instructions.
@@ -470,8 +482,25 @@ impl Program {
 
     /// Run the program in a register file on the stack (small programs) or
     /// on the heap, then `f` on the registers.
+    ///
+    /// The file is sized to the program in steps (16, 32, 64, [`STACK`]): it is
+    /// zeroed on every call, and for a short program in a wide scalar (a
+    /// compass's contact point in `Dual<HyperDual64>`, 64 bytes a register)
+    /// zeroing the largest file cost as much as the program.
     fn with_regs<D: Scalar, R>(&self, inputs: &[&[D]], f: impl FnOnce(&[D]) -> R) -> R {
-        if self.regs <= STACK {
+        if self.regs <= 16 {
+            let mut r = [D::from(0.0); 16];
+            self.exec(inputs, &mut r);
+            f(&r)
+        } else if self.regs <= 32 {
+            let mut r = [D::from(0.0); 32];
+            self.exec(inputs, &mut r);
+            f(&r)
+        } else if self.regs <= 64 {
+            let mut r = [D::from(0.0); 64];
+            self.exec(inputs, &mut r);
+            f(&r)
+        } else if self.regs <= STACK {
             let mut r = [D::from(0.0); STACK];
             self.exec(inputs, &mut r);
             f(&r)
@@ -483,8 +512,7 @@ impl Program {
     }
 
     fn exec<D: Scalar>(&self, inputs: &[&[D]], r: &mut [D]) {
-        let mut k = 0;
-        for ins in &self.code {
+        for (ins, &[d, d2]) in self.code.iter().zip(&self.dst) {
             let v = match *ins {
                 Ins::Load(s, i) => inputs[s as usize][i as usize],
                 Ins::Const(c) => D::from(c),
@@ -514,9 +542,8 @@ impl Program {
                 Ins::Pow(a, b) => r[a as usize].powd(r[b as usize]),
                 Ins::SinCos(a) => {
                     let (s, c) = r[a as usize].sin_cos();
-                    r[k] = s;
-                    k += 1;
-                    c
+                    r[d2 as usize] = c;
+                    s
                 }
                 Ins::Func(f, a) => apply(f, r[a as usize]),
                 Ins::Sum(st, n, c) => {
@@ -539,8 +566,7 @@ impl Program {
                 Ins::Prod(st, n) => self.prod(r, st, n),
                 Ins::ProdC(st, n, c) => self.prod(r, st, n) * c,
             };
-            r[k] = v;
-            k += 1;
+            r[d as usize] = v;
         }
     }
 
@@ -563,7 +589,96 @@ impl Program {
 }
 
 /// Programs of at most this many registers run in a register file on the stack.
-pub const STACK: usize = 48;
+pub const STACK: usize = 128;
+
+/// Registers for straight-line code: value `v` (the sequential numbering,
+/// one per instruction, two for `SinCos`) gets a register that is free when
+/// it is defined, and its register is free again after the last instruction
+/// that reads it (outputs stay to the end). Operands and destinations are
+/// rewritten; returns each instruction's destination(s) and the file size,
+/// the most values live at once. An instruction reads all its operands
+/// before it writes, so a destination may reuse a register its operands
+/// free; `SinCos`'s two destinations are distinct.
+fn allocate(code: &mut [Ins], args: &mut [u32], outputs: &mut [Out]) -> (Vec<[u32; 2]>, usize) {
+    let mut first = Vec::with_capacity(code.len());
+    let mut n_vals = 0usize;
+    for i in code.iter() {
+        first.push(n_vals);
+        n_vals += i.width() as usize;
+    }
+    // The last instruction reading each value (its own, if none does).
+    let mut last = vec![0usize; n_vals];
+    let operand_values = |i: &Ins, args: &[u32]| -> Vec<usize> {
+        let mut v: Vec<usize> = i
+            .operands()
+            .into_iter()
+            .flatten()
+            .map(|r| r as usize)
+            .collect();
+        v.extend(
+            args[i.args().unwrap_or(0..0)]
+                .iter()
+                .map(|&a| (a & !NEG) as usize),
+        );
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    for (k, i) in code.iter().enumerate() {
+        for w in 0..i.width() as usize {
+            last[first[k] + w] = k;
+        }
+        for v in operand_values(i, args) {
+            last[v] = k;
+        }
+    }
+    for o in outputs.iter() {
+        if let Out::Reg(r) = o {
+            last[*r as usize] = usize::MAX;
+        }
+    }
+    let mut reg = vec![u32::MAX; n_vals];
+    let mut free: Vec<u32> = Vec::new();
+    let mut size = 0u32;
+    let mut dst = Vec::with_capacity(code.len());
+    for k in 0..code.len() {
+        let read = operand_values(&code[k], args);
+        let i = &mut code[k];
+        for r in i.operands_mut().into_iter().flatten() {
+            *r = reg[*r as usize];
+        }
+        for a in &mut args[i.args().unwrap_or(0..0)] {
+            *a = reg[(*a & !NEG) as usize] | (*a & NEG);
+        }
+        for &v in &read {
+            if last[v] == k {
+                free.push(reg[v]);
+            }
+        }
+        let mut d = [0u32; 2];
+        for w in 0..i.width() as usize {
+            let r = free.pop().unwrap_or_else(|| {
+                size += 1;
+                size - 1
+            });
+            reg[first[k] + w] = r;
+            d[w] = r;
+        }
+        // A value nobody reads (the unused half of a `SinCos`) is dead at once.
+        for w in 0..i.width() as usize {
+            if last[first[k] + w] == k {
+                free.push(d[w]);
+            }
+        }
+        dst.push(d);
+    }
+    for o in outputs.iter_mut() {
+        if let Out::Reg(r) = o {
+            *r = reg[*r as usize];
+        }
+    }
+    (dst, size as usize)
+}
 
 fn output<D: Scalar>(r: &[D], o: &Out) -> D {
     match *o {

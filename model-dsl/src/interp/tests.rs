@@ -145,3 +145,28 @@ fn parameters_fold_into_few_instructions() {
         m.mass.tape.len()
     );
 }
+
+#[test]
+fn registers_are_reused_once_their_values_are_dead() {
+    // The five-link walker's programs: a register per instruction was the
+    // old file; with registers reused after a value's last read, each needs
+    // at most two thirds of that (measured: bias 73 for 126, mass matrix 20
+    // for 53, ground reaction 87 for 155), and the results are unchanged
+    // (`programs_agree_with_their_tapes_on_every_model`).
+    let m = Interpreted::from_file(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/kneed_biped.model"),
+    )
+    .unwrap();
+    for (what, c) in [
+        ("bias", &m.bias),
+        ("mass", &m.mass),
+        ("ground_reaction", &m.ground_reaction),
+    ] {
+        let (n, regs) = (c.program.len(), c.program.registers());
+        assert!(n > 40, "{what}: {n} instructions");
+        assert!(
+            regs * 3 <= n * 2,
+            "{what}: {regs} registers for {n} instructions"
+        );
+    }
+}
