@@ -241,8 +241,7 @@ fn joint_tracking<M: Model, D: Scalar>(
     let singular = || ModelError::Singular {
         what: format!("mass matrix of `{}` (joint tracking)", model.name()),
     };
-    let dm = model.mass_matrix(q);
-    let h = model.bias(q, dq);
+    let (dm, h) = model.mass_matrix_and_bias(q, dq);
     let bt = |v: &[D], j: usize| -> D {
         let mut acc = D::from(0.0);
         for i in 0..n {

@@ -150,6 +150,8 @@ pub struct Interpreted {
     params: Vec<(String, f64)>,
     mass: Compiled,
     bias: Compiled,
+    /// `D` then `h` in one program ([`Model::mass_matrix_and_bias`]).
+    dynamics: Compiled,
     kinetic: Compiled,
     potential: Compiled,
     swing_foot: Option<Compiled>,
@@ -220,6 +222,7 @@ impl Interpreted {
             params: d.mechanism.params.clone(),
             mass: Compiled::new(&d, &dy.mass),
             bias: Compiled::new(&d, &dy.bias),
+            dynamics: Compiled::new(&d, &[dy.mass.clone(), dy.bias.clone()].concat()),
             kinetic: Compiled::new(&d, &[dy.kinetic]),
             potential: Compiled::new(&d, &[dy.potential]),
             swing_foot: d.contact.swing_foot.map(|f| Compiled::new(&d, &f)),
@@ -236,6 +239,7 @@ impl Interpreted {
         let mut all: Vec<&mut Compiled> = vec![
             &mut self.mass,
             &mut self.bias,
+            &mut self.dynamics,
             &mut self.kinetic,
             &mut self.potential,
             &mut self.ground_reaction,
@@ -343,6 +347,14 @@ impl Model for Interpreted {
         assert_len("q", q, self.n());
         assert_len("dq", dq, self.n());
         self.bias.eval(q, dq, &[], &[])
+    }
+    fn mass_matrix_and_bias<D: Scalar>(&self, q: &[D], dq: &[D]) -> (Vec<D>, Vec<D>) {
+        let n = self.n();
+        assert_len("q", q, n);
+        assert_len("dq", dq, n);
+        let mut d = self.dynamics.eval(q, dq, &[], &[]);
+        let h = d.split_off(n * n);
+        (d, h)
     }
     fn input_map(&self) -> Vec<f64> {
         self.derivation.dynamics.input_map.clone()

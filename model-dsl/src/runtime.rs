@@ -156,6 +156,13 @@ pub trait Model: Sync {
     fn mass_matrix<D: Scalar>(&self, q: &[D]) -> Vec<D>;
     /// Velocity and gravity terms `h(q, q̇)` with `D q̈ + h = B u`.
     fn bias<D: Scalar>(&self, q: &[D], dq: &[D]) -> Vec<D>;
+    /// `(D(q), h(q, q̇))` in one evaluation, for callers that need both (the
+    /// accelerations at a collocation point). By default the two calls; the
+    /// interpreter runs one program for both, which shares their loads and
+    /// `sin`/`cos`.
+    fn mass_matrix_and_bias<D: Scalar>(&self, q: &[D], dq: &[D]) -> (Vec<D>, Vec<D>) {
+        (self.mass_matrix(q), self.bias(q, dq))
+    }
     /// Input map `B`, row-major `n × n_u` (constant for the models here).
     fn input_map(&self) -> Vec<f64>;
     /// Kinetic energy.

@@ -170,3 +170,41 @@ fn registers_are_reused_once_their_values_are_dead() {
         );
     }
 }
+
+#[test]
+fn the_merged_dynamics_program_gives_the_mass_matrix_and_bias() {
+    // One program for D and h (what collocation's accelerations call) against
+    // the two programs, on every model file, before and after a parameter change.
+    for path in model_files() {
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let mut m = Interpreted::from_file(&path).unwrap();
+        let n = m.dof();
+        for round in 0..2 {
+            let q: Vec<HyperDual64> = (0..n)
+                .map(|k| HyperDual64::new(0.3 - 0.2 * k as f64, 0.1 * k as f64, 0.7, 0.0))
+                .collect();
+            let dq: Vec<HyperDual64> = (0..n)
+                .map(|k| HyperDual64::new(0.5 - 0.35 * k as f64, 0.2, 0.1 * k as f64, 0.0))
+                .collect();
+            let (d, h) = m.mass_matrix_and_bias(&q, &dq);
+            let (d0, h0) = (m.mass_matrix(&q), m.bias(&q, &dq));
+            assert_eq!((d.len(), h.len()), (n * n, n), "{name}");
+            for (a, b) in d.iter().chain(&h).zip(d0.iter().chain(&h0)) {
+                for (x, y) in [
+                    (a.re, b.re),
+                    (a.eps1, b.eps1),
+                    (a.eps2, b.eps2),
+                    (a.eps1eps2, b.eps1eps2),
+                ] {
+                    assert!(
+                        (x - y).abs() <= 1e-13 * (1.0 + y.abs()),
+                        "{name} round {round}: {x} vs {y}"
+                    );
+                }
+            }
+            for (p, v) in m.parameters() {
+                m.set_parameter(&p, v * 1.1 + 0.05).unwrap();
+            }
+        }
+    }
+}

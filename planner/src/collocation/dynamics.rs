@@ -11,8 +11,7 @@ use serde::Serialize;
 /// `q̈` from `D q̈ + h = B u`; `None` where `D` is singular.
 pub fn accelerations<M: Model, D: Scalar>(model: &M, q: &[D], dq: &[D], u: &[D]) -> Option<Vec<D>> {
     let n = q.len();
-    let d = model.mass_matrix(q);
-    let h = model.bias(q, dq);
+    let (d, h) = model.mass_matrix_and_bias(q, dq);
     let b = model.input_map();
     let nu = u.len();
     let rhs: Vec<D> = (0..n)

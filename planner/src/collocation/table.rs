@@ -338,11 +338,7 @@ impl Func {
             Func::StanceRate => out.push(p.dq[0]),
             Func::DynamicsResidual => {
                 let n = p.q.len();
-                let (d, h, b) = (
-                    model.mass_matrix(&p.q),
-                    model.bias(&p.q, &p.dq),
-                    model.input_map(),
-                );
+                let ((d, h), b) = (model.mass_matrix_and_bias(&p.q, &p.dq), model.input_map());
                 let nu = p.u.len();
                 for i in 0..n {
                     let mut r = h[i];
