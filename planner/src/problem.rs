@@ -51,7 +51,7 @@ pub enum Row {
     /// `x_c = 0` (with [`Row::PassTangent`], biped2's `q_m = (0, π)`; implies (39)).
     PassFoot,
     /// The feet passing: the contact point moves tangentially to the ground,
-    /// its path's slope `ż_c / (−ẋ_c) = 0`.
+    /// `ż_c / v = 0` (`v` a constant speed scale, [`GaitProblem::pass_speed`]).
     PassTangent,
     /// The feet passing: the contact point moves forward, `−ẋ_c ≥ ℓ · margin`.
     PassForward,
@@ -77,6 +77,8 @@ pub struct GaitProblem<'a, M: Model> {
     proxy: [f64; 5],
     /// `ℓ`: half the contact point's reach (the pass rows' length scale).
     ell: f64,
+    /// The tangency row's speed scale ([`Self::pass_speed`]).
+    pass_speed: f64,
 }
 
 /// The linearisation `u ≈ Σ_k c_k y⁽ᵏ⁾` of the model's flat inverse at the
@@ -132,6 +134,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         let mut p = Self {
             proxy: input_proxy(model),
             ell: 0.5 * crate::collocation::guess::reach(model),
+            pass_speed: 1.0,
             basis,
             model,
             settings,
@@ -140,6 +143,13 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             guess,
             rows: Vec::new(),
         };
+        let (q, dq) = (
+            [p.x0[gait::Q1_MID], p.x0[gait::Q2_MID]],
+            [p.x0[gait::DQ1_MID], p.x0[gait::DQ2_MID]],
+        );
+        let v = crate::collocation::dynamics::contact_motion(model, &q, &dq).1[0].abs();
+        let floor = p.ell * settings.constraints.pass_margin;
+        p.pass_speed = if v.is_finite() { v.max(floor) } else { floor }.max(1e-9);
         let mut rows = Vec::new();
         let mut sink = Sink {
             values: Vec::new(),
@@ -169,7 +179,7 @@ impl<'a, M: Model> GaitProblem<'a, M> {
 
     /// Relax the final stage's contact rows by `r ≥ 0` (homotopy parameter;
     /// `0` is the constraint): `h, N, impulse, lift-off ≥ −r`, and at `t_m`
-    /// `|x_c| ≤ r`, `|ż_c / ẋ_c| ≤ r`, `−ẋ_c ≥ ℓ · margin − r`,
+    /// `|x_c| ≤ r`, `|ż_c / v| ≤ r`, `−ẋ_c ≥ ℓ · margin − r`,
     /// `z̈_c + margin · ẋ_c ≥ −r`.
     pub fn relax_contact(&mut self, r: f64) {
         if !self.stage.contact() {
@@ -187,6 +197,13 @@ impl<'a, M: Model> GaitProblem<'a, M> {
                 _ => {}
             }
         }
+    }
+
+    /// The speed `v` of the tangency row `ż_c / v` ([`Row::PassTangent`]):
+    /// the contact point's `|ẋ_c|` at `t_m` of the stage's start, at least
+    /// `ℓ · pass_margin`.
+    pub fn pass_speed(&self) -> f64 {
+        self.pass_speed
     }
 
     /// The rows, in order.
@@ -304,13 +321,37 @@ impl<'a, M: Model> GaitProblem<'a, M> {
                 out.rows_at(model, &flags, SampleRows::Height, tr, s)?;
             }
         }
-        let pass = SampleRows::Pass {
+        let pass = SampleRows::PassClearance {
             margin: st.constraints.pass_margin,
-            ell: self.ell,
         };
-        out.rows_at(model, &flags, pass, tr, s_m)?;
         const INF: f64 = f64::INFINITY;
         let ct = flags.contact;
+        // The feet passing at `t_m`, on the contact point of the mid state
+        // `(q_m, q̇_m)`: beside the stance foot, `x_c = 0`; moving
+        // tangentially, `ż_c / v = 0`; forward, `−ẋ_c ≥ ℓ · margin`; and (a
+        // sample row, it needs `q̈`) turning upward. For biped2 these hold
+        // where the report's pins `q_m = (0, π)` and its pass row
+        // `2 q̇1 + q̇2 ≥ margin` do: `x_c = 0` on `q2 = π`, where the path's
+        // slope is `tan q1`; at `(0, π)`, `ẋ_c = −ℓ q̇2`,
+        // `z̈_c = ℓ q̇2 (2 q̇1 + q̇2)`. `v` is the foot's speed at the stage's
+        // start ([`Self::pass_speed`]): `ż_c` alone has a gradient that scales
+        // with the speed (0.18 for biped2's gait), and with it the final stage
+        // under num-dual derivatives ran to its iteration limit; the slope
+        // `ż_c / (−ẋ_c)` itself lost a perturbation-suite point (ε = 0.2,
+        // q1⁻ = −0.1 ended LocallyInfeasible), `ẋ_c` being small on the way.
+        {
+            let (q, dq) = (
+                [x[gait::Q1_MID], x[gait::Q2_MID]],
+                [x[gait::DQ1_MID], x[gait::DQ2_MID]],
+            );
+            let (p, v) = crate::collocation::dynamics::contact_motion(model, &q, &dq);
+            let (lo, hi) = b(ct || flags.pin_mid, 0.0, 0.0);
+            out.push(Row::PassFoot, p[0], lo, hi);
+            out.push(Row::PassTangent, v[1] / self.pass_speed, lo, hi);
+            let (lo, hi) = b(ct, self.ell * st.constraints.pass_margin, INF);
+            out.push(Row::PassForward, -v[0], lo, hi);
+        }
+        out.rows_at(model, &flags, pass, tr, s_m)?;
         let imp = &gait.impact;
         let (lo, hi) = b(ct, 0.0, INF);
         out.push(Row::ImpactNormal, imp.impulse[1], lo, hi);

@@ -28,7 +28,7 @@ pub(crate) struct RowFlags {
     pub contact: bool,
     /// Friction coefficient, when friction rows are wanted.
     pub friction: Option<f64>,
-    /// The feet passing (`x_c = 0`, slope `ż_c/(−ẋ_c) = 0` at `t_m`) in a stage without
+    /// The feet passing (`x_c = 0`, `ż_c = 0` at `t_m`) in a stage without
     /// the contact rows (`stages.pin_mid_always`).
     pub pin_mid: bool,
 }
@@ -59,22 +59,14 @@ pub(crate) enum SampleRows {
     },
     /// (37) `h ≥ 0` alone.
     Height,
-    /// The feet passing at `t_m`, on the contact point `(x_c, z_c)`: it is
-    /// beside the stance foot (`x_c = 0`), moving tangentially to the ground
-    /// (its path's slope `ż_c / (−ẋ_c) = 0`), forward (`−ẋ_c ≥ ℓ · margin`), and turning upward
-    /// (`z̈_c ≥ margin · (−ẋ_c)`, so that `h ≥ 0` on both sides of its double
-    /// zero). For biped2 these hold where the report's pins `q_m = (0, π)`
-    /// and its pass row `2 q̇1 + q̇2 ≥ margin` do: on `q2 = π` the slope is
-    /// `tan q1`, and at `q = (0, π)`, `ẋ_c = −ℓ q̇2` and
-    /// `z̈_c = ℓ q̇2 (2 q̇1 + q̇2)`. The slope, not `ż_c`, is the row: `ż_c`'s
-    /// gradient scales with the foot's speed (0.18 for biped2's gait), and
-    /// with it the final stage under num-dual derivatives ran to its
-    /// iteration limit.
-    Pass {
+    /// The feet passing at `t_m`: the contact point turns upward,
+    /// `z̈_c ≥ margin · (−ẋ_c)`, so that `h ≥ 0` on both sides of its double
+    /// zero (biped2 at `q = (0, π)`: `2 q̇1 + q̇2 ≥ margin`). The only pass row
+    /// that needs `q̈`, hence a sample row; the others are functions of the
+    /// mid state (`problem.rs`, [`Row::PassFoot`]).
+    PassClearance {
         /// `constraints.pass_margin`.
         margin: f64,
-        /// `ℓ`: half the contact point's reach.
-        ell: f64,
     },
 }
 
@@ -87,7 +79,7 @@ impl SampleRows {
             SampleRows::StanceRate => flags.forward_stance,
             SampleRows::SwingBack | SampleRows::SwingForward => flags.swing,
             SampleRows::Contact { .. } | SampleRows::Height => flags.contact,
-            SampleRows::Pass { .. } => flags.contact || flags.pin_mid,
+            SampleRows::PassClearance { .. } => flags.contact,
         }
     }
 
@@ -97,7 +89,6 @@ impl SampleRows {
             SampleRows::Contact { interior } => {
                 1 + 2 * usize::from(flags.friction.is_some()) + usize::from(interior)
             }
-            SampleRows::Pass { .. } => 4,
             _ => 1,
         }
     }
@@ -158,20 +149,13 @@ impl SampleRows {
                 let (lo, hi) = bounds(flags.contact, 0.0, INF);
                 push(Row::Height, model.swing_foot(&p.q)[1], lo, hi);
             }
-            SampleRows::Pass { margin, ell } => {
+            SampleRows::PassClearance { margin } => {
                 // One second-order pass along (q̇, q̈): `v1 = J q̇ = ṗ`,
                 // `v2 = J q̈ + q̇ᵀ (∂²p/∂q²) q̇ = p̈`.
                 let qt: Vec<Dual2<E>> = (0..p.q.len())
                     .map(|i| Dual2::new(p.q[i], p.dq[i], p.ddq[i]))
                     .collect();
                 let [x, z] = model.swing_foot(&qt);
-                let (lo, hi) = bounds(flags.contact || flags.pin_mid, 0.0, 0.0);
-                push(Row::PassFoot, x.re, lo, hi);
-                // The slope of the foot's path, dz_c/dx_c = ż_c/ẋ_c: unit-free,
-                // and for biped2 sin(q_m1) (the report's pin q_m1 = 0).
-                push(Row::PassTangent, z.v1 / -x.v1, lo, hi);
-                let (lo, hi) = bounds(flags.contact, ell * margin, INF);
-                push(Row::PassForward, -x.v1, lo, hi);
                 let (lo, hi) = bounds(flags.contact, 0.0, INF);
                 push(Row::PassClearance, z.v2 + x.v1 * margin, lo, hi);
             }

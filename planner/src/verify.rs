@@ -361,7 +361,7 @@ fn check_every_stage(
 }
 
 /// The mid-step rows on model quantities at `t_m`, the rows
-/// [`crate::sample_rows::SampleRows::Pass`] imposes: `t_m / T` inside
+/// [`crate::problem::Row`]s `Pass*` impose: `t_m / T` inside
 /// [`MID_FRACTION`] (every stage); where the stage pins the feet passing (the
 /// final stage, or every stage with `stages.pin_mid_always`) the contact point
 /// beside the stance foot, `x_c = 0`, moving tangentially (its path's slope

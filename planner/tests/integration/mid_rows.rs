@@ -187,7 +187,7 @@ fn the_nlp_pass_rows_are_the_verified_contact_point_quantities() {
     let margin = s.constraints.pass_margin;
     let cases = [
         (Row::PassFoot, pos[0]),
-        (Row::PassTangent, vel[1] / -vel[0]),
+        (Row::PassTangent, vel[1] / p.pass_speed()),
         (Row::PassForward, -vel[0]),
         (Row::PassClearance, acc[1] + margin * vel[0]),
     ];
@@ -203,4 +203,12 @@ fn the_nlp_pass_rows_are_the_verified_contact_point_quantities() {
         );
     }
     assert_eq!(at(Row::PassForward).1, met.leg_length * margin);
+    // The tangency row's speed scale is the foot's speed at the stage's start
+    // (here the final gait itself), so its value there is the path's slope.
+    assert!(
+        (p.pass_speed() + vel[0]).abs() < 1e-9,
+        "{} vs {}",
+        p.pass_speed(),
+        -vel[0]
+    );
 }
