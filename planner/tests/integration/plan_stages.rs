@@ -206,8 +206,7 @@ fn a_plan_the_dynamics_cannot_follow_stops_the_simulation_with_a_reason() {
 fn a_converged_stage_that_fails_between_the_points_is_solved_again_on_a_finer_grid() {
     // On 12 grid intervals the final stage converges, but (41) fails on the
     // dense grid between the points; doubling the grid (from the converged
-    // point) removes it. (On 8 and 10 it no longer converges since the pass
-    // rows are stated on the contact point.)
+    // point) removes it.
     let m = models::Biped2::default();
     let mut s = PlanSettings::default();
     s.stages.grid = 12;
