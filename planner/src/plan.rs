@@ -527,10 +527,20 @@ pub fn plan_with<M: Model>(
         fine.stages.grid = r.grid;
         r.homotopy = log;
         work.charge(&mut r);
-        x = r.x.clone();
+        // A stage that ends where the NLP does not evaluate (a NaN objective:
+        // the flat inverse is not real somewhere on the grid) hands on the
+        // point it started from: the next stage could not start at its end.
+        // (Seen with `hessian = "exact"`: stage 1 ended RestorationFailed at
+        // such a point and every later stage was an EvaluationError.)
+        let handed_on = r.objective.is_finite();
+        if handed_on {
+            x = r.x.clone();
+        }
         // Stage 0 has fewer rows: its multipliers do not carry over.
-        warm = (stage != Stage::Feasibility && (r.status.is_success() || r.status.is_limit()))
-            .then(|| r.warm.clone());
+        warm = (handed_on
+            && stage != Stage::Feasibility
+            && (r.status.is_success() || r.status.is_limit()))
+        .then(|| r.warm.clone());
         progress(&r);
         out.push(r);
     }

@@ -262,3 +262,30 @@ fn a_stage_at_its_iteration_limit_is_polished_to_convergence() {
         one.status
     );
 }
+
+#[test]
+fn a_stage_that_ends_where_the_nlp_does_not_evaluate_hands_on_its_start() {
+    // With the exact Hessian, stage 1 of the default plan ends RestorationFailed
+    // at a point where the flat inverse is not real on part of the grid (a NaN
+    // objective). The next stage must start from a point that evaluates, not
+    // fail at once with EvaluationError as every later stage did before.
+    // (If the solver one day ends stage 1 elsewhere, the first assertion says so.)
+    let m = models::Biped2::default();
+    let mut s = PlanSettings::default();
+    s.solver.hessian = solver::HessianApprox::Exact;
+    let res = planner::plan(&m, &s, &[Stage::Feasibility, Stage::First, Stage::Second]).unwrap();
+    assert!(
+        res[1].objective.is_nan(),
+        "stage 1 now ends at {}",
+        res[1].objective
+    );
+    let r = &res[2];
+    assert!(
+        r.objective.is_finite() && r.iterations > 0,
+        "stage 2: {:?}, {} iterations, objective {}",
+        r.status,
+        r.iterations,
+        r.objective
+    );
+    assert!(r.verification.passed, "{:?}", r.verification.failures);
+}
