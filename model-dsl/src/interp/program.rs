@@ -488,27 +488,28 @@ impl Program {
     /// compass's contact point in `Dual<HyperDual64>`, 64 bytes a register)
     /// zeroing the largest file cost as much as the program.
     fn with_regs<D: Scalar, R>(&self, inputs: &[&[D]], f: impl FnOnce(&[D]) -> R) -> R {
-        if self.regs <= 16 {
-            let mut r = [D::from(0.0); 16];
-            self.exec(inputs, &mut r);
-            f(&r)
-        } else if self.regs <= 32 {
-            let mut r = [D::from(0.0); 32];
-            self.exec(inputs, &mut r);
-            f(&r)
-        } else if self.regs <= 64 {
-            let mut r = [D::from(0.0); 64];
-            self.exec(inputs, &mut r);
-            f(&r)
-        } else if self.regs <= STACK {
-            let mut r = [D::from(0.0); STACK];
-            self.exec(inputs, &mut r);
-            f(&r)
-        } else {
-            let mut r = vec![D::from(0.0); self.regs];
-            self.exec(inputs, &mut r);
-            f(&r)
+        match self.regs {
+            0..=16 => self.on_stack::<D, R, 16>(inputs, f),
+            17..=32 => self.on_stack::<D, R, 32>(inputs, f),
+            33..=64 => self.on_stack::<D, R, 64>(inputs, f),
+            65..=STACK => self.on_stack::<D, R, STACK>(inputs, f),
+            _ => {
+                let mut r = vec![D::from(0.0); self.regs];
+                self.exec(inputs, &mut r);
+                f(&r)
+            }
         }
+    }
+
+    /// [`Self::with_regs`] in a stack file of `N ≥ self.regs` registers.
+    fn on_stack<D: Scalar, R, const N: usize>(
+        &self,
+        inputs: &[&[D]],
+        f: impl FnOnce(&[D]) -> R,
+    ) -> R {
+        let mut r = [D::from(0.0); N];
+        self.exec(inputs, &mut r);
+        f(&r)
     }
 
     fn exec<D: Scalar>(&self, inputs: &[&[D]], r: &mut [D]) {
@@ -624,11 +625,12 @@ fn allocate(code: &mut [Ins], args: &mut [u32], outputs: &mut [Out]) -> (Vec<[u3
         v.dedup();
         v
     };
+    let reads: Vec<Vec<usize>> = code.iter().map(|i| operand_values(i, args)).collect();
     for (k, i) in code.iter().enumerate() {
         for w in 0..i.width() as usize {
             last[first[k] + w] = k;
         }
-        for v in operand_values(i, args) {
+        for &v in &reads[k] {
             last[v] = k;
         }
     }
@@ -642,7 +644,6 @@ fn allocate(code: &mut [Ins], args: &mut [u32], outputs: &mut [Out]) -> (Vec<[u3
     let mut size = 0u32;
     let mut dst = Vec::with_capacity(code.len());
     for k in 0..code.len() {
-        let read = operand_values(&code[k], args);
         let i = &mut code[k];
         for r in i.operands_mut().into_iter().flatten() {
             *r = reg[*r as usize];
@@ -650,7 +651,7 @@ fn allocate(code: &mut [Ins], args: &mut [u32], outputs: &mut [Out]) -> (Vec<[u3
         for a in &mut args[i.args().unwrap_or(0..0)] {
             *a = reg[(*a & !NEG) as usize] | (*a & NEG);
         }
-        for &v in &read {
+        for &v in &reads[k] {
             if last[v] == k {
                 free.push(reg[v]);
             }
