@@ -414,17 +414,18 @@ pub fn plan_with<M: Model>(
             if stage == Stage::Third {
                 -m.min_swing_rate.min(0.0)
             } else if stage.contact() {
-                // The feet passing: `x_c` and the path's slope at `t_m` (the
-                // pass rows' pins).
+                // The feet passing: `x_c` and `ż_c / v` at `t_m`, the pass
+                // rows' pins as the stage's problem scales them (its `v` from
+                // this same start; `leg_length` is its `ℓ`).
                 let [pos, vel, _] = m.contact_at_mid;
-                [
-                    -m.min_h,
-                    -m.min_normal,
-                    pos[0].abs(),
-                    (vel[1] / vel[0]).abs(),
-                ]
-                .into_iter()
-                .fold(0.0, f64::max)
+                let v = crate::problem::pass_speed(
+                    vel[0],
+                    m.leg_length,
+                    settings.constraints.pass_margin,
+                );
+                [-m.min_h, -m.min_normal, pos[0].abs(), (vel[1] / v).abs()]
+                    .into_iter()
+                    .fold(0.0, f64::max)
             } else {
                 0.0
             }

@@ -13,6 +13,7 @@
 //! after [`Row::MidFraction`]). `s_m = t_m/T` is a variable, so the middle
 //! conditions move with it. The seed family has no such rows.
 
+use crate::collocation::dynamics::contact_motion;
 use crate::gait::{self, Basis, Gait};
 use crate::sample_rows::{Out, RowFlags, SampleRows, Sink, Term, bounds as b};
 use crate::settings::{Objective, PlanSettings};
@@ -98,6 +99,19 @@ pub fn input_proxy<M: Model>(model: &M) -> [f64; 5] {
     })
 }
 
+/// The speed `v` of the tangency row `ż_c / v` ([`Row::PassTangent`]) for a
+/// stage that starts with the contact point moving at `ẋ_c = vx` at `t_m`:
+/// `|vx|`, at least `ℓ · margin` (and positive).
+pub fn pass_speed(vx: f64, ell: f64, margin: f64) -> f64 {
+    let floor = ell * margin;
+    if vx.is_finite() {
+        vx.abs().max(floor)
+    } else {
+        floor
+    }
+    .max(1e-9)
+}
+
 /// Simpson weights for `n` (even) intervals on `[0, 1]`.
 pub fn simpson(n: usize) -> Vec<f64> {
     (0..=n)
@@ -143,13 +157,9 @@ impl<'a, M: Model> GaitProblem<'a, M> {
             guess,
             rows: Vec::new(),
         };
-        let (q, dq) = (
-            [p.x0[gait::Q1_MID], p.x0[gait::Q2_MID]],
-            [p.x0[gait::DQ1_MID], p.x0[gait::DQ2_MID]],
-        );
-        let v = crate::collocation::dynamics::contact_motion(model, &q, &dq).1[0].abs();
-        let floor = p.ell * settings.constraints.pass_margin;
-        p.pass_speed = if v.is_finite() { v.max(floor) } else { floor }.max(1e-9);
+        let (q, dq) = gait::mid_state(&p.x0);
+        let vx = contact_motion(model, &q, &dq).1[0];
+        p.pass_speed = pass_speed(vx, p.ell, settings.constraints.pass_margin);
         let mut rows = Vec::new();
         let mut sink = Sink {
             values: Vec::new(),
@@ -340,11 +350,8 @@ impl<'a, M: Model> GaitProblem<'a, M> {
         // `ż_c / (−ẋ_c)` itself lost a perturbation-suite point (ε = 0.2,
         // q1⁻ = −0.1 ended LocallyInfeasible), `ẋ_c` being small on the way.
         {
-            let (q, dq) = (
-                [x[gait::Q1_MID], x[gait::Q2_MID]],
-                [x[gait::DQ1_MID], x[gait::DQ2_MID]],
-            );
-            let (p, v) = crate::collocation::dynamics::contact_motion(model, &q, &dq);
+            let (q, dq) = gait::mid_state(x);
+            let (p, v) = contact_motion(model, &q, &dq);
             let (lo, hi) = b(ct || flags.pin_mid, 0.0, 0.0);
             out.push(Row::PassFoot, p[0], lo, hi);
             out.push(Row::PassTangent, v[1] / self.pass_speed, lo, hi);
